@@ -1,0 +1,280 @@
+//! Robot descriptions: what a robot file says, before any kinematics is derived from it.
+//!
+//! A [`RobotDescription`] is the immutable model of a serial chain: the actuated joints with
+//! their limits, and the chain of elementary steps from the base frame to the tool frame. Both
+//! file formats, the DH table in TOML ([`dh`]) and URDF ([`urdf`]), are parsed into this one
+//! form; the symbolic engine never sees the file format.
+
+pub mod dh;
+pub mod error;
+pub mod urdf;
+
+use std::path::{Path, PathBuf};
+
+pub use error::{DescriptionError, ErrorKind};
+
+/// What the task vector holds (SPEC.md §2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TaskKind {
+    /// Tool position `[x, y, z]` in the base frame.
+    Position,
+    /// Tool position and roll-pitch-yaw angles `[x, y, z, roll, pitch, yaw]` (thesis App. D).
+    Pose,
+}
+
+impl TaskKind {
+    /// Number of task coordinates: 3 for a position task, 6 for a pose task.
+    pub fn dim(self) -> usize {
+        match self {
+            TaskKind::Position => 3,
+            TaskKind::Pose => 6,
+        }
+    }
+
+    /// The name used in robot files: `"position"` or `"pose"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TaskKind::Position => "position",
+            TaskKind::Pose => "pose",
+        }
+    }
+}
+
+/// The kind of motion an actuated joint makes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum JointKind {
+    /// Rotation about the joint axis; the joint variable is an angle in radians.
+    Revolute,
+    /// Translation along the joint axis; the joint variable is a length in metres.
+    Prismatic,
+}
+
+/// Limits of one actuated joint, in SI units (rad or m, per second, squared, cubed).
+///
+/// A limit that the file does not give is `None`; the planner then asks for it in the job.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct JointLimits {
+    /// Lower and upper position limit.
+    pub position: Option<[f64; 2]>,
+    /// Maximum absolute velocity.
+    pub velocity: Option<f64>,
+    /// Maximum absolute acceleration.
+    pub acceleration: Option<f64>,
+    /// Maximum absolute jerk.
+    pub jerk: Option<f64>,
+}
+
+/// One actuated joint of the chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    /// Name from the file (URDF joint name, or `q1`, `q2`, ... for a DH table).
+    pub name: String,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Limits from the file.
+    pub limits: JointLimits,
+}
+
+/// A rigid transform: `p_parent = rotation * p_child + translation`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transform {
+    /// Rotation matrix, row-major.
+    pub rotation: [[f64; 3]; 3],
+    /// Translation in metres.
+    pub translation: [f64; 3],
+}
+
+impl Transform {
+    /// The identity transform.
+    pub const IDENTITY: Transform = Transform {
+        rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        translation: [0.0, 0.0, 0.0],
+    };
+
+    /// A pure translation.
+    pub fn translation(x: f64, y: f64, z: f64) -> Transform {
+        Transform { translation: [x, y, z], ..Transform::IDENTITY }
+    }
+
+    /// A rotation about the x axis by `angle` radians.
+    pub fn rot_x(angle: f64) -> Transform {
+        let (s, c) = exact_sin_cos(angle);
+        Transform {
+            rotation: [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]],
+            translation: [0.0; 3],
+        }
+    }
+
+    /// A rotation about the y axis by `angle` radians.
+    pub fn rot_y(angle: f64) -> Transform {
+        let (s, c) = exact_sin_cos(angle);
+        Transform {
+            rotation: [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]],
+            translation: [0.0; 3],
+        }
+    }
+
+    /// A rotation about the z axis by `angle` radians.
+    pub fn rot_z(angle: f64) -> Transform {
+        let (s, c) = exact_sin_cos(angle);
+        Transform {
+            rotation: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
+            translation: [0.0; 3],
+        }
+    }
+
+    /// The rotation `Rz(yaw) * Ry(pitch) * Rx(roll)` (URDF `rpy`, thesis (D.2) transposed)
+    /// followed by the translation `xyz`.
+    pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Transform {
+        let r = Transform::rot_z(rpy[2])
+            .then(&Transform::rot_y(rpy[1]))
+            .then(&Transform::rot_x(rpy[0]));
+        Transform { translation: xyz, ..r }
+    }
+
+    /// The composition `self * other`: first `self`, then `other` in `self`'s child frame.
+    pub fn then(&self, other: &Transform) -> Transform {
+        let a = &self.rotation;
+        let rotation = std::array::from_fn(|i| {
+            std::array::from_fn(|j| (0..3).map(|k| a[i][k] * other.rotation[k][j]).sum())
+        });
+        let translation = std::array::from_fn(|i| {
+            self.translation[i] + (0..3).map(|k| a[i][k] * other.translation[k]).sum::<f64>()
+        });
+        Transform { rotation, translation }
+    }
+
+    /// Whether this is exactly the identity transform.
+    pub fn is_identity(&self) -> bool {
+        *self == Transform::IDENTITY
+    }
+}
+
+/// Sine and cosine of a constant angle, exact (0, ±1) at multiples of π/2.
+///
+/// A DH table writes α = -π/2 as a rounded decimal or as `-1.5707963267948966`; its cosine in
+/// floating point is 6e-17, not 0, which would leave dead terms in every generated expression.
+/// Angles within 1e-12 rad of a multiple of π/2 are taken as that multiple.
+pub fn exact_sin_cos(angle: f64) -> (f64, f64) {
+    let quarter = angle / std::f64::consts::FRAC_PI_2;
+    let k = quarter.round();
+    if (angle - k * std::f64::consts::FRAC_PI_2).abs() < 1e-12 {
+        match (k as i64).rem_euclid(4) {
+            0 => (0.0, 1.0),
+            1 => (1.0, 0.0),
+            2 => (0.0, -1.0),
+            _ => (-1.0, 0.0),
+        }
+    } else {
+        angle.sin_cos()
+    }
+}
+
+/// One elementary step of the chain from the base frame to the tool frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ChainStep {
+    /// A constant transform.
+    Fixed(Transform),
+    /// The motion of actuated joint `index` (into [`RobotDescription::joints`]): a rotation about
+    /// the unit vector `axis` by `q + offset` (revolute), or a translation along `axis` by
+    /// `q + offset` (prismatic), both in the frame reached so far.
+    Joint {
+        /// Index of the joint variable.
+        index: usize,
+        /// Unit axis in the current frame.
+        axis: [f64; 3],
+        /// Constant added to the joint variable (DH θ for revolute, d for prismatic joints).
+        offset: f64,
+    },
+}
+
+/// Mass properties of a link, kept from URDF for the closed-loop simulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Inertial {
+    /// Link name.
+    pub link: String,
+    /// Frame of the centre of mass relative to the link frame.
+    pub origin: Transform,
+    /// Mass in kg.
+    pub mass: f64,
+    /// Inertia tensor entries `[ixx, ixy, ixz, iyy, iyz, izz]` in kg·m².
+    pub inertia: [f64; 6],
+}
+
+/// Default Cartesian (process) limits of a robot file, per task axis or scalar.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CartesianLimits {
+    /// Velocity limit(s), m/s (and rad/s for orientation axes).
+    pub velocity: Option<Vec<f64>>,
+    /// Acceleration limit(s).
+    pub acceleration: Option<Vec<f64>>,
+    /// Jerk limit(s).
+    pub jerk: Option<Vec<f64>>,
+    /// `true`: limits on the magnitude; `false`: per-axis limits.
+    pub norm: bool,
+}
+
+/// The immutable description of a serial robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotDescription {
+    /// Robot name.
+    pub name: String,
+    /// The file it was read from.
+    pub source: PathBuf,
+    /// Actuated joints, in chain order; joint variable `q[i]` belongs to `joints[i]`.
+    pub joints: Vec<Joint>,
+    /// Steps from the base frame to the tool frame (the tool offset is the last fixed step).
+    pub chain: Vec<ChainStep>,
+    /// What the task vector holds.
+    pub task: TaskKind,
+    /// Default Cartesian limits, if the file gives them.
+    pub cartesian_limits: Option<CartesianLimits>,
+    /// Default job for the interactive session (a path relative to the robot file).
+    pub default_job: Option<String>,
+    /// Link inertials (URDF), in chain order.
+    pub inertials: Vec<Inertial>,
+}
+
+/// Options when loading a robot file.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LoadOptions {
+    /// URDF: the tool link; default the single leaf link.
+    pub tip: Option<String>,
+    /// Override the task kind (URDF files carry none: default pose for six or more joints,
+    /// position otherwise).
+    pub task: Option<TaskKind>,
+}
+
+impl RobotDescription {
+    /// Read a robot file, choosing the format by extension (`.toml` or `.urdf`/`.xml`).
+    pub fn from_file(path: &Path, options: &LoadOptions) -> Result<RobotDescription, DescriptionError> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            DescriptionError::new(path, None, ErrorKind::Io, format!("cannot read the robot file: {e}"))
+        })?;
+        Self::from_str_with_format(&text, path, options)
+    }
+
+    /// Parse robot file text; `path` names the file in errors and chooses the format.
+    pub fn from_str_with_format(
+        text: &str,
+        path: &Path,
+        options: &LoadOptions,
+    ) -> Result<RobotDescription, DescriptionError> {
+        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+        match ext.as_str() {
+            "toml" => dh::parse(text, path, options),
+            "urdf" | "xml" => urdf::parse(text, path, options),
+            _ => Err(DescriptionError::new(
+                path,
+                None,
+                ErrorKind::Format,
+                "unknown robot file type: expected a .toml DH table or a .urdf file".to_string(),
+            )),
+        }
+    }
+
+    /// Number of actuated joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+}

@@ -1,0 +1,20 @@
+//! Symbolic kinematics for serial manipulators.
+//!
+//! The data path: a robot file ([`description`]) → a symbolic model ([`model`]) built on a
+//! hash-consed expression graph ([`expr`]) with exact derivatives → a straight-line program
+//! after common-subexpression elimination ([`schedule`]) → either Rust source for the `robot!`
+//! macro ([`codegen`]) or an evaluation tape for files opened at run time ([`tape`],
+//! [`RuntimeRobot`]). Both back ends implement [`Kinematics`].
+
+pub mod codegen;
+pub mod description;
+pub mod expr;
+pub mod kinematics;
+pub mod model;
+pub mod runtime;
+pub mod schedule;
+pub mod tape;
+
+pub use description::{RobotDescription, TaskKind};
+pub use kinematics::{Kinematics, PoseData, TaskDerivatives};
+pub use runtime::RuntimeRobot;
