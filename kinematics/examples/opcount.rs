@@ -1,9 +1,9 @@
 //! Print the size of every generated function of a robot file.
 use std::path::Path;
+use trajgen_kinematics::RobotDescription;
 use trajgen_kinematics::description::LoadOptions;
 use trajgen_kinematics::model::SymbolicModel;
 use trajgen_kinematics::schedule::Program;
-use trajgen_kinematics::RobotDescription;
 
 fn main() {
     for arg in std::env::args().skip(1) {
@@ -19,10 +19,20 @@ fn main() {
         for order in 0..=3 {
             let outs = m.derivative_outputs(order);
             let p = Program::schedule(&m.graph, m.dof, &outs);
-            println!("{arg} order {order}: {} outputs, {} ops, graph {} nodes", outs.len(), p.op_count(), m.graph.len());
+            println!(
+                "{arg} order {order}: {} outputs, {} ops, graph {} nodes",
+                outs.len(),
+                p.op_count(),
+                m.graph.len()
+            );
         }
         let outs = m.pose_outputs();
         let p = Program::schedule(&m.graph, m.dof, &outs);
-        println!("{arg} pose: {} outputs, {} ops; {:?}", outs.len(), p.op_count(), t0.elapsed());
+        println!(
+            "{arg} pose: {} outputs, {} ops; {:?}",
+            outs.len(),
+            p.op_count(),
+            t0.elapsed()
+        );
     }
 }

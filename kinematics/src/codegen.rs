@@ -33,28 +33,49 @@ pub struct CodegenOptions {
 /// Generate the type, its inherent functions and its `Kinematics` implementation.
 pub fn robot_tokens(desc: &RobotDescription, options: &CodegenOptions) -> TokenStream {
     let mut model = SymbolicModel::new(desc);
-    let n = desc.dof();
-    let m = desc.task.dim();
-    let CodegenOptions { vis, name, krate, source_label, .. } = options;
+    let (n_joints, m_task) = (desc.dof(), desc.task.dim());
+    let (n, m) = (int(n_joints), int(m_task));
+    let CodegenOptions {
+        vis,
+        name,
+        krate,
+        source_label,
+        ..
+    } = options;
     let max_order = options.max_order.min(MAX_ORDER);
 
     let mut functions = Vec::new();
     for order in 0..=max_order {
         let outputs = model.derivative_outputs(order);
-        let program = Program::schedule(&model.graph, n, &outputs);
+        let program = Program::schedule(&model.graph, n_joints, &outputs);
         let what = [
             "the task vector",
             "the task vector and its Jacobian",
             "the task vector, Jacobian and second-derivative tensor (unique entries)",
             "the task vector, Jacobian, second- and third-derivative tensors (unique entries)",
         ][order];
-        let doc = format!("Evaluate {what} at `q`, in the flat layout of `trajgen::kinematics::kinematics`.");
+        let doc = format!(
+            "Evaluate {what} at `q`, in the flat layout of `trajgen::kinematics::kinematics`."
+        );
         let fname = format_ident!("order{}", order);
-        functions.push(function(&program, &fname, &doc, derivatives_len(m, n, order), order <= 1));
+        functions.push(function(
+            &program,
+            &fname,
+            &doc,
+            derivatives_len(m_task, n_joints, order),
+            order <= 1,
+        ));
     }
-    let pose_program = Program::schedule(&model.graph.clone(), n, &model.pose_outputs());
+    let pose_outputs = model.pose_outputs();
+    let pose_program = Program::schedule(&model.graph, n_joints, &pose_outputs);
     let pose_doc = "Evaluate the tool position, rotation (row-major) and geometric Jacobian (6×n, row-major) at `q`.";
-    let pose_fn = function(&pose_program, &format_ident!("pose"), pose_doc, pose_len(n), false);
+    let pose_fn = function(
+        &pose_program,
+        &format_ident!("pose"),
+        pose_doc,
+        pose_len(n_joints),
+        false,
+    );
 
     let robot_name = &desc.name;
     let task = match desc.task {
@@ -99,15 +120,18 @@ pub fn robot_tokens(desc: &RobotDescription, options: &CodegenOptions) -> TokenS
     );
     let dispatch = (0..=max_order).map(|order| {
         let f = format_ident!("order{}", order);
-        let o = order;
+        let o = int(order);
         quote!(#o => match out.as_mut_slice().try_into() {
             ::core::result::Result::Ok(out) => Self::#f(q, out),
             ::core::result::Result::Err(_) => ::core::panic!("{}: derivative buffer sized for another robot", Self::NAME),
         },)
     });
-    let lengths: Vec<usize> = (0..=MAX_ORDER).map(|o| derivatives_len(m, n, o)).collect();
+    let lengths: Vec<usize> = (0..=MAX_ORDER)
+        .map(|o| derivatives_len(m_task, n_joints, o))
+        .collect();
     let len_doc = format!("Flat output lengths of `order0` … `order3`: {lengths:?}.");
-    let max_order_lit = max_order;
+    let max_order_lit = int(max_order);
+    let length_lits = lengths.iter().map(|&l| int(l));
 
     quote! {
         #[doc = #type_doc]
@@ -126,7 +150,7 @@ pub fn robot_tokens(desc: &RobotDescription, options: &CodegenOptions) -> TokenS
             /// Highest derivative order generated.
             pub const MAX_ORDER: usize = #max_order_lit;
             #[doc = #len_doc]
-            pub const OUTPUT_LEN: [usize; 4] = [#(#lengths),*];
+            pub const OUTPUT_LEN: [usize; 4] = [#(#length_lits),*];
             /// Joint limits from the description.
             pub const JOINT_LIMITS: [#krate::kinematics::description::JointLimits; #n] = [#(#limits),*];
 
@@ -184,8 +208,15 @@ pub fn robot_tokens(desc: &RobotDescription, options: &CodegenOptions) -> TokenS
 }
 
 /// One straight-line function `fn name(q: &[f64; n], out: &mut [f64; len])`.
-pub fn function(program: &Program, name: &Ident, doc: &str, len: usize, inline: bool) -> TokenStream {
-    let n = program.dof;
+pub fn function(
+    program: &Program,
+    name: &Ident,
+    doc: &str,
+    len: usize,
+    inline: bool,
+) -> TokenStream {
+    let n = int(program.dof);
+    let len = int(len);
     let mut names: HashMap<Reg, TokenStream> = HashMap::new();
     let mut pending: HashMap<Reg, TokenStream> = HashMap::new();
     let mut body = Vec::new();
@@ -198,7 +229,7 @@ pub fn function(program: &Program, name: &Ident, doc: &str, len: usize, inline: 
         match instrs[k] {
             Instr::Sin(j) if matches!(instrs.get(k + 1), Some(Instr::Cos(j2)) if *j2 == j) => {
                 let (s, c) = (format_ident!("s{}", j + 1), format_ident!("c{}", j + 1));
-                let idx = j as usize;
+                let idx = int(j as usize);
                 body.push(quote!(let (#s, #c) = q[#idx].sin_cos();));
                 names.insert(r, quote!(#s));
                 names.insert(r + 1, quote!(#c));
@@ -206,7 +237,7 @@ pub fn function(program: &Program, name: &Ident, doc: &str, len: usize, inline: 
                 continue;
             }
             Instr::Sin(j) | Instr::Cos(j) | Instr::Q(j) => {
-                let idx = j as usize;
+                let idx = int(j as usize);
                 let (id, call) = match instrs[k] {
                     Instr::Sin(_) => (format_ident!("s{}", j + 1), quote!(q[#idx].sin())),
                     Instr::Cos(_) => (format_ident!("c{}", j + 1), quote!(q[#idx].cos())),
@@ -220,7 +251,10 @@ pub fn function(program: &Program, name: &Ident, doc: &str, len: usize, inline: 
             _ => {}
         }
         let mut get = |x: Reg| -> TokenStream {
-            pending.remove(&x).or_else(|| names.get(&x).cloned()).unwrap_or_else(|| quote!(0.0))
+            pending
+                .remove(&x)
+                .or_else(|| names.get(&x).cloned())
+                .unwrap_or_else(|| quote!(0.0))
         };
         let expr = match instrs[k] {
             Instr::Add(a, b) => {
@@ -294,7 +328,11 @@ pub fn function(program: &Program, name: &Ident, doc: &str, len: usize, inline: 
         Operand::Const(c) => signed_lit(c),
     });
     let attr = if inline { quote!(#[inline]) } else { quote!() };
-    let q_param = if instrs.is_empty() { quote!(_q) } else { quote!(q) };
+    let q_param = if instrs.is_empty() {
+        quote!(_q)
+    } else {
+        quote!(q)
+    };
     quote! {
         #[doc = #doc]
         #attr
@@ -344,4 +382,9 @@ fn signed_lit(x: f64) -> TokenStream {
     } else {
         lit(x)
     }
+}
+
+/// An unsuffixed integer literal (`3`, not `3usize`).
+fn int(x: usize) -> Literal {
+    Literal::usize_unsuffixed(x)
 }

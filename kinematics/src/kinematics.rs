@@ -77,8 +77,17 @@ impl TaskDerivatives {
     /// # Panics
     /// If `order > 3`.
     pub fn new(m: usize, n: usize, order: usize) -> TaskDerivatives {
-        assert!(order <= 3, "kinematic derivatives go up to order 3, not {order}");
-        TaskDerivatives { m, n, order, data: vec![0.0; derivatives_len(m, n, order)], scratch: Vec::new() }
+        assert!(
+            order <= 3,
+            "kinematic derivatives go up to order 3, not {order}"
+        );
+        TaskDerivatives {
+            m,
+            n,
+            order,
+            data: vec![0.0; derivatives_len(m, n, order)],
+            scratch: Vec::new(),
+        }
     }
 
     /// Buffers sized for `kin` up to `order`.
@@ -154,7 +163,11 @@ pub struct PoseData {
 impl PoseData {
     /// Buffers for `n` joints.
     pub fn new(n: usize) -> PoseData {
-        PoseData { n, data: vec![0.0; pose_len(n)], scratch: Vec::new() }
+        PoseData {
+            n,
+            data: vec![0.0; pose_len(n)],
+            scratch: Vec::new(),
+        }
     }
 
     /// Number of joints.

@@ -1,7 +1,9 @@
 //! The symbolic kinematic model of a robot: its forward kinematics as expressions in the graph,
 //! and the output lists of every function the back ends provide.
 
-use crate::description::{ChainStep, JointKind, RobotDescription, TaskKind, Transform, exact_sin_cos};
+use crate::description::{
+    ChainStep, JointKind, RobotDescription, TaskKind, Transform, exact_sin_cos,
+};
 use crate::expr::{Graph, Id, Var};
 
 /// Highest derivative order the model provides.
@@ -50,19 +52,28 @@ impl SymbolicModel {
         let mut g = Graph::new();
         let zero = g.constant(0.0);
         let one = g.constant(1.0);
-        let mut frame = Frame { r: [[one, zero, zero], [zero, one, zero], [zero, zero, one]], p: [zero; 3] };
+        let mut frame = Frame {
+            r: [[one, zero, zero], [zero, one, zero], [zero, zero, one]],
+            p: [zero; 3],
+        };
         let mut angular = vec![[zero; 3]; desc.dof()];
         for step in &desc.chain {
             match step {
                 ChainStep::Fixed(t) => frame = apply_fixed(&mut g, &frame, t),
-                ChainStep::Joint { index, axis, offset } => {
+                ChainStep::Joint {
+                    index,
+                    axis,
+                    offset,
+                } => {
                     let j = u32::try_from(*index).unwrap_or(u32::MAX);
                     match desc.joints[*index].kind {
                         JointKind::Revolute => {
                             angular[*index] = rotate_const(&mut g, &frame.r, axis);
                             frame = apply_revolute(&mut g, &frame, j, axis, *offset);
                         }
-                        JointKind::Prismatic => frame = apply_prismatic(&mut g, &frame, j, axis, *offset),
+                        JointKind::Prismatic => {
+                            frame = apply_prismatic(&mut g, &frame, j, axis, *offset)
+                        }
                     }
                 }
             }
@@ -88,7 +99,10 @@ impl SymbolicModel {
     /// # Panics
     /// If `order > MAX_ORDER`.
     pub fn derivative_outputs(&mut self, order: usize) -> Vec<Id> {
-        assert!(order <= MAX_ORDER, "kinematic derivatives go up to order {MAX_ORDER}");
+        assert!(
+            order <= MAX_ORDER,
+            "kinematic derivatives go up to order {MAX_ORDER}"
+        );
         let n = self.dof as u32;
         let mut out = self.task_value.clone();
         let value = self.task_value.clone();
@@ -175,7 +189,8 @@ fn apply_revolute(g: &mut Graph, f: &Frame, j: u32, axis: &[f64; 3], offset: f64
     let cos = g.sum(0.0, &[(c, co), (s, -so)]);
     let [x, y, z] = *axis;
     let k = [[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]];
-    let k2: [[f64; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| (0..3).map(|m| k[a][m] * k[m][b]).sum()));
+    let k2: [[f64; 3]; 3] =
+        std::array::from_fn(|a| std::array::from_fn(|b| (0..3).map(|m| k[a][m] * k[m][b]).sum()));
     // Entry (a, b) of the joint rotation: δ_ab + K_ab·sin + K²_ab·(1 − cos).
     let rot: [[Id; 3]; 3] = std::array::from_fn(|a| {
         std::array::from_fn(|b| {

@@ -95,7 +95,11 @@ impl Kinematics for RuntimeRobot {
 
     fn evaluate(&self, q: &[f64], out: &mut TaskDerivatives) {
         assert_eq!(q.len(), self.dof(), "expected {} joint values", self.dof());
-        assert_eq!((out.task_dim(), out.dof()), (self.task().dim(), self.dof()), "buffers sized for another robot");
+        assert_eq!(
+            (out.task_dim(), out.dof()),
+            (self.task().dim(), self.dof()),
+            "buffers sized for another robot"
+        );
         let tape = self.derivative_tape(out.order());
         let mut scratch = std::mem::take(&mut out.scratch);
         tape.eval(q, &mut scratch, out.as_mut_slice());

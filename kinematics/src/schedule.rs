@@ -6,7 +6,7 @@
 //! what both back ends execute: the code generator prints it as Rust, the tape interprets it,
 //! with the same operations in the same order, so both give the same numbers.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 
 use crate::expr::{Graph, Id, Node, Var};
 
@@ -75,7 +75,14 @@ pub struct Program {
 impl Program {
     /// Schedule the graph nodes `outputs` into a program.
     pub fn schedule(graph: &Graph, dof: usize, outputs: &[Id]) -> Program {
-        let mut s = Scheduler { graph, regs: HashMap::new(), instrs: Vec::new(), is_node: Vec::new() };
+        let mut s = Scheduler {
+            graph,
+            regs: HashMap::new(),
+            sums: Vec::new(),
+            monomials: BTreeMap::new(),
+            instrs: Vec::new(),
+            is_node: Vec::new(),
+        };
         // Joint leaves first, in joint order, so generated code opens with the sin/cos block.
         let mut leaves: Vec<(Var, Id)> = Vec::new();
         let mut seen = vec![false; graph.len()];
@@ -93,7 +100,7 @@ impl Program {
                 Node::Const(_) => {}
             }
         }
-        leaves.sort();
+        leaves.sort_by_key(|&(v, _)| (v.joint(), v));
         for (v, id) in leaves {
             let instr = match v {
                 Var::Q(j) => Instr::Q(j),
@@ -110,18 +117,30 @@ impl Program {
                 None => Operand::Reg(s.lower(id)),
             })
             .collect();
-        Program { dof, instrs: s.instrs, is_node: s.is_node, outputs }
+        Program {
+            dof,
+            instrs: s.instrs,
+            is_node: s.is_node,
+            outputs,
+        }
     }
 
     /// Number of arithmetic operations (everything but loads and sin/cos).
     pub fn op_count(&self) -> usize {
-        self.instrs.iter().filter(|i| !matches!(i, Instr::Q(_) | Instr::Sin(_) | Instr::Cos(_))).count()
+        self.instrs
+            .iter()
+            .filter(|i| !matches!(i, Instr::Q(_) | Instr::Sin(_) | Instr::Cos(_)))
+            .count()
     }
 }
 
 struct Scheduler<'g> {
     graph: &'g Graph,
     regs: HashMap<Id, Reg>,
+    /// Emitted constant-free sums (terms sorted by register) and their registers.
+    sums: Vec<(Vec<(Reg, f64)>, Reg)>,
+    /// Emitted products (sorted factor multisets) and their registers.
+    monomials: BTreeMap<Vec<Reg>, Reg>,
     instrs: Vec<Instr>,
     is_node: Vec<bool>,
 }
@@ -177,35 +196,15 @@ impl Scheduler<'_> {
     fn emit(&mut self, id: Id) -> Reg {
         let g = self.graph;
         match g.node(id) {
-            Node::Const(_) | Node::Var(_) => unreachable!("leaves and constants are not emitted here"),
+            Node::Const(_) | Node::Var(_) => {
+                unreachable!("leaves and constants are not emitted here")
+            }
             Node::Sum { constant, terms } => {
-                let constant = f64::from_bits(*constant);
-                let mut terms: Vec<(Reg, f64)> =
-                    terms.iter().map(|&(t, c)| (self.regs[&t], f64::from_bits(c))).collect();
-                // Positive terms first: reads as `a + b − c` rather than `−c + a + b`.
-                terms.sort_by_key(|&(_, c)| c < 0.0);
-                let mut steps: Vec<Instr> = Vec::with_capacity(terms.len() + 1);
-                let (r0, c0) = terms[0];
-                let mut acc_is_first = true;
-                if c0 != 1.0 {
-                    steps.push(if c0 == -1.0 { Instr::Neg(r0) } else { Instr::Scale(r0, c0) });
-                    acc_is_first = false;
-                }
-                for &(r, c) in &terms[1..] {
-                    let acc = if acc_is_first { r0 } else { Reg::MAX };
-                    steps.push(match c {
-                        1.0 => Instr::Add(acc, r),
-                        -1.0 => Instr::Sub(acc, r),
-                        c if c > 0.0 => Instr::AddScaled(acc, r, c),
-                        c => Instr::SubScaled(acc, r, -c),
-                    });
-                    acc_is_first = false;
-                }
-                if constant != 0.0 {
-                    let acc = if acc_is_first { r0 } else { Reg::MAX };
-                    steps.push(Instr::AddConst(acc, constant));
-                }
-                self.chain(steps)
+                let terms: Vec<(Reg, f64)> = terms
+                    .iter()
+                    .map(|&(t, c)| (self.regs[&t], f64::from_bits(c)))
+                    .collect();
+                self.sum(f64::from_bits(*constant), terms)
             }
             Node::Product(factors) => {
                 let mut num: Vec<Reg> = Vec::new();
@@ -215,38 +214,24 @@ impl Scheduler<'_> {
                     let list = if e > 0 { &mut num } else { &mut den };
                     list.extend(std::iter::repeat_n(r, e.unsigned_abs() as usize));
                 }
-                let mut steps = Vec::new();
-                let mut acc: Option<Reg> = None;
-                for &r in &num {
-                    match acc {
-                        None => acc = Some(r),
-                        Some(a) => {
-                            steps.push(Instr::Mul(a, r));
-                            acc = Some(Reg::MAX);
-                        }
-                    }
+                num.sort_unstable();
+                den.sort_unstable();
+                let den = if den.is_empty() {
+                    None
+                } else {
+                    Some(self.monomial(den))
+                };
+                let num = if num.is_empty() {
+                    None
+                } else {
+                    Some(self.monomial(num))
+                };
+                match (num, den) {
+                    (Some(a), Some(d)) => self.push(Instr::Div(a, d), true),
+                    (None, Some(d)) => self.push(Instr::Recip(d), true),
+                    (Some(a), None) => a,
+                    (None, None) => unreachable!("a product node has factors"),
                 }
-                if !den.is_empty() {
-                    let num_acc = acc;
-                    // The denominator is its own chain: emit it as a node of its own.
-                    let mut dsteps = Vec::new();
-                    let mut dacc: Option<Reg> = None;
-                    for &r in &den {
-                        match dacc {
-                            None => dacc = Some(r),
-                            Some(a) => {
-                                dsteps.push(Instr::Mul(a, r));
-                                dacc = Some(Reg::MAX);
-                            }
-                        }
-                    }
-                    let d = if dsteps.is_empty() { den[0] } else { self.chain(dsteps) };
-                    match num_acc {
-                        None => steps.push(Instr::Recip(d)),
-                        Some(a) => steps.push(Instr::Div(a, d)),
-                    }
-                }
-                self.chain(steps)
             }
             Node::Atan2(y, x) => {
                 let (y, x) = (self.regs[y], self.regs[x]);
@@ -257,6 +242,123 @@ impl Scheduler<'_> {
                 self.push(Instr::Sqrt(x), true)
             }
         }
+    }
+
+    /// `constant + Σ c·r`, reusing an already computed sum of some of the terms (scaled by a
+    /// common factor) where there is one.
+    fn sum(&mut self, constant: f64, mut terms: Vec<(Reg, f64)>) -> Reg {
+        terms.sort_by_key(|&(r, _)| r);
+        if let Some((_, r)) = self.sums.iter().find(|(t, _)| *t == terms) {
+            if constant == 0.0 {
+                return *r;
+            }
+        }
+        // The largest earlier sum whose terms are among ours with one common ratio λ.
+        let mut best: Option<(usize, f64)> = None;
+        for (k, (sub, _)) in self.sums.iter().enumerate() {
+            if sub.len() < 2
+                || sub.len() > terms.len()
+                || best.is_some_and(|(b, _)| self.sums[b].0.len() >= sub.len())
+            {
+                continue;
+            }
+            if let Some(ratio) = scaled_subset(sub, &terms) {
+                best = Some((k, ratio));
+            }
+        }
+        if let Some((k, ratio)) = best {
+            let (sub, reg) = self.sums[k].clone();
+            let mut rest: Vec<(Reg, f64)> = terms
+                .iter()
+                .filter(|t| !sub.iter().any(|u| u.0 == t.0))
+                .copied()
+                .collect();
+            rest.push((reg, ratio));
+            return self.sum(constant, rest);
+        }
+        let r = self.sum_chain(constant, &terms);
+        if constant == 0.0 {
+            self.sums.push((terms, r));
+        }
+        r
+    }
+
+    fn sum_chain(&mut self, constant: f64, terms: &[(Reg, f64)]) -> Reg {
+        let mut terms = terms.to_vec();
+        // Positive terms first: reads as `a + b − c` rather than `−c + a + b`.
+        terms.sort_by_key(|&(_, c)| c < 0.0);
+        let mut steps: Vec<Instr> = Vec::with_capacity(terms.len() + 1);
+        let (r0, c0) = terms[0];
+        let mut acc_is_first = true;
+        if c0 != 1.0 {
+            steps.push(if c0 == -1.0 {
+                Instr::Neg(r0)
+            } else {
+                Instr::Scale(r0, c0)
+            });
+            acc_is_first = false;
+        }
+        for &(r, c) in &terms[1..] {
+            let acc = if acc_is_first { r0 } else { Reg::MAX };
+            steps.push(match c {
+                1.0 => Instr::Add(acc, r),
+                -1.0 => Instr::Sub(acc, r),
+                c if c > 0.0 => Instr::AddScaled(acc, r, c),
+                c => Instr::SubScaled(acc, r, -c),
+            });
+            acc_is_first = false;
+        }
+        if constant != 0.0 {
+            let acc = if acc_is_first { r0 } else { Reg::MAX };
+            steps.push(Instr::AddConst(acc, constant));
+        }
+        if steps.is_empty() {
+            return r0;
+        }
+        self.chain(steps)
+    }
+
+    /// The product of the sorted multiset `factors`, each computed product named and kept, so
+    /// later products reuse the largest earlier one they contain (c₁c₂c₃ = (c₁c₂)·c₃).
+    fn monomial(&mut self, factors: Vec<Reg>) -> Reg {
+        if factors.len() == 1 {
+            return factors[0];
+        }
+        if let Some(&r) = self.monomials.get(&factors) {
+            return r;
+        }
+        let best = self
+            .monomials
+            .iter()
+            .filter(|(m, _)| {
+                m.len() >= 2 && m.len() < factors.len() && is_sub_multiset(m, &factors)
+            })
+            .max_by_key(|(m, r)| (m.len(), std::cmp::Reverse(**r)))
+            .map(|(m, &r)| (m.clone(), r));
+        let r = match best {
+            Some((sub, sub_reg)) => {
+                let mut rest = factors.clone();
+                for f in &sub {
+                    if let Some(pos) = rest.iter().position(|x| x == f) {
+                        rest.remove(pos);
+                    }
+                }
+                let mut steps = vec![Instr::Mul(sub_reg, rest[0])];
+                steps.extend(rest[1..].iter().map(|&f| Instr::Mul(Reg::MAX, f)));
+                self.chain(steps)
+            }
+            None if factors.len() >= 3 => {
+                let (last, prefix) = factors
+                    .split_last()
+                    .map(|(l, p)| (*l, p.to_vec()))
+                    .unwrap_or_default();
+                let p = self.monomial(prefix);
+                self.push(Instr::Mul(p, last), true)
+            }
+            None => self.push(Instr::Mul(factors[0], factors[1]), true),
+        };
+        self.monomials.insert(factors, r);
+        r
     }
 
     /// Push a chain of steps in which `Reg::MAX` stands for "the previous step"; the last step
@@ -273,11 +375,50 @@ impl Scheduler<'_> {
             match &mut step {
                 Instr::Add(a, _) | Instr::Sub(a, _) | Instr::Mul(a, _) | Instr::Div(a, _) => fix(a),
                 Instr::AddScaled(a, _, _) | Instr::SubScaled(a, _, _) => fix(a),
-                Instr::AddConst(a, _) | Instr::Neg(a) | Instr::Scale(a, _) | Instr::Recip(a) => fix(a),
+                Instr::AddConst(a, _) | Instr::Neg(a) | Instr::Scale(a, _) | Instr::Recip(a) => {
+                    fix(a)
+                }
                 _ => {}
             }
             prev = self.push(step, k == last);
         }
         prev
     }
+}
+
+/// If every term of `sub` appears in `terms` with `λ` times its coefficient, for one `λ`
+/// exactly, return `λ`.
+fn scaled_subset(sub: &[(Reg, f64)], terms: &[(Reg, f64)]) -> Option<f64> {
+    let mut ratio: Option<f64> = None;
+    let mut k = 0;
+    for &(r, c) in sub {
+        while k < terms.len() && terms[k].0 < r {
+            k += 1;
+        }
+        let (t, d) = *terms.get(k)?;
+        if t != r {
+            return None;
+        }
+        let l = d / c;
+        if l * c != d || ratio.is_some_and(|x| x != l) {
+            return None;
+        }
+        ratio = Some(l);
+    }
+    ratio
+}
+
+/// Whether sorted multiset `sub` is contained in sorted multiset `set`.
+fn is_sub_multiset(sub: &[Reg], set: &[Reg]) -> bool {
+    let mut k = 0;
+    for &x in sub {
+        while k < set.len() && set[k] < x {
+            k += 1;
+        }
+        if k == set.len() || set[k] != x {
+            return false;
+        }
+        k += 1;
+    }
+    true
 }

@@ -30,8 +30,16 @@ impl Tape {
     /// # Panics
     /// If `q` is shorter than the robot's joint count or `out` shorter than the outputs.
     pub fn eval(&self, q: &[f64], regs: &mut Vec<f64>, out: &mut [f64]) {
-        assert!(q.len() >= self.program.dof, "expected {} joint values, got {}", self.program.dof, q.len());
-        assert!(out.len() >= self.program.outputs.len(), "output buffer too short");
+        assert!(
+            q.len() >= self.program.dof,
+            "expected {} joint values, got {}",
+            self.program.dof,
+            q.len()
+        );
+        assert!(
+            out.len() >= self.program.outputs.len(),
+            "output buffer too short"
+        );
         let instrs = &self.program.instrs;
         regs.resize(instrs.len(), 0.0);
         let r = regs.as_mut_slice();

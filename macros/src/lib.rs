@@ -40,7 +40,14 @@ impl Parse for RobotInput {
         let name: Ident = input.parse()?;
         input.parse::<kw::from>()?;
         let path: LitStr = input.parse()?;
-        let mut out = RobotInput { vis, name, path, tip: None, task: None, max_order: 3 };
+        let mut out = RobotInput {
+            vis,
+            name,
+            path,
+            tip: None,
+            task: None,
+            max_order: 3,
+        };
         while !input.is_empty() {
             input.parse::<Token![,]>()?;
             if input.is_empty() {
@@ -58,7 +65,9 @@ impl Parse for RobotInput {
                         other => {
                             return Err(syn::Error::new(
                                 lit.span(),
-                                format!("unknown task \"{other}\" (expected \"position\" or \"pose\")"),
+                                format!(
+                                    "unknown task \"{other}\" (expected \"position\" or \"pose\")"
+                                ),
                             ));
                         }
                     };
@@ -68,7 +77,10 @@ impl Parse for RobotInput {
                     let lit: LitInt = input.parse()?;
                     let order: usize = lit.base10_parse()?;
                     if order > 3 {
-                        return Err(syn::Error::new(lit.span(), "max_order must be 0, 1, 2 or 3"));
+                        return Err(syn::Error::new(
+                            lit.span(),
+                            "max_order must be 0, 1, 2 or 3",
+                        ));
                     }
                     out.max_order = order;
                 }
@@ -97,13 +109,21 @@ pub fn robot(input: TokenStream) -> TokenStream {
 }
 
 fn expand(input: &RobotInput) -> syn::Result<proc_macro2::TokenStream> {
-    let manifest_dir = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from).unwrap_or_default();
+    let manifest_dir = std::env::var_os("CARGO_MANIFEST_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_default();
     let relative = input.path.value();
     let path = manifest_dir.join(&relative);
-    let options = LoadOptions { tip: input.tip.as_ref().map(LitStr::value), task: input.task.as_ref().map(|t| t.1) };
+    let options = LoadOptions {
+        tip: input.tip.as_ref().map(LitStr::value),
+        task: input.task.as_ref().map(|t| t.1),
+    };
     let desc = RobotDescription::from_file(&path, &options).map_err(|e| {
         // Name the file as the user wrote it, not the absolute path.
-        let shown = trajgen_kinematics::description::DescriptionError { file: PathBuf::from(&relative), ..e };
+        let shown = trajgen_kinematics::description::DescriptionError {
+            file: PathBuf::from(&relative),
+            ..e
+        };
         let span = match shown.kind {
             trajgen_kinematics::description::ErrorKind::TipNotFound => {
                 input.tip.as_ref().map_or(input.path.span(), LitStr::span)

@@ -43,8 +43,18 @@ pub struct DescriptionError {
 
 impl DescriptionError {
     /// A new error.
-    pub fn new(file: &Path, line: Option<usize>, kind: ErrorKind, message: String) -> DescriptionError {
-        DescriptionError { file: file.to_path_buf(), line, kind, message }
+    pub fn new(
+        file: &Path,
+        line: Option<usize>,
+        kind: ErrorKind,
+        message: String,
+    ) -> DescriptionError {
+        DescriptionError {
+            file: file.to_path_buf(),
+            line,
+            kind,
+            message,
+        }
     }
 }
 
@@ -61,5 +71,9 @@ impl std::error::Error for DescriptionError {}
 
 /// The 1-based line of byte offset `offset` in `text`.
 pub fn line_of(text: &str, offset: usize) -> usize {
-    text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
+    text.as_bytes()[..offset.min(text.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
 }

@@ -93,7 +93,10 @@ impl Transform {
 
     /// A pure translation.
     pub fn translation(x: f64, y: f64, z: f64) -> Transform {
-        Transform { translation: [x, y, z], ..Transform::IDENTITY }
+        Transform {
+            translation: [x, y, z],
+            ..Transform::IDENTITY
+        }
     }
 
     /// A rotation about the x axis by `angle` radians.
@@ -129,7 +132,10 @@ impl Transform {
         let r = Transform::rot_z(rpy[2])
             .then(&Transform::rot_y(rpy[1]))
             .then(&Transform::rot_x(rpy[0]));
-        Transform { translation: xyz, ..r }
+        Transform {
+            translation: xyz,
+            ..r
+        }
     }
 
     /// The composition `self * other`: first `self`, then `other` in `self`'s child frame.
@@ -141,7 +147,10 @@ impl Transform {
         let translation = std::array::from_fn(|i| {
             self.translation[i] + (0..3).map(|k| a[i][k] * other.translation[k]).sum::<f64>()
         });
-        Transform { rotation, translation }
+        Transform {
+            rotation,
+            translation,
+        }
     }
 
     /// Whether this is exactly the identity transform.
@@ -247,9 +256,17 @@ pub struct LoadOptions {
 
 impl RobotDescription {
     /// Read a robot file, choosing the format by extension (`.toml` or `.urdf`/`.xml`).
-    pub fn from_file(path: &Path, options: &LoadOptions) -> Result<RobotDescription, DescriptionError> {
+    pub fn from_file(
+        path: &Path,
+        options: &LoadOptions,
+    ) -> Result<RobotDescription, DescriptionError> {
         let text = std::fs::read_to_string(path).map_err(|e| {
-            DescriptionError::new(path, None, ErrorKind::Io, format!("cannot read the robot file: {e}"))
+            DescriptionError::new(
+                path,
+                None,
+                ErrorKind::Io,
+                format!("cannot read the robot file: {e}"),
+            )
         })?;
         Self::from_str_with_format(&text, path, options)
     }
@@ -260,7 +277,11 @@ impl RobotDescription {
         path: &Path,
         options: &LoadOptions,
     ) -> Result<RobotDescription, DescriptionError> {
-        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
         match ext.as_str() {
             "toml" => dh::parse(text, path, options),
             "urdf" | "xml" => urdf::parse(text, path, options),

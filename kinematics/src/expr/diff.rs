@@ -20,8 +20,10 @@ impl Graph {
                 self.scale(s, -1.0)
             }
             Node::Sum { terms, .. } => {
-                let parts: Vec<(Id, f64)> =
-                    terms.iter().map(|&(t, c)| (self.diff(t, joint), val(c))).collect();
+                let parts: Vec<(Id, f64)> = terms
+                    .iter()
+                    .map(|&(t, c)| (self.diff(t, joint), val(c)))
+                    .collect();
                 self.sum(0.0, &parts)
             }
             Node::Product(factors) => {

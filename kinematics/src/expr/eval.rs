@@ -8,7 +8,10 @@ impl Graph {
     /// This is the slow reference evaluator; the fast ones are the generated code and the tape.
     pub fn eval(&self, outputs: &[Id], q: &[f64]) -> Vec<f64> {
         let mut memo: Vec<Option<f64>> = vec![None; self.len()];
-        outputs.iter().map(|&id| self.eval_node(id, q, &mut memo)).collect()
+        outputs
+            .iter()
+            .map(|&id| self.eval_node(id, q, &mut memo))
+            .collect()
     }
 
     fn eval_node(&self, id: Id, q: &[f64], memo: &mut [Option<f64>]) -> f64 {
@@ -20,12 +23,12 @@ impl Graph {
             Node::Var(Var::Q(j)) => q[*j as usize],
             Node::Var(Var::Sin(j)) => q[*j as usize].sin(),
             Node::Var(Var::Cos(j)) => q[*j as usize].cos(),
-            Node::Sum { constant, terms } => terms
+            Node::Sum { constant, terms } => terms.iter().fold(val(*constant), |acc, &(t, c)| {
+                acc + val(c) * self.eval_node(t, q, memo)
+            }),
+            Node::Product(factors) => factors
                 .iter()
-                .fold(val(*constant), |acc, &(t, c)| acc + val(c) * self.eval_node(t, q, memo)),
-            Node::Product(factors) => {
-                factors.iter().fold(1.0, |acc, &(f, e)| acc * self.eval_node(f, q, memo).powi(e))
-            }
+                .fold(1.0, |acc, &(f, e)| acc * self.eval_node(f, q, memo).powi(e)),
             Node::Atan2(y, x) => {
                 let (y, x) = (*y, *x);
                 self.eval_node(y, q, memo).atan2(self.eval_node(x, q, memo))

@@ -75,7 +75,11 @@ pub enum Node {
 
 fn bits(x: f64) -> u64 {
     // -0.0 and 0.0 are the same constant.
-    if x == 0.0 { 0.0f64.to_bits() } else { x.to_bits() }
+    if x == 0.0 {
+        0.0f64.to_bits()
+    } else {
+        x.to_bits()
+    }
 }
 
 fn val(b: u64) -> f64 {
@@ -169,7 +173,10 @@ impl Graph {
             }
             match self.node(t) {
                 Node::Const(b) => constant += c * val(*b),
-                Node::Sum { constant: k, terms: inner } => {
+                Node::Sum {
+                    constant: k,
+                    terms: inner,
+                } => {
                     constant += c * val(*k);
                     flat.extend(inner.iter().map(|&(u, d)| (u, c * val(d))));
                 }
@@ -187,8 +194,12 @@ impl Graph {
         merged.retain(|&(_, c)| c != 0.0);
         if let Some((i, p, rest)) = self.find_pythagoras(&merged) {
             let c = merged[i].1;
-            let mut next: Vec<(Id, f64)> =
-                merged.iter().enumerate().filter(|&(k, _)| k != i && k != p).map(|(_, &t)| t).collect();
+            let mut next: Vec<(Id, f64)> = merged
+                .iter()
+                .enumerate()
+                .filter(|&(k, _)| k != i && k != p)
+                .map(|(_, &t)| t)
+                .collect();
             match rest {
                 None => constant += c,
                 Some(r) => next.push((r, c)),
@@ -200,7 +211,10 @@ impl Graph {
             [(t, c)] if constant == 0.0 && *c == 1.0 => *t,
             _ => {
                 let terms = merged.iter().map(|&(t, c)| (t, bits(c))).collect();
-                self.intern(Node::Sum { constant: bits(constant), terms })
+                self.intern(Node::Sum {
+                    constant: bits(constant),
+                    terms,
+                })
             }
         }
     }
@@ -209,29 +223,54 @@ impl Graph {
     /// positions and the common rest `r` (`None` when the terms are the bare squares).
     fn find_pythagoras(&mut self, terms: &[(Id, f64)]) -> Option<(usize, usize, Option<Id>)> {
         let square_of = |g: &Graph, t: Id, sine: bool| -> Option<(u32, usize)> {
-            let Node::Product(factors) = g.node(t) else { return None };
-            factors.iter().enumerate().find_map(|(k, &(f, e))| match (g.node(f), sine) {
-                (Node::Var(Var::Sin(j)), true) | (Node::Var(Var::Cos(j)), false) if e == 2 => Some((*j, k)),
-                _ => None,
-            })
+            let Node::Product(factors) = g.node(t) else {
+                return None;
+            };
+            factors
+                .iter()
+                .enumerate()
+                .find_map(|(k, &(f, e))| match (g.node(f), sine) {
+                    (Node::Var(Var::Sin(j)), true) | (Node::Var(Var::Cos(j)), false) if e == 2 => {
+                        Some((*j, k))
+                    }
+                    _ => None,
+                })
         };
         for (i, &(t, c)) in terms.iter().enumerate() {
-            let Some((joint, ks)) = square_of(self, t, true) else { continue };
+            let Some((joint, ks)) = square_of(self, t, true) else {
+                continue;
+            };
             for (p, &(u, d)) in terms.iter().enumerate() {
                 if d != c {
                     continue;
                 }
-                let Some((j2, kc)) = square_of(self, u, false) else { continue };
+                let Some((j2, kc)) = square_of(self, u, false) else {
+                    continue;
+                };
                 if j2 != joint {
                     continue;
                 }
-                let (Node::Product(a), Node::Product(b)) = (self.node(t), self.node(u)) else { continue };
-                let rest_a: Vec<(Id, i32)> =
-                    a.iter().enumerate().filter(|&(k, _)| k != ks).map(|(_, &f)| f).collect();
+                let (Node::Product(a), Node::Product(b)) = (self.node(t), self.node(u)) else {
+                    continue;
+                };
+                let rest_a: Vec<(Id, i32)> = a
+                    .iter()
+                    .enumerate()
+                    .filter(|&(k, _)| k != ks)
+                    .map(|(_, &f)| f)
+                    .collect();
                 let same = a.len() == b.len()
-                    && b.iter().enumerate().filter(|&(k, _)| k != kc).map(|(_, &f)| f).eq(rest_a.iter().copied());
+                    && b.iter()
+                        .enumerate()
+                        .filter(|&(k, _)| k != kc)
+                        .map(|(_, &f)| f)
+                        .eq(rest_a.iter().copied());
                 if same {
-                    let rest = if rest_a.is_empty() { None } else { Some(self.product(&rest_a)) };
+                    let rest = if rest_a.is_empty() {
+                        None
+                    } else {
+                        Some(self.product(&rest_a))
+                    };
                     return Some((i, p, rest));
                 }
             }
@@ -278,7 +317,11 @@ impl Graph {
             [(f, 1)] => *f,
             _ => self.intern(Node::Product(merged.into_boxed_slice())),
         };
-        if coef == 1.0 { core } else { self.sum(0.0, &[(core, coef)]) }
+        if coef == 1.0 {
+            core
+        } else {
+            self.sum(0.0, &[(core, coef)])
+        }
     }
 
     /// `a + b`.
@@ -324,7 +367,11 @@ impl Graph {
 
     /// `Σ aᵢ·bᵢ`, the dot product of two expression vectors.
     pub fn dot(&mut self, a: &[Id], b: &[Id]) -> Id {
-        let terms: Vec<(Id, f64)> = a.iter().zip(b).map(|(&x, &y)| (self.mul(x, y), 1.0)).collect();
+        let terms: Vec<(Id, f64)> = a
+            .iter()
+            .zip(b)
+            .map(|(&x, &y)| (self.mul(x, y), 1.0))
+            .collect();
         self.sum(0.0, &terms)
     }
 }

@@ -26,7 +26,13 @@ fn like_terms_and_identities_simplify() {
     assert_eq!(g.mul(s, one), s);
     assert_eq!(g.mul(s, zero), zero);
     let two_s = g.add(s, s);
-    assert_eq!(g.node(two_s), &Node::Sum { constant: 0, terms: vec![(s, 2.0f64.to_bits())].into() });
+    assert_eq!(
+        g.node(two_s),
+        &Node::Sum {
+            constant: 0,
+            terms: vec![(s, 2.0f64.to_bits())].into()
+        }
+    );
     assert_eq!(g.sub(two_s, two_s), zero);
     let ss = g.mul(s, s);
     let cc = g.mul(c, c);
@@ -79,14 +85,18 @@ fn derivatives_match_finite_differences() {
                 let mut p = qv;
                 p[k as usize] += h;
                 p
-            })[0] - g.eval(&[d], &{
-                let mut p = qv;
-                p[k as usize] -= h;
-                p
-            })[0])
+            })[0]
+                - g.eval(&[d], &{
+                    let mut p = qv;
+                    p[k as usize] -= h;
+                    p
+                })[0])
                 / (2.0 * h);
             let exact = g.eval(&[dd], &qv)[0];
-            assert!((fdd - exact).abs() < 1e-7, "joints {j},{k}: {fdd} vs {exact}");
+            assert!(
+                (fdd - exact).abs() < 1e-7,
+                "joints {j},{k}: {fdd} vs {exact}"
+            );
         }
     }
     let _ = c1;
