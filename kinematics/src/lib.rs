@@ -16,5 +16,8 @@ pub mod schedule;
 pub mod tape;
 
 pub use description::{RobotDescription, TaskKind};
-pub use kinematics::{Kinematics, PoseData, TaskDerivatives};
+pub use kinematics::{
+    Kinematics, PoseData, TaskDerivatives, derivatives_len, pose_len, sym2_index, sym2_len,
+    sym3_index, sym3_len,
+};
 pub use runtime::RuntimeRobot;

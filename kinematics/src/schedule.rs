@@ -10,6 +10,9 @@ use std::collections::{BTreeMap, HashMap};
 
 use crate::expr::{Graph, Id, Node, Var};
 
+/// Longest chain of operations printed as one expression.
+const MAX_CHAIN: usize = 12;
+
 /// A register: the result of one instruction.
 pub type Reg = u32;
 
@@ -380,7 +383,9 @@ impl Scheduler<'_> {
                 }
                 _ => {}
             }
-            prev = self.push(step, k == last);
+            // Long chains are cut into named pieces: one expression of hundreds of terms
+            // nests as deep in the compiler, which then runs out of stack.
+            prev = self.push(step, k == last || k % MAX_CHAIN == MAX_CHAIN - 1);
         }
         prev
     }

@@ -40,13 +40,16 @@ fn load(
     (desc.clone(), RuntimeRobot::new(desc))
 }
 
-/// Every bundled robot: its generated type, and the file (tip, task) it came from.
-fn bundled() -> Vec<(
+/// A bundled robot: its generated type, and the file (tip, task) it came from.
+type Bundled = (
     Box<dyn Kinematics>,
     &'static str,
     Option<&'static str>,
     Option<trajgen::TaskKind>,
-)> {
+);
+
+/// Every bundled robot.
+fn bundled() -> Vec<Bundled> {
     vec![
         (Box::new(Scorbot), "scorbot.toml", None, None),
         (
@@ -154,11 +157,10 @@ fn geometric_jacobian_is_the_velocity_of_the_tool_frame() {
                         .sum::<f64>()
                 };
                 let omega = [w(2, 1), w(0, 2), w(1, 0)];
-                for i in 0..3 {
+                for (i, w) in omega.iter().enumerate() {
                     assert!(
-                        (omega[i] - at.geometric_jacobian(3 + i, j)).abs() < 1e-7,
-                        "{file} angular row {i} joint {j}: {} vs {}",
-                        omega[i],
+                        (w - at.geometric_jacobian(3 + i, j)).abs() < 1e-7,
+                        "{file} angular row {i} joint {j}: {w} vs {}",
                         at.geometric_jacobian(3 + i, j)
                     );
                 }
@@ -238,13 +240,13 @@ fn ur5_matches_pinocchio() {
             .as_array()
             .into_iter()
             .flatten()
-            .flat_map(|r| vec(r))
+            .flat_map(&vec)
             .collect();
         let jac: Vec<f64> = case["geometric_jacobian"]
             .as_array()
             .into_iter()
             .flatten()
-            .flat_map(|r| vec(r))
+            .flat_map(&vec)
             .collect();
         let rpy = vec(&case["rpy"]);
         assert!(

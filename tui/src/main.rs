@@ -1,1 +1,41 @@
-fn main() {}
+//! `trajtui`: the terminal UI and headless command line of trajgen.
+//!
+//! * `trajtui ROBOT_OR_JOB` — the interactive session (text once when stdout is not a terminal);
+//! * `trajtui kin ROBOT --q q1,q2,... [--tip LINK] [--order 0..3] [--task position|pose] [--json]`
+//!   — the kinematics at one joint vector.
+//!
+//! Errors go to stderr as `error: MESSAGE`; the exit code is 2 for usage errors and 1 for
+//! unreadable or malformed files.
+
+mod app;
+mod cli;
+mod error;
+mod eval;
+mod kin;
+mod robot;
+mod text;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use cli::{Cli, Command};
+use error::Failure;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match (&cli.command, &cli.target) {
+        (Some(Command::Kin(args)), _) => kin::run(args, &mut std::io::stdout().lock()),
+        (None, Some(target)) => app::run(target, &cli.robot),
+        (None, None) => Err(Failure::Usage(
+            "give a robot or job file (see --help)".to_string(),
+        )),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => {
+            eprintln!("error: {failure}");
+            failure.exit_code()
+        }
+    }
+}

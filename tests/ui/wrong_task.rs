@@ -1,0 +1,4 @@
+// The task is "position" or "pose".
+trajgen::robot!(pub struct Arm from "../../../../tests/ui/robots/good_3r.toml", task = "orientation");
+
+fn main() {}
