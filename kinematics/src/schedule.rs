@@ -113,6 +113,26 @@ impl Program {
             let r = s.push(instr, true);
             s.regs.insert(id, r);
         }
+        // Sums and products smallest first, so a larger one finds the smaller ones it contains
+        // already computed (`a + b + c` reuses `b + c`, `c₁c₂c₃` reuses `c₁c₂`).
+        let mut composite: Vec<(usize, Id)> = (0..graph.len())
+            .filter(|&k| seen[k])
+            .filter_map(|k| {
+                let id = crate::expr::Id::from_index(k);
+                match graph.node(id) {
+                    Node::Sum { terms, .. } => Some((terms.len(), id)),
+                    Node::Product(factors) => Some((
+                        factors.iter().map(|f| f.1.unsigned_abs() as usize).sum(),
+                        id,
+                    )),
+                    _ => None,
+                }
+            })
+            .collect();
+        composite.sort_unstable();
+        for (_, id) in composite {
+            s.lower(id);
+        }
         let outputs = outputs
             .iter()
             .map(|&id| match graph.as_const(id) {

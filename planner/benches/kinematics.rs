@@ -6,7 +6,8 @@
 //!
 //! * `fk`: task value (`order0`); for the UR5 also k's forward kinematics (full pose);
 //! * `fk_jacobian`: task value + task Jacobian (`order1`), and for the UR5 also `pose`
-//!   (position + rotation + geometric Jacobian) next to k's FK + geometric Jacobian;
+//!   (position + rotation + geometric Jacobian) next to k's FK + geometric Jacobian, and the
+//!   six `sin_cos` calls alone (the libm floor under every UR5 function);
 //! * `derivatives_3`: value, Jacobian, second- and third-derivative tensors (`order3`).
 //!
 //! Every iteration takes the next of a fixed, deterministic set of configurations, so the
@@ -293,6 +294,19 @@ fn kinematics(c: &mut Criterion) {
         bench_cycle!(group, BenchmarkId::new("ur5_pose", "k"), qu, |q| {
             black_box(arm.fk_jacobian(q));
         });
+        // The floor under every UR5 function: the six `sin_cos` calls alone (libm).
+        let mut trig = [(0.0, 0.0); Ur5::DOF];
+        bench_cycle!(
+            group,
+            BenchmarkId::new("ur5_pose", "sin_cos_only"),
+            qu,
+            |q| {
+                for (t, x) in trig.iter_mut().zip(q) {
+                    *t = x.sin_cos();
+                }
+                black_box(&trig);
+            }
+        );
         group.finish();
     }
 

@@ -29,6 +29,11 @@ impl Id {
     pub fn index(self) -> usize {
         self.0 as usize
     }
+
+    /// The id of the node at position `index` (see [`Id::index`]).
+    pub fn from_index(index: usize) -> Id {
+        Id(u32::try_from(index).unwrap_or(u32::MAX))
+    }
 }
 
 /// A leaf depending on one joint variable.
@@ -296,6 +301,16 @@ impl Graph {
                         Node::Product(inner) => flat.extend(inner.iter().map(|&(h, d)| (h, d * e))),
                         _ => flat.push((g, e)),
                     }
+                }
+                // Sign normalisation: a sum factor leads with a positive coefficient, so
+                // −(a − b) and (b − a) are one node and their products are shared.
+                Node::Sum { constant, terms } if val(terms[0].1) < 0.0 => {
+                    let negated: Vec<(Id, f64)> =
+                        terms.iter().map(|&(t, c)| (t, -val(c))).collect();
+                    let k = -val(*constant);
+                    coef *= (-1.0f64).powi(e);
+                    let g = self.sum(k, &negated);
+                    flat.push((g, e));
                 }
                 _ => flat.push((f, e)),
             }
