@@ -271,10 +271,10 @@ impl Scheduler<'_> {
     /// common factor) where there is one.
     fn sum(&mut self, constant: f64, mut terms: Vec<(Reg, f64)>) -> Reg {
         terms.sort_by_key(|&(r, _)| r);
-        if let Some((_, r)) = self.sums.iter().find(|(t, _)| *t == terms) {
-            if constant == 0.0 {
-                return *r;
-            }
+        if constant == 0.0
+            && let Some((_, r)) = self.sums.iter().find(|(t, _)| *t == terms)
+        {
+            return *r;
         }
         // The largest earlier sum whose terms are among ours with one common ratio λ.
         let mut best: Option<(usize, f64)> = None;
