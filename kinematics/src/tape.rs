@@ -1,18 +1,129 @@
 //! The evaluation tape: a [`Program`] interpreted at run time, for robot files opened by a user.
+//!
+//! An interpreter that dispatches on every instruction spends most of its time in mispredicted
+//! branches. The tape instead sorts the program into dependency levels (an instruction's level
+//! is one more than its operands' highest) and, within a level, groups instructions by
+//! operation: evaluation is a short list of batches, each a tight loop of one operation over
+//! independent instructions. Every instruction still computes exactly what the program says,
+//! from the same operands, so the tape agrees with the generated code bit for bit.
 
-use crate::schedule::{Instr, Operand, Program};
+use crate::schedule::{Instr, Operand, Program, Reg};
 
-/// An immutable evaluation tape (a scheduled program); the registers it writes live in a
-/// caller-owned scratch buffer, so evaluation allocates nothing once the buffer has grown.
+/// The operation of a batch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Kind {
+    Q,
+    Sin,
+    Cos,
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Recip,
+    Neg,
+    Scale,
+    AddScaled,
+    SubScaled,
+    AddConst,
+    Sqrt,
+    Atan2,
+}
+
+/// One instruction in batch form: `dst = op(a, b, c)`; unused fields are zero.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Op {
+    dst: u32,
+    a: u32,
+    b: u32,
+    c: f64,
+}
+
+/// A run of instructions with one operation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Batch {
+    kind: Kind,
+    start: usize,
+    end: usize,
+}
+
+/// An immutable evaluation tape; the registers it writes live in a caller-owned scratch
+/// buffer, so evaluation allocates nothing once the buffer has grown.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tape {
     program: Program,
+    ops: Vec<Op>,
+    batches: Vec<Batch>,
+}
+
+fn decode(instr: Instr) -> (Kind, [Reg; 2], f64) {
+    match instr {
+        Instr::Q(j) => (Kind::Q, [j, 0], 0.0),
+        Instr::Sin(j) => (Kind::Sin, [j, 0], 0.0),
+        Instr::Cos(j) => (Kind::Cos, [j, 0], 0.0),
+        Instr::Add(a, b) => (Kind::Add, [a, b], 0.0),
+        Instr::Sub(a, b) => (Kind::Sub, [a, b], 0.0),
+        Instr::Mul(a, b) => (Kind::Mul, [a, b], 0.0),
+        Instr::Div(a, b) => (Kind::Div, [a, b], 0.0),
+        Instr::Recip(a) => (Kind::Recip, [a, 0], 0.0),
+        Instr::Neg(a) => (Kind::Neg, [a, 0], 0.0),
+        Instr::Scale(a, c) => (Kind::Scale, [a, 0], c),
+        Instr::AddScaled(acc, a, c) => (Kind::AddScaled, [acc, a], c),
+        Instr::SubScaled(acc, a, c) => (Kind::SubScaled, [acc, a], c),
+        Instr::AddConst(a, c) => (Kind::AddConst, [a, 0], c),
+        Instr::Sqrt(a) => (Kind::Sqrt, [a, 0], 0.0),
+        Instr::Atan2(y, x) => (Kind::Atan2, [y, x], 0.0),
+    }
+}
+
+/// How many register operands an operation reads.
+fn arity(kind: Kind) -> usize {
+    match kind {
+        Kind::Q | Kind::Sin | Kind::Cos => 0,
+        Kind::Recip | Kind::Neg | Kind::Scale | Kind::AddConst | Kind::Sqrt => 1,
+        _ => 2,
+    }
 }
 
 impl Tape {
     /// A tape executing `program`.
     pub fn new(program: Program) -> Tape {
-        Tape { program }
+        let decoded: Vec<(Kind, [Reg; 2], f64)> =
+            program.instrs.iter().map(|&i| decode(i)).collect();
+        let mut level = vec![0usize; decoded.len()];
+        for (i, (kind, regs, _)) in decoded.iter().enumerate() {
+            level[i] = regs[..arity(*kind)]
+                .iter()
+                .map(|&r| level[r as usize] + 1)
+                .max()
+                .unwrap_or(0);
+        }
+        let mut order: Vec<usize> = (0..decoded.len()).collect();
+        order.sort_by_key(|&i| (level[i], decoded[i].0, i));
+        let mut ops = Vec::with_capacity(order.len());
+        let mut batches: Vec<Batch> = Vec::new();
+        for &i in &order {
+            let (kind, [a, b], c) = decoded[i];
+            let key = (level[i], kind);
+            match batches.last_mut() {
+                Some(batch) if (level[order[batch.start]], batch.kind) == key => batch.end += 1,
+                _ => batches.push(Batch {
+                    kind,
+                    start: ops.len(),
+                    end: ops.len() + 1,
+                }),
+            }
+            ops.push(Op {
+                dst: i as u32,
+                a,
+                b,
+                c,
+            });
+        }
+        Tape {
+            program,
+            ops,
+            batches,
+        }
     }
 
     /// The program this tape runs.
@@ -23,6 +134,11 @@ impl Tape {
     /// Number of outputs.
     pub fn output_len(&self) -> usize {
         self.program.outputs.len()
+    }
+
+    /// Number of batches (operation runs) one evaluation dispatches.
+    pub fn batch_count(&self) -> usize {
+        self.batches.len()
     }
 
     /// Evaluate at `q` into `out`, using `regs` as scratch.
@@ -40,28 +156,34 @@ impl Tape {
             out.len() >= self.program.outputs.len(),
             "output buffer too short"
         );
-        let instrs = &self.program.instrs;
-        regs.resize(instrs.len(), 0.0);
+        regs.resize(self.program.instrs.len(), 0.0);
         let r = regs.as_mut_slice();
-        for (i, instr) in instrs.iter().enumerate() {
-            let v = match *instr {
-                Instr::Q(j) => q[j as usize],
-                Instr::Sin(j) => q[j as usize].sin(),
-                Instr::Cos(j) => q[j as usize].cos(),
-                Instr::Add(a, b) => r[a as usize] + r[b as usize],
-                Instr::Sub(a, b) => r[a as usize] - r[b as usize],
-                Instr::Mul(a, b) => r[a as usize] * r[b as usize],
-                Instr::Div(a, b) => r[a as usize] / r[b as usize],
-                Instr::Recip(a) => 1.0 / r[a as usize],
-                Instr::Neg(a) => -r[a as usize],
-                Instr::Scale(a, c) => c * r[a as usize],
-                Instr::AddScaled(acc, a, c) => r[acc as usize] + c * r[a as usize],
-                Instr::SubScaled(acc, a, c) => r[acc as usize] - c * r[a as usize],
-                Instr::AddConst(a, c) => r[a as usize] + c,
-                Instr::Sqrt(a) => r[a as usize].sqrt(),
-                Instr::Atan2(y, x) => r[y as usize].atan2(r[x as usize]),
-            };
-            r[i] = v;
+        for batch in &self.batches {
+            let ops = &self.ops[batch.start..batch.end];
+            macro_rules! run {
+                (|$op:ident| $e:expr) => {
+                    for $op in ops {
+                        r[$op.dst as usize] = $e;
+                    }
+                };
+            }
+            match batch.kind {
+                Kind::Q => run!(|o| q[o.a as usize]),
+                Kind::Sin => run!(|o| q[o.a as usize].sin()),
+                Kind::Cos => run!(|o| q[o.a as usize].cos()),
+                Kind::Add => run!(|o| r[o.a as usize] + r[o.b as usize]),
+                Kind::Sub => run!(|o| r[o.a as usize] - r[o.b as usize]),
+                Kind::Mul => run!(|o| r[o.a as usize] * r[o.b as usize]),
+                Kind::Div => run!(|o| r[o.a as usize] / r[o.b as usize]),
+                Kind::Recip => run!(|o| 1.0 / r[o.a as usize]),
+                Kind::Neg => run!(|o| -r[o.a as usize]),
+                Kind::Scale => run!(|o| o.c * r[o.a as usize]),
+                Kind::AddScaled => run!(|o| r[o.a as usize] + o.c * r[o.b as usize]),
+                Kind::SubScaled => run!(|o| r[o.a as usize] - o.c * r[o.b as usize]),
+                Kind::AddConst => run!(|o| r[o.a as usize] + o.c),
+                Kind::Sqrt => run!(|o| r[o.a as usize].sqrt()),
+                Kind::Atan2 => run!(|o| r[o.a as usize].atan2(r[o.b as usize])),
+            }
         }
         for (o, operand) in out.iter_mut().zip(&self.program.outputs) {
             *o = match *operand {
