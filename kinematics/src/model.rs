@@ -9,8 +9,7 @@ use crate::expr::{Graph, Id, Var};
 /// Highest derivative order the model provides.
 pub const MAX_ORDER: usize = 3;
 
-/// Most joints a model supports (joint dependencies are kept as a 64-bit set).
-pub const MAX_JOINTS: usize = 64;
+pub use crate::description::MAX_JOINTS;
 
 /// The forward kinematics of a robot as nodes of an expression graph.
 ///

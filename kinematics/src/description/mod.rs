@@ -13,6 +13,9 @@ use std::path::{Path, PathBuf};
 
 pub use error::{DescriptionError, ErrorKind};
 
+/// Most joints a chain may have (the symbolic engine keeps joint dependencies as a 64-bit set).
+pub const MAX_JOINTS: usize = 64;
+
 /// What the task vector holds (SPEC.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TaskKind {
@@ -282,7 +285,7 @@ impl RobotDescription {
             .and_then(|e| e.to_str())
             .unwrap_or("")
             .to_ascii_lowercase();
-        match ext.as_str() {
+        let desc = match ext.as_str() {
             "toml" => dh::parse(text, path, options),
             "urdf" | "xml" => urdf::parse(text, path, options),
             _ => Err(DescriptionError::new(
@@ -291,11 +294,68 @@ impl RobotDescription {
                 ErrorKind::Format,
                 "unknown robot file type: expected a .toml DH table or a .urdf file".to_string(),
             )),
+        }?;
+        if desc.dof() > MAX_JOINTS {
+            return Err(DescriptionError::new(
+                path,
+                None,
+                ErrorKind::Structure,
+                format!(
+                    "the chain has {} movable joints; at most {MAX_JOINTS} are supported",
+                    desc.dof()
+                ),
+            ));
         }
+        Ok(desc)
     }
 
     /// Number of actuated joints.
     pub fn dof(&self) -> usize {
         self.joints.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn too_many_joints_is_an_error_not_a_panic() {
+        let joint = "[[joints]]\ntype = \"revolute\"\na = 0.1\n";
+        let text = format!("name = \"snake\"\n{}", joint.repeat(MAX_JOINTS + 1));
+        let err = RobotDescription::from_str_with_format(
+            &text,
+            Path::new("snake.toml"),
+            &LoadOptions::default(),
+        )
+        .err()
+        .map(|e| (e.kind, e.to_string()));
+        assert_eq!(
+            err,
+            Some((
+                ErrorKind::Structure,
+                "snake.toml: the chain has 65 movable joints; at most 64 are supported".into()
+            ))
+        );
+        let text = format!("name = \"snake\"\n{}", joint.repeat(MAX_JOINTS));
+        assert!(
+            RobotDescription::from_str_with_format(
+                &text,
+                Path::new("snake.toml"),
+                &LoadOptions::default()
+            )
+            .is_ok()
+        );
+    }
+
+    #[test]
+    fn unknown_extension_is_named() {
+        let err = RobotDescription::from_str_with_format(
+            "",
+            Path::new("robot.yaml"),
+            &LoadOptions::default(),
+        )
+        .err();
+        assert_eq!(err.map(|e| e.kind), Some(ErrorKind::Format));
     }
 }
