@@ -225,6 +225,25 @@ pub fn function(
     let mut temp = 0usize;
     let mut temps: Vec<Ident> = Vec::new();
     let mut leaves = Vec::new();
+    // Each output is written as soon as its value is known, so values do not stay live (and
+    // spill) until the end of a long function.
+    let mut slots: HashMap<Reg, Vec<usize>> = HashMap::new();
+    let mut stores = Vec::new();
+    for (k, o) in program.outputs.iter().enumerate() {
+        match *o {
+            Operand::Reg(r) => slots.entry(r).or_default().push(k),
+            Operand::Const(c) => {
+                let (k, c) = (int(k), signed_lit(c));
+                stores.push(quote!(out[#k] = #c;));
+            }
+        }
+    }
+    let store = |r: Reg, value: &TokenStream, into: &mut Vec<TokenStream>| {
+        for &k in slots.get(&r).into_iter().flatten() {
+            let k = int(k);
+            into.push(quote!(out[#k] = #value;));
+        }
+    };
     while k < instrs.len() {
         let r = k as Reg;
         // Joint leaves: named after the joint (1-based, like the DH table).
@@ -233,6 +252,8 @@ pub fn function(
                 let (s, c) = (format_ident!("s{}", j + 1), format_ident!("c{}", j + 1));
                 let idx = int(j as usize);
                 leaves.push(quote!(let (#s, #c) = q[#idx].sin_cos();));
+                store(r, &quote!(#s), &mut stores);
+                store(r + 1, &quote!(#c), &mut stores);
                 names.insert(r, quote!(#s));
                 names.insert(r + 1, quote!(#c));
                 k += 2;
@@ -246,6 +267,7 @@ pub fn function(
                     _ => (format_ident!("q{}", j + 1), quote!(q[#idx])),
                 };
                 leaves.push(quote!(let #id = #call;));
+                store(r, &quote!(#id), &mut stores);
                 names.insert(r, quote!(#id));
                 k += 1;
                 continue;
@@ -319,6 +341,7 @@ pub fn function(
             let t = format_ident!("t{}", temp);
             temp += 1;
             body.push(quote!(#t = #expr;));
+            store(r, &quote!(#t), &mut body);
             temps.push(t.clone());
             names.insert(r, quote!(#t));
         } else {
@@ -326,10 +349,6 @@ pub fn function(
         }
         k += 1;
     }
-    let outputs = program.outputs.iter().map(|o| match *o {
-        Operand::Reg(r) => names.get(&r).cloned().unwrap_or_else(|| quote!(0.0)),
-        Operand::Const(c) => signed_lit(c),
-    });
     let attr = if inline { quote!(#[inline]) } else { quote!() };
     let q_param = if instrs.is_empty() {
         quote!(_q)
@@ -349,9 +368,9 @@ pub fn function(
         #attr
         pub fn #name(#q_param: &[f64; #n], out: &mut [f64; #len]) {
             #(#leaves)*
+            #(#stores)*
             #declare
             #(#body)*
-            *out = [#(#outputs),*];
         }
     }
 }

@@ -51,8 +51,18 @@ struct Batch {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tape {
     program: Program,
+    leaves: Vec<Leaf>,
     ops: Vec<Op>,
     batches: Vec<Batch>,
+}
+
+/// The registers of one joint's leaves: qⱼ, sin qⱼ, cos qⱼ (sine and cosine in one call).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Leaf {
+    joint: usize,
+    q: Option<u32>,
+    sin: Option<u32>,
+    cos: Option<u32>,
 }
 
 fn decode(instr: Instr) -> (Kind, [Reg; 2], f64) {
@@ -97,7 +107,37 @@ impl Tape {
                 .max()
                 .unwrap_or(0);
         }
-        let mut order: Vec<usize> = (0..decoded.len()).collect();
+        let mut leaves: Vec<Leaf> = Vec::new();
+        for (i, instr) in program.instrs.iter().enumerate() {
+            let (joint, slot) = match *instr {
+                Instr::Q(j) => (j as usize, 0),
+                Instr::Sin(j) => (j as usize, 1),
+                Instr::Cos(j) => (j as usize, 2),
+                _ => continue,
+            };
+            let leaf = match leaves.iter_mut().find(|l| l.joint == joint) {
+                Some(l) => l,
+                None => {
+                    leaves.push(Leaf {
+                        joint,
+                        q: None,
+                        sin: None,
+                        cos: None,
+                    });
+                    let last = leaves.len() - 1;
+                    &mut leaves[last]
+                }
+            };
+            let reg = Some(i as u32);
+            match slot {
+                0 => leaf.q = reg,
+                1 => leaf.sin = reg,
+                _ => leaf.cos = reg,
+            }
+        }
+        let mut order: Vec<usize> = (0..decoded.len())
+            .filter(|&i| arity(decoded[i].0) > 0)
+            .collect();
         order.sort_by_key(|&i| (level[i], decoded[i].0, i));
         let mut ops = Vec::with_capacity(order.len());
         let mut batches: Vec<Batch> = Vec::new();
@@ -121,6 +161,7 @@ impl Tape {
         }
         Tape {
             program,
+            leaves,
             ops,
             batches,
         }
@@ -158,6 +199,18 @@ impl Tape {
         );
         regs.resize(self.program.instrs.len(), 0.0);
         let r = regs.as_mut_slice();
+        for leaf in &self.leaves {
+            let x = q[leaf.joint];
+            if let Some(k) = leaf.q {
+                r[k as usize] = x;
+            }
+            match (leaf.sin, leaf.cos) {
+                (Some(a), Some(b)) => (r[a as usize], r[b as usize]) = x.sin_cos(),
+                (Some(a), None) => r[a as usize] = x.sin(),
+                (None, Some(b)) => r[b as usize] = x.cos(),
+                (None, None) => {}
+            }
+        }
         for batch in &self.batches {
             let ops = &self.ops[batch.start..batch.end];
             macro_rules! run {
@@ -168,9 +221,7 @@ impl Tape {
                 };
             }
             match batch.kind {
-                Kind::Q => run!(|o| q[o.a as usize]),
-                Kind::Sin => run!(|o| q[o.a as usize].sin()),
-                Kind::Cos => run!(|o| q[o.a as usize].cos()),
+                Kind::Q | Kind::Sin | Kind::Cos => unreachable!("leaves are evaluated first"),
                 Kind::Add => run!(|o| r[o.a as usize] + r[o.b as usize]),
                 Kind::Sub => run!(|o| r[o.a as usize] - r[o.b as usize]),
                 Kind::Mul => run!(|o| r[o.a as usize] * r[o.b as usize]),
