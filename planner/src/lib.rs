@@ -10,6 +10,13 @@
 //! assert!((p[0] - 1.0).abs() < 1e-12 && (p[1] - 1.0).abs() < 1e-12);
 //! ```
 
+pub mod check;
+pub mod export;
+pub mod job;
+pub mod sampling;
+pub mod trajectory;
+
+pub mod ptp;
 pub use trajgen_kinematics as kinematics;
 pub use trajgen_kinematics::description::{JointLimits, LoadOptions, RobotDescription, TaskKind};
 pub use trajgen_kinematics::{Kinematics, PoseData, RuntimeRobot, TaskDerivatives};

@@ -1,0 +1,369 @@
+//! Job files: which robot, which planner, which limits and which task.
+//!
+//! A job is a TOML file. [`Job::from_file`] reads it and checks everything that needs no robot;
+//! [`Job::load`] also opens the robot it names and checks the job against it (number of joints,
+//! task dimension, limits). Every problem is a [`JobError`] naming the file, the 1-based line,
+//! the dotted key (`waypoints[2].joints`, `limits.joint.velocity[1]`; array indices are 0-based)
+//! and what is wrong. No input makes these functions panic.
+//!
+//! # Keys
+//!
+//! ```toml
+//! robot = "../scorbot.toml"   # required: the robot file (DH .toml or .urdf), relative to the job
+//! tip = "tool0"               # optional, URDF robots only: the tool link (default: the single leaf)
+//! planner = "ptp"             # required: "ptp" | "lswb" | "pcm"
+//! space = "joint"             # "cartesian" | "joint" (default "cartesian"; pcm is always cartesian)
+//! sample_rate = 2000.0        # Hz, > 0 (default 2000, the thesis's setpoint rate)
+//! seed = 1                    # integer >= 0 for planners with randomness (default 0)
+//!
+//! [limits.cartesian]          # optional process limits (5.4): a scalar (every task axis) or one
+//! velocity = 0.37             # positive value per task axis (3 for position robots, 6 for pose)
+//! acceleration = 0.89
+//! jerk = 4.45
+//! norm = false                # false: per-axis |component| limits; true: on the magnitude
+//!
+//! [limits.joint]              # optional actuator limits (5.3), override the robot file's:
+//! velocity = [1.0, 1.0, 1.0]  # a scalar (every joint) or one positive value per joint
+//! acceleration = [2.0, 2.0, 2.0]
+//! jerk = [10.0, 10.0, 10.0]
+//!
+//! [[waypoints]]               # ptp / lswb: at least 2; pcm: optional
+//! position = [-0.20, -0.40, 0.15]   # space = "cartesian": x, y, z (m); or
+//! # cylindrical = [0.45, -2.03, 0.15] # r (m), phi (rad), z (m); or, with space = "joint",
+//! # joints = [0.0, -0.5, 1.0]        # one value per joint (rad or m), inside the position limits
+//! rpy = [3.14159, 0.0, 0.0]   # pose robots (required there, refused otherwise): roll, pitch, yaw
+//! blend = 0.0                 # blend sphere radius (m), >= 0 (default 0 = stop here)
+//! transition = "normal"       # "normal" | "special" (Sec. 4.3; default "normal")
+//! events = [{ name = "laser_on" }, { name = "valve", fraction = 0.5 }]
+//!                             # I/O events (Sec. 3.2.5): without fraction on arrival at this
+//!                             # waypoint; with fraction in [0, 1] at that fraction of the segment
+//!                             # leaving it (not on the last waypoint). Names must be non-empty.
+//!
+//! [path]                      # pcm only, and required there: the path P(s), s in [0, 1]
+//! shape = "helix"             # "line" | "circle" | "helix" | "spiral" | "waypoints"
+//! # ... further shape parameters, kept as a table for the PCM planner
+//! ```
+//!
+//! When `space = "joint"`, every joint needs a positive velocity, acceleration and jerk limit,
+//! from `[limits.joint]` or else from the robot file.
+
+mod error;
+mod parse;
+mod raw;
+mod validate;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+pub use error::{JobError, JobErrorKind};
+
+use trajgen_kinematics::description::LoadOptions;
+
+/// Which planner a job asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlannerKind {
+    /// Time-optimal point-to-point through the waypoints, stopping at each.
+    Ptp,
+    /// Linear segments with blends (Sec. 4.3).
+    Lswb,
+    /// Path-constrained motion along `[path]` (Chapter 5).
+    Pcm,
+}
+
+impl PlannerKind {
+    /// Every planner, with its name in job files.
+    pub const ALL: [(&'static str, PlannerKind); 3] = [
+        ("ptp", PlannerKind::Ptp),
+        ("lswb", PlannerKind::Lswb),
+        ("pcm", PlannerKind::Pcm),
+    ];
+
+    /// The name in job files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlannerKind::Ptp => "ptp",
+            PlannerKind::Lswb => "lswb",
+            PlannerKind::Pcm => "pcm",
+        }
+    }
+}
+
+/// Where the waypoints (and the interpolation) live.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Space {
+    /// Task space: waypoints are `position` or `cylindrical` (plus `rpy` for pose robots).
+    Cartesian,
+    /// Joint space: waypoints are `joints`.
+    Joint,
+}
+
+impl Space {
+    /// Every space, with its name in job files.
+    pub const ALL: [(&'static str, Space); 2] =
+        [("cartesian", Space::Cartesian), ("joint", Space::Joint)];
+}
+
+/// How a waypoint is passed (Sec. 4.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Transition {
+    /// The usual blend.
+    Normal,
+    /// The special transition of Sec. 4.3.
+    Special,
+}
+
+impl Transition {
+    /// Every transition, with its name in job files.
+    pub const ALL: [(&'static str, Transition); 2] = [
+        ("normal", Transition::Normal),
+        ("special", Transition::Special),
+    ];
+}
+
+/// A limit given as one number for every axis or joint, or one number per axis or joint.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LimitValue {
+    /// The same value for every axis.
+    Scalar(f64),
+    /// One value per axis (task axis or joint).
+    PerAxis(Vec<f64>),
+}
+
+impl LimitValue {
+    /// The value for axis `i` (`None` past the end of a per-axis list).
+    pub fn get(&self, i: usize) -> Option<f64> {
+        match self {
+            LimitValue::Scalar(v) => Some(*v),
+            LimitValue::PerAxis(v) => v.get(i).copied(),
+        }
+    }
+
+    /// One value for each of `n` axes (NaN past the end of a shorter per-axis list; a job that
+    /// passed [`Job::validate`] has none).
+    pub fn expand(&self, n: usize) -> Vec<f64> {
+        (0..n).map(|i| self.get(i).unwrap_or(f64::NAN)).collect()
+    }
+}
+
+/// `[limits.cartesian]`: process limits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CartesianLimits {
+    /// Velocity limit (m/s, rad/s for orientation axes).
+    pub velocity: Option<LimitValue>,
+    /// Acceleration limit.
+    pub acceleration: Option<LimitValue>,
+    /// Jerk limit.
+    pub jerk: Option<LimitValue>,
+    /// `true`: limits on the magnitude; `false`: per-axis limits.
+    pub norm: bool,
+}
+
+/// `[limits.joint]`: actuator limits overriding the robot file's.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct JointLimitOverrides {
+    /// Velocity limit (rad/s or m/s).
+    pub velocity: Option<LimitValue>,
+    /// Acceleration limit.
+    pub acceleration: Option<LimitValue>,
+    /// Jerk limit.
+    pub jerk: Option<LimitValue>,
+}
+
+/// What a waypoint asks the robot to reach.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Target {
+    /// `position = [x, y, z]` (m).
+    Position([f64; 3]),
+    /// `cylindrical = [r, phi, z]` (m, rad, m).
+    Cylindrical {
+        /// Distance from the z axis.
+        r: f64,
+        /// Angle about the z axis from the x axis.
+        phi: f64,
+        /// Height.
+        z: f64,
+    },
+    /// `joints = [...]`: one value per joint.
+    Joints(Vec<f64>),
+}
+
+impl Target {
+    /// The Cartesian position `[x, y, z]` of a position or cylindrical target; `None` for joints.
+    pub fn cartesian(&self) -> Option<[f64; 3]> {
+        match self {
+            Target::Position(p) => Some(*p),
+            Target::Cylindrical { r, phi, z } => {
+                let (s, c) = phi.sin_cos();
+                Some([r * c, r * s, *z])
+            }
+            Target::Joints(_) => None,
+        }
+    }
+}
+
+/// When an I/O event fires.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EventAt {
+    /// On arrival at its waypoint.
+    Arrival,
+    /// At this fraction (in [0, 1]) of the segment leaving its waypoint.
+    Fraction(f64),
+}
+
+/// A named I/O event (Sec. 3.2.5).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// The event's name (non-empty).
+    pub name: String,
+    /// When it fires.
+    pub at: EventAt,
+    /// 1-based line in the job file.
+    pub line: usize,
+}
+
+/// One `[[waypoints]]` entry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Waypoint {
+    /// Where to go.
+    pub target: Target,
+    /// Roll, pitch, yaw (pose robots).
+    pub rpy: Option<[f64; 3]>,
+    /// Blend radius (m), >= 0.
+    pub blend: f64,
+    /// How the waypoint is passed.
+    pub transition: Transition,
+    /// Events attached to this waypoint.
+    pub events: Vec<Event>,
+    /// 1-based line of the waypoint in the job file.
+    pub line: usize,
+}
+
+/// The shape of a PCM path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PathShape {
+    /// A straight line.
+    Line,
+    /// A circle.
+    Circle,
+    /// A helix.
+    Helix,
+    /// A spiral.
+    Spiral,
+    /// Through the job's waypoints.
+    Waypoints,
+}
+
+impl PathShape {
+    /// Every shape, with its name in job files.
+    pub const ALL: [(&'static str, PathShape); 5] = [
+        ("line", PathShape::Line),
+        ("circle", PathShape::Circle),
+        ("helix", PathShape::Helix),
+        ("spiral", PathShape::Spiral),
+        ("waypoints", PathShape::Waypoints),
+    ];
+}
+
+/// `[path]`: a fully specified path for the PCM planner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathSpec {
+    /// The shape.
+    pub shape: PathShape,
+    /// The other keys of `[path]` (shape parameters), unchecked for now.
+    pub params: toml::Table,
+    /// 1-based line of `[path]`.
+    pub line: usize,
+}
+
+/// A parsed and checked job.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Job {
+    /// The job file.
+    pub file: PathBuf,
+    /// The robot file, resolved against the job file's folder.
+    pub robot: PathBuf,
+    /// URDF tool link.
+    pub tip: Option<String>,
+    /// The planner.
+    pub planner: PlannerKind,
+    /// Joint or Cartesian space.
+    pub space: Space,
+    /// Sample rate in Hz.
+    pub sample_rate: f64,
+    /// Seed for planners with randomness.
+    pub seed: u64,
+    /// Process limits, if the job gives them.
+    pub cartesian: Option<CartesianLimits>,
+    /// Actuator limit overrides.
+    pub joint: JointLimitOverrides,
+    /// The waypoints, in order.
+    pub waypoints: Vec<Waypoint>,
+    /// The PCM path.
+    pub path: Option<PathSpec>,
+    /// 1-based line of every key read, by dotted key.
+    lines: BTreeMap<String, usize>,
+}
+
+impl Job {
+    /// Read and check a job file (everything that needs no robot).
+    pub fn from_file(path: &Path) -> Result<Job, JobError> {
+        let bytes = std::fs::read(path).map_err(|e| {
+            JobError::new(
+                path,
+                None,
+                "",
+                JobErrorKind::Io,
+                format!("cannot read the job file: {e}"),
+            )
+        })?;
+        match String::from_utf8(bytes) {
+            Ok(text) => Job::parse_str(&text, path),
+            Err(e) => {
+                let valid = e.utf8_error().valid_up_to();
+                let text = String::from_utf8_lossy(e.as_bytes());
+                let line = error::line_of(&text, valid);
+                Err(JobError::new(
+                    path,
+                    Some(line),
+                    "",
+                    JobErrorKind::Syntax,
+                    "the job file is not UTF-8 text",
+                ))
+            }
+        }
+    }
+
+    /// Parse and check job text; `path` names the file in errors and anchors the robot path.
+    pub fn parse_str(text: &str, path: &Path) -> Result<Job, JobError> {
+        parse::parse(text, path)
+    }
+
+    /// Read a job file, open its robot and check the job against the robot.
+    pub fn load(path: &Path) -> Result<(Job, trajgen_kinematics::RuntimeRobot), JobError> {
+        let job = Job::from_file(path)?;
+        let robot = job.open_robot()?;
+        job.validate(&robot)?;
+        Ok((job, robot))
+    }
+
+    /// The options to load this job's robot with.
+    pub fn load_options(&self) -> LoadOptions {
+        LoadOptions {
+            tip: self.tip.clone(),
+            task: None,
+        }
+    }
+
+    /// The 1-based line of a dotted key (as in [`JobError::key`]), if the job gives that key.
+    pub fn line(&self, key: &str) -> Option<usize> {
+        self.lines.get(key).copied()
+    }
+
+    /// Every event with the index of its waypoint, in waypoint order.
+    pub fn events(&self) -> impl Iterator<Item = (usize, &Event)> {
+        self.waypoints
+            .iter()
+            .enumerate()
+            .flat_map(|(i, w)| w.events.iter().map(move |e| (i, e)))
+    }
+}

@@ -1,0 +1,186 @@
+//! Checks of a job against its robot.
+
+use trajgen_kinematics::description::{JointLimits, TaskKind};
+use trajgen_kinematics::{Kinematics, RuntimeRobot};
+
+use super::{Job, JobError, JobErrorKind, LimitValue, Space, Target};
+
+impl Job {
+    fn error(&self, key: &str, kind: JobErrorKind, message: impl Into<String>) -> JobError {
+        JobError::new(&self.file, self.line(key), key, kind, message)
+    }
+
+    /// Open the job's robot file (with its `tip`).
+    pub fn open_robot(&self) -> Result<RuntimeRobot, JobError> {
+        let is_dh = self
+            .robot
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+        if is_dh && self.tip.is_some() {
+            return Err(self.error(
+                "tip",
+                JobErrorKind::Value,
+                "tip is for URDF robots only; a DH table ends at its tool frame",
+            ));
+        }
+        RuntimeRobot::from_file(&self.robot, &self.load_options()).map_err(|e| {
+            let mut err = self.error(
+                "robot",
+                JobErrorKind::Robot,
+                format!("cannot load the robot {}: {e}", self.robot.display()),
+            );
+            err.robot_error = Some(Box::new(e));
+            err
+        })
+    }
+
+    /// Check the job against a robot: joint and task dimensions, position limits, and (in joint
+    /// space) that every joint has positive velocity, acceleration and jerk limits.
+    pub fn validate<K: Kinematics + ?Sized>(&self, robot: &K) -> Result<(), JobError> {
+        let dof = robot.dof();
+        let task = robot.task();
+        let limits = robot.joint_limits();
+
+        for (name, value) in [
+            ("velocity", &self.joint.velocity),
+            ("acceleration", &self.joint.acceleration),
+            ("jerk", &self.joint.jerk),
+        ] {
+            if let Some(LimitValue::PerAxis(v)) = value
+                && v.len() != dof
+            {
+                return Err(self.error(
+                    &format!("limits.joint.{name}"),
+                    JobErrorKind::Count,
+                    format!(
+                        "{} values, but the robot has {dof} joints (give one number for every joint, \
+                         or {dof})",
+                        v.len()
+                    ),
+                ));
+            }
+        }
+        if let Some(c) = &self.cartesian {
+            for (name, value) in [
+                ("velocity", &c.velocity),
+                ("acceleration", &c.acceleration),
+                ("jerk", &c.jerk),
+            ] {
+                if let Some(LimitValue::PerAxis(v)) = value
+                    && v.len() != task.dim()
+                {
+                    return Err(self.error(
+                        &format!("limits.cartesian.{name}"),
+                        JobErrorKind::Count,
+                        format!(
+                            "{} values, but a {} task has {} axes (give one number for every axis, \
+                             or {})",
+                            v.len(),
+                            task.as_str(),
+                            task.dim(),
+                            task.dim()
+                        ),
+                    ));
+                }
+            }
+        }
+
+        for (i, w) in self.waypoints.iter().enumerate() {
+            let base = format!("waypoints[{i}]");
+            match &w.target {
+                Target::Joints(q) => {
+                    let key = format!("{base}.joints");
+                    if q.len() != dof {
+                        return Err(self.error(
+                            &key,
+                            JobErrorKind::Count,
+                            format!("{} joint values, but the robot has {dof} joints", q.len()),
+                        ));
+                    }
+                    for (j, (v, l)) in q.iter().zip(limits).enumerate() {
+                        if let Some([lo, hi]) = l.position
+                            && !(lo..=hi).contains(v)
+                        {
+                            return Err(self.error(
+                                &key,
+                                JobErrorKind::Value,
+                                format!(
+                                    "joint {} value {v} is outside its position limits [{lo}, {hi}] \
+                                     (key {key}[{j}])",
+                                    j + 1
+                                ),
+                            ));
+                        }
+                    }
+                }
+                Target::Position(_) | Target::Cylindrical { .. } => match (task, w.rpy) {
+                    (TaskKind::Pose, None) => {
+                        return Err(self.error(
+                            &base,
+                            JobErrorKind::Missing,
+                            "the robot's task is a pose: give rpy = [roll, pitch, yaw] as well",
+                        ));
+                    }
+                    (TaskKind::Position, Some(_)) => {
+                        return Err(self.error(
+                            &format!("{base}.rpy"),
+                            JobErrorKind::Value,
+                            "the robot's task is a position only: rpy is for pose robots",
+                        ));
+                    }
+                    _ => {}
+                },
+            }
+        }
+
+        if self.space == Space::Joint {
+            let effective = self.effective_joint_limits(limits);
+            for (j, l) in effective.iter().enumerate() {
+                for (name, value) in [
+                    ("velocity", l.velocity),
+                    ("acceleration", l.acceleration),
+                    ("jerk", l.jerk),
+                ] {
+                    let key = format!("limits.joint.{name}");
+                    let ok = value.is_some_and(|v| v.is_finite() && v > 0.0);
+                    if !ok {
+                        let what = match value {
+                            None => "none".to_string(),
+                            Some(v) => v.to_string(),
+                        };
+                        return Err(JobError::new(
+                            &self.file,
+                            self.line(&key),
+                            format!("{key}[{j}]"),
+                            JobErrorKind::Missing,
+                            format!(
+                                "joint {} has no positive {name} limit (robot file: {what}); a \
+                                 joint-space job needs one for every joint: set {key} in the job \
+                                 or in the robot file",
+                                j + 1
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The joint limits to plan with: the job's `[limits.joint]` where given, else the robot's.
+    pub fn effective_joint_limits(&self, robot: &[JointLimits]) -> Vec<JointLimits> {
+        let pick = |over: &Option<LimitValue>, j: usize, own: Option<f64>| {
+            over.as_ref().and_then(|v| v.get(j)).or(own)
+        };
+        robot
+            .iter()
+            .enumerate()
+            .map(|(j, l)| JointLimits {
+                position: l.position,
+                velocity: pick(&self.joint.velocity, j, l.velocity),
+                acceleration: pick(&self.joint.acceleration, j, l.acceleration),
+                jerk: pick(&self.joint.jerk, j, l.jerk),
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,143 @@
+//! A robust bracketed scalar root solve: safeguarded Newton with bisection fallback
+//! (the classic `rtsafe` scheme).
+//!
+//! The bracket always contains a sign change; every iterate that leaves the bracket, or
+//! that does not shrink the step fast enough, is replaced by a bisection step, so the
+//! bracket width at least halves every two iterations. The loop stops on a tolerance
+//! (step or bracket width below `xtol`, or an exact zero), never on an iteration count:
+//! the iteration cap only turns a (practically impossible) failure into an error.
+
+/// Maximum number of iterations before giving up with an error. With the bisection
+/// safeguard this allows a bracket reduction far below `f64` resolution, so hitting it
+/// means the function is not continuous (a bug), never "slow convergence".
+const MAX_ITER: usize = 400;
+
+/// The root solve failed: no sign change on the bracket, or no convergence.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum RootError {
+    /// `f(lo)` and `f(hi)` have the same strict sign (or one is NaN).
+    NotBracketed,
+    /// The tolerance was not met within [`MAX_ITER`] iterations.
+    NoConvergence,
+}
+
+/// Finds `s ∈ [lo, hi]` with `f(s) = 0`, where `f` returns `(value, derivative)` and
+/// `f(lo)`, `f(hi)` have opposite signs (a zero at either end is returned as is).
+/// `guess` is the first Newton iterate (clamped into the bracket).
+///
+/// Stops when the last step or the bracket is at most `xtol` wide, or `f` is exactly 0.
+///
+/// `known_bracket`: the caller has proven the sign change analytically; if rounding in
+/// `f` makes both ends show the same sign, the root is within rounding of an end, and
+/// the end with the smaller `|f|` is returned instead of [`RootError::NotBracketed`].
+pub(crate) fn safeguarded_newton<F>(
+    mut f: F,
+    lo: f64,
+    hi: f64,
+    guess: f64,
+    xtol: f64,
+    known_bracket: bool,
+) -> Result<f64, RootError>
+where
+    F: FnMut(f64) -> (f64, f64),
+{
+    let (flo, _) = f(lo);
+    if flo == 0.0 {
+        return Ok(lo);
+    }
+    let (fhi, _) = f(hi);
+    if fhi == 0.0 {
+        return Ok(hi);
+    }
+    if flo.is_nan() || fhi.is_nan() {
+        return Err(RootError::NotBracketed);
+    }
+    if (flo > 0.0) == (fhi > 0.0) {
+        return if known_bracket {
+            Ok(if flo.abs() <= fhi.abs() { lo } else { hi })
+        } else {
+            Err(RootError::NotBracketed)
+        };
+    }
+    // Orient: f(neg) < 0 < f(pos).
+    let (mut neg, mut pos) = if flo < 0.0 { (lo, hi) } else { (hi, lo) };
+    let mut s = if guess > lo && guess < hi {
+        guess
+    } else {
+        0.5 * (lo + hi)
+    };
+    let mut dx_old = (hi - lo).abs();
+    let mut dx = dx_old;
+    for _ in 0..MAX_ITER {
+        let (fs, dfs) = f(s);
+        if fs == 0.0 {
+            return Ok(s);
+        }
+        if fs < 0.0 {
+            neg = s;
+        } else {
+            pos = s;
+        }
+        let (a, b) = if neg < pos { (neg, pos) } else { (pos, neg) };
+        let newton = s - fs / dfs;
+        let newton_ok = newton.is_finite()
+            && newton > a
+            && newton < b
+            && (2.0 * fs).abs() <= (dx_old * dfs).abs();
+        dx_old = dx;
+        let next = if newton_ok { newton } else { 0.5 * (a + b) };
+        dx = (next - s).abs();
+        s = next;
+        if dx <= xtol || b - a <= xtol {
+            return Ok(s);
+        }
+    }
+    Err(RootError::NoConvergence)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_cube_root() {
+        let r = safeguarded_newton(
+            |s| (s * s * s - 2.0, 3.0 * s * s),
+            0.0,
+            2.0,
+            1.0,
+            1e-15,
+            false,
+        );
+        let r = r.unwrap_or(f64::NAN);
+        assert!((r - 2f64.cbrt()).abs() < 1e-14, "{r}");
+    }
+
+    #[test]
+    fn decreasing_function_and_bad_derivative() {
+        // Derivative deliberately useless: bisection must still converge.
+        let r = safeguarded_newton(|s| (1.0 - s, 0.0), 0.0, 3.0, 2.9, 1e-14, false);
+        let r = r.unwrap_or(f64::NAN);
+        assert!((r - 1.0).abs() < 1e-13, "{r}");
+    }
+
+    #[test]
+    fn not_bracketed() {
+        let r = safeguarded_newton(|s| (s * s + 1.0, 2.0 * s), -1.0, 1.0, 0.0, 1e-14, false);
+        assert_eq!(r, Err(RootError::NotBracketed));
+    }
+
+    #[test]
+    fn known_bracket_returns_nearest_end() {
+        let r = safeguarded_newton(|s| (s + 1e-17, 1.0), 0.0, 1.0, 0.5, 1e-14, true);
+        assert_eq!(r, Ok(0.0));
+    }
+
+    #[test]
+    fn zero_at_endpoint() {
+        assert_eq!(
+            safeguarded_newton(|s| (s, 1.0), 0.0, 1.0, 0.5, 1e-14, false),
+            Ok(0.0)
+        );
+    }
+}

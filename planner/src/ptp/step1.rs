@@ -1,0 +1,263 @@
+//! Step 1: the time-optimal time parameters τ1..τ7 and the case selection
+//! (thesis Sec. 4.2.1, equations (4.4)–(4.16), Appendices E and F).
+//!
+//! Notation: `x` = distance (`x_max`), `v0`/`ve` = begin/end velocity, `a` = `amax`,
+//! `j` = `jmax`, `vp = v(t3)` = peak velocity, `A = a²/j` = the smallest velocity change
+//! whose ramp reaches the acceleration limit.
+//!
+//! A *ramp* changes the velocity by `Δv ≥ 0` with zero acceleration at both ends using
+//! the jerk-limited bang-bang acceleration profile of App. F:
+//!
+//! * `Δv ≥ A` (conditions (4.5), (4.8)): `τ1 = τ3 = a/j`, `τ2 = Δv/a − a/j` ((4.6), (4.9), (F.4), (F.5));
+//! * `Δv < A`: `τ1 = τ3 = √(Δv/j)`, `τ2 = 0` ((4.7), (4.10), (F.8)).
+//!
+//! The acceleration profile of a ramp is symmetric, so its distance is the mean velocity
+//! times its duration: `D(u → w) = ½(u + w)(2τ1 + τ2)` — the terms of (4.11).
+//!
+//! The algorithm:
+//!
+//! 1. Assume a cruise phase, (4.4): `vp = vmax`, ramps by (4.5)–(4.10); `τ4` from
+//!    (4.11). If `τ4 ≥ 0` this is the optimum (cases 1–9).
+//! 2. Otherwise `τ4 = 0` and `vp ∈ [max(v0, ve), vmax)` solves
+//!    `d(vp) = D(v0 → vp) + D(vp → ve) = x` (cases 10–17). `d` is continuous and strictly
+//!    increasing, so the root is unique. Its regime (which ramps reach `amax`) is fixed
+//!    by evaluating `d` at the breakpoints `v0 + A`, `ve + A`:
+//!    * both ramps reach `amax` ((4.12)): the quadratic (4.13), solved in closed form;
+//!    * otherwise ((4.14)–(4.16), quartic/cubic in square roots): a safeguarded Newton
+//!      solve on the bracket, in the variable `s = √(vp − max(v0, ve))`, in which `d` is
+//!      smooth (no infinite slope at `vp = max(v0, ve)`).
+//! 3. If `x < d(max(v0, ve))`, the direct ramp from `v0` to `ve`, the distance is too short
+//!    to change the velocity ([`PtpError::TooShort`]); the reachable end velocity solves
+//!    `D(v0 → w) = x` for `w` between `v0` and `ve` (the ramp distance is concave in `√|w − v0|`
+//!    and exceeds `x` at `w = ve`, so the first crossing from `v0` is unique).
+
+use super::error::PtpError;
+use super::limits::PtpProblem;
+use super::profile::Profile;
+use super::roots::{RootError, safeguarded_newton};
+
+/// Relative tolerance below the direct-ramp distance within which `x` is still accepted
+/// (and served by the direct ramp, whose distance then differs from `x` by at most this).
+const SHORT_TOLERANCE: f64 = 1e-12;
+
+/// Time parameters of one ramp: `τ1 = τ3 = t_jerk`, `τ2 = t_acc`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ramp {
+    t_jerk: f64,
+    t_acc: f64,
+}
+
+impl Ramp {
+    /// (4.5)–(4.10): the ramp for a velocity change `dv ≥ 0`.
+    #[inline]
+    fn new(dv: f64, a: f64, j: f64) -> Self {
+        if dv * j >= a * a {
+            // (4.5)/(4.8) hold: (4.6)/(4.9).
+            Self {
+                t_jerk: a / j,
+                t_acc: (dv / a - a / j).max(0.0),
+            }
+        } else {
+            // (4.7)/(4.10).
+            Self {
+                t_jerk: (dv.max(0.0) / j).sqrt(),
+                t_acc: 0.0,
+            }
+        }
+    }
+
+    #[inline]
+    fn duration(self) -> f64 {
+        2.0 * self.t_jerk + self.t_acc
+    }
+}
+
+/// Distance of the direct ramp between velocities `u` and `w` (either order), the
+/// terms of (4.11).
+#[inline]
+pub fn ramp_distance(u: f64, w: f64, amax: f64, jmax: f64) -> f64 {
+    0.5 * (u + w) * Ramp::new((w - u).abs(), amax, jmax).duration()
+}
+
+/// Distance and its derivative with respect to `s` of a ramp between the base velocity
+/// `vb` and `w`, where `dv = |w − vb|` and `dw/d(s²) = sigma` (±1) and `dv = c + s²`, `c ≥ 0`.
+#[inline]
+fn ramp_distance_ds(vb: f64, w: f64, dv: f64, s: f64, sigma: f64, a: f64, j: f64) -> (f64, f64) {
+    let (t, dt_ds) = if dv * j >= a * a {
+        (dv / a + a / j, 2.0 * s / a)
+    } else {
+        let sq = (dv.max(0.0) / j).sqrt();
+        // dT/ds = 2s / (j √(dv/j)); at dv = 0 (then s = 0 and c = 0) the limit 2/√j.
+        let d = if sq > 0.0 {
+            2.0 * s / (j * sq)
+        } else {
+            2.0 / j.sqrt()
+        };
+        (2.0 * sq, d)
+    };
+    let mean = 0.5 * (vb + w);
+    (mean * t, sigma * s * t + mean * dt_ds)
+}
+
+fn root_error(what: &'static str) -> impl Fn(RootError) -> PtpError {
+    move |_| PtpError::NoConvergence { what }
+}
+
+/// The time-optimal profile of `problem` (see the module docs of [`super`]).
+///
+/// # Errors
+/// [`PtpError::InvalidParameter`] for invalid input, [`PtpError::TooShort`] when the
+/// distance cannot accommodate the velocity change, [`PtpError::NoConvergence`] never
+/// in practice (a root solve that misses its tolerance is reported, not ignored).
+pub fn time_optimal(problem: &PtpProblem) -> Result<Profile, PtpError> {
+    problem.validate()?;
+    let PtpProblem {
+        distance: x,
+        v0,
+        ve,
+        limits,
+    } = *problem;
+    let (vmax, a, j) = (limits.vmax, limits.amax, limits.jmax);
+
+    // Step 1, (4.4)–(4.11): assume τ4 > 0, i.e. vp = vmax.
+    let up = Ramp::new(vmax - v0, a, j);
+    let down = Ramp::new(vmax - ve, a, j);
+    let d_max = 0.5 * (vmax + v0) * up.duration() + 0.5 * (vmax + ve) * down.duration();
+    if x >= d_max {
+        let tau4 = (x - d_max) / vmax;
+        return build(up, tau4, down, j, v0, ve, vmax);
+    }
+
+    // τ4 = 0. The direct ramp (vp = max(v0, ve)) is the shortest profile.
+    let vlo = v0.max(ve);
+    let x_min = ramp_distance(v0, ve, a, j);
+    if x < x_min * (1.0 - SHORT_TOLERANCE) {
+        return Err(PtpError::TooShort {
+            distance: x,
+            minimum: x_min,
+            reachable_ve: reachable_end_velocity(x, v0, ve, a, j)?,
+        });
+    }
+    let (vp, du, dd) = if x <= x_min {
+        (vlo, vlo - v0, vlo - ve)
+    } else {
+        peak_velocity(x, v0, ve, vlo, vmax, a, j)?
+    };
+    let up = Ramp::new(du, a, j);
+    let down = Ramp::new(dd, a, j);
+    build(up, 0.0, down, j, v0, ve, vp)
+}
+
+/// Total distance with `τ4 = 0` at peak velocity `vp` (left side of (4.13)).
+#[inline]
+fn distance_at(vp: f64, v0: f64, ve: f64, a: f64, j: f64) -> f64 {
+    ramp_distance(v0, vp, a, j) + ramp_distance(ve, vp, a, j)
+}
+
+/// Solves `d(vp) = x` for `vp ∈ (vlo, vmax)`, given `d(vlo) < x < d(vmax)`.
+///
+/// Returns `(vp, vp − v0, vp − ve)`. The two velocity changes are returned separately
+/// because near `vp = vlo` they are far more precise than `vp − v0` recomputed from the
+/// rounded `vp` (a change of one ulp of `vp` shifts a square-root ramp's distance by
+/// `~√ulp`).
+fn peak_velocity(
+    x: f64,
+    v0: f64,
+    ve: f64,
+    vlo: f64,
+    vmax: f64,
+    a: f64,
+    j: f64,
+) -> Result<(f64, f64, f64), PtpError> {
+    let big_a = a * a / j;
+    // Narrow [lo, hi] to one regime using the breakpoints min(v0,ve)+A ≤ max(v0,ve)+A.
+    let (mut lo, mut hi) = (vlo, vmax);
+    for b in [v0.min(ve) + big_a, vlo + big_a] {
+        if b > lo && b < hi {
+            if distance_at(b, v0, ve, a, j) >= x {
+                hi = b;
+                break;
+            }
+            lo = b;
+        }
+    }
+    let mid = 0.5 * (lo + hi);
+    if mid - v0 >= big_a && mid - ve >= big_a {
+        // (4.12)–(4.13): both ramps reach amax; the quadratic
+        // 2 vp² + 2 A vp + C = 0, C = A (v0 + ve) − v0² − ve² − 2 a x, in the
+        // cancellation-free form vp = −C / (A + √(A² − 2C)).
+        let c = big_a * (v0 + ve) - v0 * v0 - ve * ve - 2.0 * a * x;
+        let vp = (-c / (big_a + (big_a * big_a - 2.0 * c).max(0.0).sqrt())).clamp(lo, hi);
+        return Ok((vp, vp - v0, vp - ve));
+    }
+    // (4.14)–(4.16): at least one ramp stays below amax. Newton on s = √(vp − vlo).
+    let g = |s: f64| {
+        // Velocity changes as (vlo − v0) + s², not vp − v0: exact for the ramp from vlo.
+        let (s2, vp) = (s * s, vlo + s * s);
+        let (du, gu) = ramp_distance_ds(v0, vp, (vlo - v0) + s2, s, 1.0, a, j);
+        let (dd, gd) = ramp_distance_ds(ve, vp, (vlo - ve) + s2, s, 1.0, a, j);
+        (du + dd - x, gu + gd)
+    };
+    let (s_lo, s_hi) = ((lo - vlo).sqrt(), (hi - vlo).sqrt());
+    let s = safeguarded_newton(
+        g,
+        s_lo,
+        s_hi,
+        0.5 * (s_lo + s_hi),
+        4.0 * f64::EPSILON * s_hi,
+        true, // d(lo) ≤ x ≤ d(hi) was established with `distance_at`
+    )
+    .map_err(root_error("peak velocity"))?;
+    let s2 = s * s;
+    // The ramp from the larger end velocity changes by exactly s², the other by
+    // (vlo − other) + s².
+    Ok(((vlo + s2).clamp(lo, hi), (vlo - v0) + s2, (vlo - ve) + s2))
+}
+
+/// The end velocity `w` between `v0` and `ve` whose direct ramp from `v0` covers exactly
+/// `x` (given that the ramp to `ve` is longer than `x`).
+fn reachable_end_velocity(x: f64, v0: f64, ve: f64, a: f64, j: f64) -> Result<f64, PtpError> {
+    let sigma = if ve >= v0 { 1.0 } else { -1.0 };
+    let g = |s: f64| {
+        let dv = s * s;
+        let w = v0 + sigma * dv;
+        let (d, dd) = ramp_distance_ds(v0, w, dv, s, sigma, a, j);
+        (d - x, dd)
+    };
+    let s_hi = (ve - v0).abs().sqrt();
+    // g(0) = −x < 0 and g(s_hi) = D(v0 → ve) − x > 0 were established by the caller.
+    let s = safeguarded_newton(g, 0.0, s_hi, 0.5 * s_hi, 4.0 * f64::EPSILON * s_hi, true)
+        .map_err(root_error("reachable end velocity"))?;
+    // Round towards v0 until the direct ramp fits within x, so that the reported end
+    // velocity is itself accepted by `time_optimal` (w carries the rounding of v0 ± s²).
+    let mut w = (v0 + sigma * s * s).clamp(v0.min(ve), v0.max(ve));
+    while w != v0 && ramp_distance(v0, w, a, j) > x {
+        w = if sigma > 0.0 {
+            w.next_down()
+        } else {
+            w.next_up()
+        };
+    }
+    Ok(w)
+}
+
+fn build(
+    up: Ramp,
+    tau4: f64,
+    down: Ramp,
+    j: f64,
+    v0: f64,
+    ve: f64,
+    vp: f64,
+) -> Result<Profile, PtpError> {
+    let tau = [
+        up.t_jerk,
+        up.t_acc,
+        up.t_jerk,
+        tau4,
+        down.t_jerk,
+        down.t_acc,
+        down.t_jerk,
+    ];
+    Profile::new(tau, j, v0, ve, vp)
+}

@@ -1,0 +1,199 @@
+//! The [`Trajectory`] every planner returns, and task-space quantities along it.
+//!
+//! A trajectory is a joint-space motion `q(t)` on `[0, duration]` with its first three time
+//! derivatives. Task-space position, velocity, acceleration and jerk follow from the joint state
+//! through the kinematic tensors (never by differencing), see [`task_state`]:
+//!
+//! * ẋ = J q̇
+//! * ẍ = J q̈ + H(q̇, q̇)
+//! * x⃛ = J q⃛ + 3 H(q̈, q̇) + T(q̇, q̇, q̇)
+//!
+//! where `H(a, b)ᵢ = Σⱼₖ Hᵢⱼₖ aⱼ bₖ` and `T(a, b, c)ᵢ = Σⱼₖₗ Tᵢⱼₖₗ aⱼ bₖ cₗ` run over the full
+//! symmetric tensors.
+
+use crate::{Kinematics, TaskDerivatives};
+
+/// Joint positions and their first three time derivatives at one instant.
+///
+/// Allocated once with [`JointState::new`] and overwritten by [`Trajectory::joint_state`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointState {
+    /// Joint positions q (rad or m).
+    pub q: Vec<f64>,
+    /// Joint velocities q̇.
+    pub qd: Vec<f64>,
+    /// Joint accelerations q̈.
+    pub qdd: Vec<f64>,
+    /// Joint jerks q⃛.
+    pub qddd: Vec<f64>,
+}
+
+impl JointState {
+    /// A zero state for `n` joints.
+    pub fn new(n: usize) -> JointState {
+        JointState {
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
+            qddd: vec![0.0; n],
+        }
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.q.len()
+    }
+}
+
+/// Task position and its first three time derivatives at one instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskState {
+    /// Task vector x (position, then roll-pitch-yaw for pose tasks).
+    pub x: Vec<f64>,
+    /// Task velocity ẋ.
+    pub xd: Vec<f64>,
+    /// Task acceleration ẍ.
+    pub xdd: Vec<f64>,
+    /// Task jerk x⃛.
+    pub xddd: Vec<f64>,
+}
+
+impl TaskState {
+    /// A zero state for `m` task coordinates.
+    pub fn new(m: usize) -> TaskState {
+        TaskState {
+            x: vec![0.0; m],
+            xd: vec![0.0; m],
+            xdd: vec![0.0; m],
+            xddd: vec![0.0; m],
+        }
+    }
+
+    /// Buffers sized for the task of `kin`.
+    pub fn for_robot<K: Kinematics + ?Sized>(kin: &K) -> TaskState {
+        TaskState::new(kin.task().dim())
+    }
+
+    /// Number of task coordinates.
+    pub fn task_dim(&self) -> usize {
+        self.x.len()
+    }
+}
+
+/// A joint-space motion on `[0, duration]`, as every planner returns it.
+///
+/// Evaluation outside the interval holds the boundary state: for `t < 0` (and NaN)
+/// [`joint_state`](Trajectory::joint_state) gives the start state, for `t > duration` the end state,
+/// including their velocity, acceleration and jerk at the boundary (which are zero for a
+/// trajectory that starts and ends at rest).
+pub trait Trajectory {
+    /// Duration in seconds (finite, ≥ 0).
+    fn duration(&self) -> f64;
+
+    /// Number of joints.
+    fn dof(&self) -> usize;
+
+    /// Joint state at time `t` into `out` (sized with [`JointState::new`]`(self.dof())`).
+    ///
+    /// `t < 0` gives the start state, `t > duration` the end state (held).
+    ///
+    /// # Panics
+    /// May panic if `out` was sized for another number of joints.
+    fn joint_state(&self, t: f64, out: &mut JointState);
+}
+
+impl<T: Trajectory + ?Sized> Trajectory for &T {
+    fn duration(&self) -> f64 {
+        (**self).duration()
+    }
+    fn dof(&self) -> usize {
+        (**self).dof()
+    }
+    fn joint_state(&self, t: f64, out: &mut JointState) {
+        (**self).joint_state(t, out)
+    }
+}
+
+impl<T: Trajectory + ?Sized> Trajectory for Box<T> {
+    fn duration(&self) -> f64 {
+        (**self).duration()
+    }
+    fn dof(&self) -> usize {
+        (**self).dof()
+    }
+    fn joint_state(&self, t: f64, out: &mut JointState) {
+        (**self).joint_state(t, out)
+    }
+}
+
+/// Task position, velocity, acceleration and jerk of `kin` at the joint state `joints`.
+///
+/// `scratch` holds the kinematic derivatives and must be sized for `kin` with order 3
+/// ([`TaskDerivatives::for_robot`]`(kin, 3)`); `out` with [`TaskState::for_robot`]. Uses the
+/// formulas of the module documentation; the symmetric sums are taken over the unique tensor
+/// entries with their multiplicities, which equals the sum over the full tensor. Allocates nothing.
+///
+/// # Panics
+/// If `scratch.order() < 3`, or a buffer is sized for another robot.
+pub fn task_state<K: Kinematics + ?Sized>(
+    kin: &K,
+    joints: &JointState,
+    scratch: &mut TaskDerivatives,
+    out: &mut TaskState,
+) {
+    assert!(
+        scratch.order() >= 3,
+        "task_state needs kinematic derivatives up to order 3, the scratch holds {}",
+        scratch.order()
+    );
+    let n = kin.dof();
+    let m = kin.task().dim();
+    assert!(
+        joints.dof() == n && out.task_dim() == m,
+        "task_state: buffers sized for another robot"
+    );
+    kin.evaluate(&joints.q, scratch);
+    let d = &*scratch;
+    let (qd, qdd, qddd) = (&joints.qd, &joints.qdd, &joints.qddd);
+    out.x.copy_from_slice(d.value());
+    for i in 0..m {
+        let (mut v, mut a, mut jk) = (0.0, 0.0, 0.0);
+        for j in 0..n {
+            let jac = d.jacobian(i, j);
+            v += jac * qd[j];
+            a += jac * qdd[j];
+            jk += jac * qddd[j];
+        }
+        // H(qd, qd) and H(qdd, qd) over the unique entries j ≤ k.
+        let (mut h_vv, mut h_av) = (0.0, 0.0);
+        for j in 0..n {
+            let hjj = d.hessian(i, j, j);
+            h_vv += hjj * qd[j] * qd[j];
+            h_av += hjj * qdd[j] * qd[j];
+            for k in j + 1..n {
+                let h = d.hessian(i, j, k);
+                h_vv += 2.0 * h * qd[j] * qd[k];
+                h_av += h * (qdd[j] * qd[k] + qdd[k] * qd[j]);
+            }
+        }
+        // T(qd, qd, qd) over the unique entries j ≤ k ≤ l with multiplicity 1, 3 or 6.
+        let mut t_vvv = 0.0;
+        for j in 0..n {
+            for k in j..n {
+                for l in k..n {
+                    let mult = if j == l {
+                        1.0
+                    } else if j == k || k == l {
+                        3.0
+                    } else {
+                        6.0
+                    };
+                    t_vvv += mult * d.third(i, j, k, l) * qd[j] * qd[k] * qd[l];
+                }
+            }
+        }
+        out.xd[i] = v;
+        out.xdd[i] = a + h_vv;
+        out.xddd[i] = jk + 3.0 * h_av + t_vvv;
+    }
+}
