@@ -13,6 +13,7 @@
 pub mod check;
 pub mod export;
 pub mod job;
+pub mod plan;
 pub mod sampling;
 pub mod trajectory;
 

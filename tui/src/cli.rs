@@ -36,6 +36,75 @@ pub struct Cli {
 pub enum Command {
     /// Evaluate the kinematics of a robot at one joint vector.
     Kin(KinArgs),
+    /// Plan a job headless: sample, check, write the CSV, print the summary.
+    Plan(PlanArgs),
+    /// One time-optimal 1-D point-to-point profile (thesis Sec. 4.2.1).
+    Ptp(PtpArgs),
+    /// Check a sampled trajectory (CSV) against a robot's (or a job's) limits.
+    Check(CheckArgs),
+}
+
+/// Arguments of `trajtui plan`.
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// Job file (TOML).
+    #[arg(value_name = "JOB")]
+    pub job: PathBuf,
+
+    /// Write the samples to this CSV file (written atomically; events go to `FILE.events.csv`).
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
+
+    /// Print one JSON summary object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `trajtui ptp`.
+#[derive(Debug, Args)]
+pub struct PtpArgs {
+    /// Distance to travel (> 0).
+    #[arg(value_name = "DISTANCE", allow_hyphen_values = true)]
+    pub distance: f64,
+    /// Velocity limit.
+    #[arg(long)]
+    pub vmax: f64,
+    /// Acceleration limit.
+    #[arg(long)]
+    pub amax: f64,
+    /// Jerk limit.
+    #[arg(long)]
+    pub jmax: f64,
+    /// Begin velocity, in [0, vmax].
+    #[arg(long, default_value_t = 0.0)]
+    pub v0: f64,
+    /// End velocity, in [0, vmax].
+    #[arg(long, default_value_t = 0.0)]
+    pub ve: f64,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `trajtui check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Robot file (DH `.toml` or `.urdf`).
+    #[arg(value_name = "ROBOT")]
+    pub robot_file: PathBuf,
+    /// The sampled trajectory (CSV as `trajtui plan -o` writes it).
+    #[arg(value_name = "CSV")]
+    pub csv: PathBuf,
+    /// Check against this job's limits (its joint overrides and Cartesian limits) instead of
+    /// the robot file's.
+    #[arg(long, value_name = "JOB")]
+    pub job: Option<PathBuf>,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// How the robot file is read.
+    #[command(flatten)]
+    pub robot: RobotArgs,
 }
 
 /// Options that choose how a robot file is read.

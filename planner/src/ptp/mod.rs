@@ -31,12 +31,16 @@
 //! ```
 
 mod error;
+mod joint;
 mod limits;
 mod profile;
 mod roots;
 mod step1;
+mod step2;
 
 pub use error::PtpError;
+pub use joint::{JointMove, JointMoveError, JointPath};
 pub use limits::{PtpLimits, PtpProblem};
 pub use profile::{CASE_EPSILON, Profile, State, classify};
 pub use step1::{ramp_distance, time_optimal};
+pub use step2::Stretched;

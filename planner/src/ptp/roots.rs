@@ -22,30 +22,36 @@ pub(crate) enum RootError {
 }
 
 /// Finds `s ∈ [lo, hi]` with `f(s) = 0`, where `f` returns `(value, derivative)` and
-/// `f(lo)`, `f(hi)` have opposite signs (a zero at either end is returned as is).
-/// `guess` is the first Newton iterate (clamped into the bracket).
+/// `f_lo = f(lo)`, `f_hi = f(hi)` (values the caller already has, or `None` to evaluate
+/// them) have opposite signs; a zero at either end is returned as is.
 ///
-/// Stops when the last step or the bracket is at most `xtol` wide, or `f` is exactly 0.
+/// `start` is the first iterate; it may be an end of the bracket (Newton from the end on
+/// the convex side converges monotonically). `None` starts at the secant point of the
+/// bracket. Stops when the last step or the bracket is at most `xtol` wide, or `f` is
+/// exactly 0.
 ///
 /// `known_bracket`: the caller has proven the sign change analytically; if rounding in
 /// `f` makes both ends show the same sign, the root is within rounding of an end, and
 /// the end with the smaller `|f|` is returned instead of [`RootError::NotBracketed`].
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn safeguarded_newton<F>(
     mut f: F,
     lo: f64,
     hi: f64,
-    guess: f64,
+    f_lo: Option<f64>,
+    f_hi: Option<f64>,
+    start: Option<f64>,
     xtol: f64,
     known_bracket: bool,
 ) -> Result<f64, RootError>
 where
     F: FnMut(f64) -> (f64, f64),
 {
-    let (flo, _) = f(lo);
+    let flo = f_lo.unwrap_or_else(|| f(lo).0);
     if flo == 0.0 {
         return Ok(lo);
     }
-    let (fhi, _) = f(hi);
+    let fhi = f_hi.unwrap_or_else(|| f(hi).0);
     if fhi == 0.0 {
         return Ok(hi);
     }
@@ -61,12 +67,14 @@ where
     }
     // Orient: f(neg) < 0 < f(pos).
     let (mut neg, mut pos) = if flo < 0.0 { (lo, hi) } else { (hi, lo) };
-    let mut s = if guess > lo && guess < hi {
-        guess
-    } else {
-        0.5 * (lo + hi)
+    let secant = lo - flo * (hi - lo) / (fhi - flo);
+    let mut s = match start {
+        Some(g) if (lo..=hi).contains(&g) => g,
+        _ if secant > lo && secant < hi => secant,
+        _ => 0.5 * (lo + hi),
     };
-    let mut dx_old = (hi - lo).abs();
+    // Allow any first Newton step that stays inside the bracket.
+    let mut dx_old = 2.0 * (hi - lo).abs();
     let mut dx = dx_old;
     for _ in 0..MAX_ITER {
         let (fs, dfs) = f(s);
@@ -105,7 +113,9 @@ mod tests {
             |s| (s * s * s - 2.0, 3.0 * s * s),
             0.0,
             2.0,
-            1.0,
+            None,
+            None,
+            Some(1.0),
             1e-15,
             false,
         );
@@ -116,27 +126,54 @@ mod tests {
     #[test]
     fn decreasing_function_and_bad_derivative() {
         // Derivative deliberately useless: bisection must still converge.
-        let r = safeguarded_newton(|s| (1.0 - s, 0.0), 0.0, 3.0, 2.9, 1e-14, false);
+        let r = safeguarded_newton(
+            |s| (1.0 - s, 0.0),
+            0.0,
+            3.0,
+            None,
+            None,
+            Some(2.9),
+            1e-14,
+            false,
+        );
         let r = r.unwrap_or(f64::NAN);
         assert!((r - 1.0).abs() < 1e-13, "{r}");
     }
 
     #[test]
     fn not_bracketed() {
-        let r = safeguarded_newton(|s| (s * s + 1.0, 2.0 * s), -1.0, 1.0, 0.0, 1e-14, false);
+        let r = safeguarded_newton(
+            |s| (s * s + 1.0, 2.0 * s),
+            -1.0,
+            1.0,
+            None,
+            None,
+            None,
+            1e-14,
+            false,
+        );
         assert_eq!(r, Err(RootError::NotBracketed));
     }
 
     #[test]
     fn known_bracket_returns_nearest_end() {
-        let r = safeguarded_newton(|s| (s + 1e-17, 1.0), 0.0, 1.0, 0.5, 1e-14, true);
+        let r = safeguarded_newton(
+            |s| (s + 1e-17, 1.0),
+            0.0,
+            1.0,
+            None,
+            None,
+            None,
+            1e-14,
+            true,
+        );
         assert_eq!(r, Ok(0.0));
     }
 
     #[test]
     fn zero_at_endpoint() {
         assert_eq!(
-            safeguarded_newton(|s| (s, 1.0), 0.0, 1.0, 0.5, 1e-14, false),
+            safeguarded_newton(|s| (s, 1.0), 0.0, 1.0, None, None, None, 1e-14, false),
             Ok(0.0)
         );
     }

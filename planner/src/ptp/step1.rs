@@ -135,13 +135,13 @@ pub fn time_optimal(problem: &PtpProblem) -> Result<Profile, PtpError> {
         return Err(PtpError::TooShort {
             distance: x,
             minimum: x_min,
-            reachable_ve: reachable_end_velocity(x, v0, ve, a, j)?,
+            reachable_ve: reachable_end_velocity(x, v0, ve, a, j, x_min)?,
         });
     }
     let (vp, du, dd) = if x <= x_min {
         (vlo, vlo - v0, vlo - ve)
     } else {
-        peak_velocity(x, v0, ve, vlo, vmax, a, j)?
+        peak_velocity(x, v0, ve, vlo, vmax, a, j, x_min, d_max)?
     };
     let up = Ramp::new(du, a, j);
     let down = Ramp::new(dd, a, j);
@@ -154,12 +154,13 @@ fn distance_at(vp: f64, v0: f64, ve: f64, a: f64, j: f64) -> f64 {
     ramp_distance(v0, vp, a, j) + ramp_distance(ve, vp, a, j)
 }
 
-/// Solves `d(vp) = x` for `vp ∈ (vlo, vmax)`, given `d(vlo) < x < d(vmax)`.
+/// Solves `d(vp) = x` for `vp ∈ (vlo, vmax)`, given `d(vlo) = d_vlo < x < d(vmax) = d_vmax`.
 ///
 /// Returns `(vp, vp − v0, vp − ve)`. The two velocity changes are returned separately
 /// because near `vp = vlo` they are far more precise than `vp − v0` recomputed from the
 /// rounded `vp` (a change of one ulp of `vp` shifts a square-root ramp's distance by
 /// `~√ulp`).
+#[allow(clippy::too_many_arguments)]
 fn peak_velocity(
     x: f64,
     v0: f64,
@@ -168,17 +169,20 @@ fn peak_velocity(
     vmax: f64,
     a: f64,
     j: f64,
+    d_vlo: f64,
+    d_vmax: f64,
 ) -> Result<(f64, f64, f64), PtpError> {
     let big_a = a * a / j;
     // Narrow [lo, hi] to one regime using the breakpoints min(v0,ve)+A ≤ max(v0,ve)+A.
-    let (mut lo, mut hi) = (vlo, vmax);
+    let (mut lo, mut hi, mut d_lo, mut d_hi) = (vlo, vmax, d_vlo, d_vmax);
     for b in [v0.min(ve) + big_a, vlo + big_a] {
         if b > lo && b < hi {
-            if distance_at(b, v0, ve, a, j) >= x {
-                hi = b;
+            let d_b = distance_at(b, v0, ve, a, j);
+            if d_b >= x {
+                (hi, d_hi) = (b, d_b);
                 break;
             }
-            lo = b;
+            (lo, d_lo) = (b, d_b);
         }
     }
     let mid = 0.5 * (lo + hi);
@@ -191,6 +195,11 @@ fn peak_velocity(
         return Ok((vp, vp - v0, vp - ve));
     }
     // (4.14)–(4.16): at least one ramp stays below amax. Newton on s = √(vp − vlo).
+    // Within one regime g(s) = d(vlo + s²) − x is increasing and convex in s (each ramp
+    // distance is a polynomial in s² with non-negative coefficients, or
+    // (m + s²)·√(c + s²) with c ≥ 0, whose second derivative in s is
+    // (6s⁴ + 9cs² + 2c² + mc)/(c + s²)^{3/2} ≥ 0), so Newton started at the upper end
+    // of the bracket descends monotonically onto the root.
     let g = |s: f64| {
         // Velocity changes as (vlo − v0) + s², not vp − v0: exact for the ramp from vlo.
         let (s2, vp) = (s * s, vlo + s * s);
@@ -203,7 +212,9 @@ fn peak_velocity(
         g,
         s_lo,
         s_hi,
-        0.5 * (s_lo + s_hi),
+        Some(d_lo - x),
+        Some(d_hi - x),
+        Some(s_hi),
         4.0 * f64::EPSILON * s_hi,
         true, // d(lo) ≤ x ≤ d(hi) was established with `distance_at`
     )
@@ -216,7 +227,14 @@ fn peak_velocity(
 
 /// The end velocity `w` between `v0` and `ve` whose direct ramp from `v0` covers exactly
 /// `x` (given that the ramp to `ve` is longer than `x`).
-fn reachable_end_velocity(x: f64, v0: f64, ve: f64, a: f64, j: f64) -> Result<f64, PtpError> {
+fn reachable_end_velocity(
+    x: f64,
+    v0: f64,
+    ve: f64,
+    a: f64,
+    j: f64,
+    x_min: f64,
+) -> Result<f64, PtpError> {
     let sigma = if ve >= v0 { 1.0 } else { -1.0 };
     let g = |s: f64| {
         let dv = s * s;
@@ -226,8 +244,17 @@ fn reachable_end_velocity(x: f64, v0: f64, ve: f64, a: f64, j: f64) -> Result<f6
     };
     let s_hi = (ve - v0).abs().sqrt();
     // g(0) = −x < 0 and g(s_hi) = D(v0 → ve) − x > 0 were established by the caller.
-    let s = safeguarded_newton(g, 0.0, s_hi, 0.5 * s_hi, 4.0 * f64::EPSILON * s_hi, true)
-        .map_err(root_error("reachable end velocity"))?;
+    let s = safeguarded_newton(
+        g,
+        0.0,
+        s_hi,
+        Some(-x),
+        Some(x_min - x),
+        None,
+        4.0 * f64::EPSILON * s_hi,
+        true,
+    )
+    .map_err(root_error("reachable end velocity"))?;
     // Round towards v0 until the direct ramp fits within x, so that the reported end
     // velocity is itself accepted by `time_optimal` (w carries the rounding of v0 ± s²).
     let mut w = (v0 + sigma * s * s).clamp(v0.min(ve), v0.max(ve));

@@ -1,0 +1,110 @@
+//! Joint-space point-to-point jobs end to end: synchronised moves, sampling, the independent
+//! check, CSV round trip and event times.
+
+use std::path::{Path, PathBuf};
+
+use trajgen::Kinematics;
+use trajgen::check::{CheckOptions, check};
+use trajgen::export::{read_csv, write_csv_file};
+use trajgen::job::Job;
+use trajgen::plan::{check_limits, plan};
+use trajgen::ptp::{JointMove, PtpLimits, PtpProblem, time_optimal};
+use trajgen::trajectory::{JointState, Trajectory};
+
+fn job_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../robots/jobs")
+        .join(name)
+}
+
+#[test]
+fn slowest_joint_sets_the_duration_and_others_stay_within_their_limits()
+-> Result<(), Box<dyn std::error::Error>> {
+    let limits = [
+        PtpLimits::new(1.0, 2.0, 10.0),
+        PtpLimits::new(3.0, 5.0, 50.0),
+        PtpLimits::new(0.5, 1.0, 5.0),
+    ];
+    let (start, goal) = ([0.0, 1.0, -0.2], [1.5, -2.0, -0.2]);
+    let m = JointMove::new(&start, &goal, &limits)?;
+    let expected = [0usize, 1]
+        .iter()
+        .map(|&j| {
+            time_optimal(&PtpProblem::new(
+                (goal[j] - start[j]).abs(),
+                0.0,
+                0.0,
+                limits[j],
+            ))
+            .map(|p| p.duration())
+        })
+        .collect::<Result<Vec<f64>, _>>()?;
+    assert_eq!(m.duration(), expected[0].max(expected[1]));
+    assert_eq!(m.scale(2), 0.0, "a joint that does not move");
+    let path = trajgen::ptp::JointPath::through(&[start.to_vec(), goal.to_vec()], &limits)?;
+    let mut s = JointState::new(3);
+    let n = 4000;
+    for k in 0..=n {
+        let t = path.duration() * k as f64 / n as f64;
+        path.joint_state(t, &mut s);
+        for (j, l) in limits.iter().enumerate() {
+            assert!(
+                s.qd[j].abs() <= l.vmax * (1.0 + 1e-9),
+                "joint {j} velocity at {t}"
+            );
+            assert!(
+                s.qdd[j].abs() <= l.amax * (1.0 + 1e-9),
+                "joint {j} acceleration at {t}"
+            );
+            assert!(
+                s.qddd[j].abs() <= l.jmax * (1.0 + 1e-9),
+                "joint {j} jerk at {t}"
+            );
+        }
+    }
+    path.joint_state(path.duration(), &mut s);
+    assert_eq!(s.q, goal.to_vec());
+    assert!(s.qd.iter().chain(&s.qdd).all(|&x| x.abs() < 1e-12));
+    Ok(())
+}
+
+#[test]
+fn ur5_joint_job_is_feasible_and_its_csv_passes_the_check() -> Result<(), Box<dyn std::error::Error>>
+{
+    let (job, robot) = Job::load(&job_path("ur5-joint-ptp.toml"))?;
+    job.validate(&robot)?;
+    let plan = plan(&job, &robot)?;
+    assert!(plan.report.feasible, "{}", plan.report);
+    let r = &plan.report.max_ratio;
+    for ratio in [r.joint_velocity, r.joint_acceleration, r.joint_jerk]
+        .into_iter()
+        .flatten()
+    {
+        assert!(ratio <= 1.0 + 1e-9, "ratio {ratio}");
+    }
+    // The slowest joint of every move reaches a limit: the move is time-optimal.
+    assert!(r.joint_velocity.unwrap_or(0.0) > 0.5);
+    let dir = std::env::temp_dir().join(format!("trajgen-plan-{}", std::process::id()));
+    std::fs::create_dir_all(&dir)?;
+    let file = dir.join("ur5.csv");
+    write_csv_file(&plan.samples, &file)?;
+    let table = read_csv(&file)?;
+    let again = check(
+        &table,
+        &check_limits(&job, &robot),
+        &CheckOptions::default(),
+    );
+    std::fs::remove_dir_all(&dir)?;
+    assert!(again.feasible, "{again}");
+    assert_eq!(again.max_ratio, plan.report.max_ratio);
+    // Events: arrival at waypoint 3, and half-way through segment 1 (by time).
+    assert_eq!(plan.events.len(), 2);
+    let times = plan.samples.times();
+    for e in &plan.events {
+        assert!(
+            times[e.sample] >= e.time - 1e-12 && (e.sample == 0 || times[e.sample - 1] < e.time)
+        );
+    }
+    assert_eq!(robot.dof(), 6);
+    Ok(())
+}

@@ -1,0 +1,97 @@
+//! `trajtui plan`: plan a job headless, check it, write the CSV and print the summary.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+use trajgen::check::MaxRatio;
+use trajgen::export::{write_atomic, write_csv_file};
+use trajgen::job::Job;
+use trajgen::plan::{EventTime, plan};
+
+use crate::cli::PlanArgs;
+use crate::error::{Failure, written};
+
+/// The JSON summary of SPEC.md §4, plus the events.
+#[derive(Debug, Serialize)]
+struct Summary<'a> {
+    planner: &'static str,
+    duration: f64,
+    compute_ms: f64,
+    samples: usize,
+    max_ratio: &'a MaxRatio,
+    feasible: bool,
+    events: &'a [EventTime],
+}
+
+/// Where the events of `output` go: `traj.csv` → `traj.events.csv`.
+fn events_path(output: &Path) -> PathBuf {
+    let stem = output
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    output.with_file_name(format!("{stem}.events.csv"))
+}
+
+/// Run `trajtui plan`, writing the summary to `out`. An infeasible result is reported (with the
+/// worst sample) and ends with exit code 1; no CSV is written for it.
+pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
+    let (job, robot) = Job::load(&args.job).map_err(|e| Failure::File(e.to_string()))?;
+    let result =
+        plan(&job, &robot).map_err(|e| Failure::Usage(format!("{}: {e}", args.job.display())))?;
+    let summary = Summary {
+        planner: result.planner.as_str(),
+        duration: result.duration,
+        compute_ms: result.compute_ms,
+        samples: result.samples.len(),
+        max_ratio: &result.report.max_ratio,
+        feasible: result.report.feasible,
+        events: &result.events,
+    };
+    let text = if args.json {
+        serde_json::to_string(&summary).map_err(|e| Failure::File(e.to_string()))?
+    } else {
+        let mut t = format!(
+            "{}: {} samples, duration {:.6} s, planned in {:.2} ms, {}",
+            summary.planner,
+            summary.samples,
+            summary.duration,
+            summary.compute_ms,
+            if summary.feasible {
+                "feasible".to_string()
+            } else {
+                format!("INFEASIBLE: {}", result.report)
+            }
+        );
+        for e in summary.events {
+            t.push_str(&format!(
+                "\nevent {} (waypoint {}): t = {:.6} s, sample {}",
+                e.name, e.waypoint, e.time, e.sample
+            ));
+        }
+        t
+    };
+    written(writeln!(out, "{text}"))?;
+    if !result.report.feasible {
+        return Err(Failure::File(format!(
+            "{}: the trajectory violates its limits: {}",
+            args.job.display(),
+            result.report
+        )));
+    }
+    if let Some(output) = &args.output {
+        write_csv_file(&result.samples, output).map_err(|e| Failure::File(e.to_string()))?;
+        if !result.events.is_empty() {
+            let path = events_path(output);
+            write_atomic(&path, |w| {
+                writeln!(w, "name,waypoint,time,sample")?;
+                for e in &result.events {
+                    writeln!(w, "{},{},{},{}", e.name, e.waypoint, e.time, e.sample)?;
+                }
+                Ok(())
+            })
+            .map_err(|e| Failure::File(e.to_string()))?;
+        }
+    }
+    Ok(())
+}
