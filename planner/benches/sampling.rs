@@ -1,0 +1,89 @@
+//! Sampling throughput: the UR5 joint-space job of `robots/jobs/ur5-joint-ptp.toml` (four
+//! waypoints, three synchronised 6-joint moves) evaluated on its 2 kHz sample grid.
+//!
+//! * `joint_states`: q, q̇, q̈, q⃛ of all six joints at every sample (the setpoint stream);
+//!   throughput is reported in joint-samples (samples × joints).
+//! * `with_task`: the full `sampling::sample`, which adds the task position, velocity,
+//!   acceleration and jerk through the generated-tape kinematics (order 3) at every sample.
+
+use std::path::Path;
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use trajgen::job::Job;
+use trajgen::ptp::{JointPath, PtpLimits};
+use trajgen::sampling::{sample, sample_times};
+use trajgen::trajectory::{JointState, Trajectory};
+use trajgen::{Kinematics, RuntimeRobot};
+
+fn setup() -> (JointPath, RuntimeRobot, f64) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/jobs/ur5-joint-ptp.toml");
+    let (job, robot) = match Job::load(&path) {
+        Ok(x) => x,
+        Err(e) => panic!("{e}"),
+    };
+    let limits: Vec<PtpLimits> = job
+        .effective_joint_limits(robot.joint_limits())
+        .iter()
+        .map(|l| {
+            PtpLimits::new(
+                l.velocity.unwrap_or(1.0),
+                l.acceleration.unwrap_or(1.0),
+                l.jerk.unwrap_or(1.0),
+            )
+        })
+        .collect();
+    let waypoints: Vec<Vec<f64>> = job
+        .waypoints
+        .iter()
+        .filter_map(|w| match &w.target {
+            trajgen::job::Target::Joints(q) => Some(q.clone()),
+            _ => None,
+        })
+        .collect();
+    let traj = match JointPath::through(&waypoints, &limits) {
+        Ok(t) => t,
+        Err(e) => panic!("{e}"),
+    };
+    (traj, robot, job.sample_rate)
+}
+
+fn sampling(c: &mut Criterion) {
+    let (traj, robot, rate) = setup();
+    let times = match sample_times(traj.duration(), rate) {
+        Ok(t) => t,
+        Err(e) => panic!("{e}"),
+    };
+    let mut group = c.benchmark_group("sampling");
+    group.throughput(Throughput::Elements((times.len() * traj.dof()) as u64));
+    group.bench_function("joint_states", |b| {
+        let mut js = JointState::new(traj.dof());
+        let mut out = vec![0.0; times.len() * 4 * traj.dof()];
+        b.iter(|| {
+            let n = traj.dof();
+            for (k, &t) in times.iter().enumerate() {
+                traj.joint_state(std::hint::black_box(t), &mut js);
+                let row = &mut out[k * 4 * n..(k + 1) * 4 * n];
+                row[..n].copy_from_slice(&js.q);
+                row[n..2 * n].copy_from_slice(&js.qd);
+                row[2 * n..3 * n].copy_from_slice(&js.qdd);
+                row[3 * n..].copy_from_slice(&js.qddd);
+            }
+            std::hint::black_box(&out);
+        });
+    });
+    group.sample_size(10);
+    group.bench_function("with_task", |b| {
+        b.iter(|| match sample(&traj, &robot, rate) {
+            Ok(s) => std::hint::black_box(s.len()),
+            Err(e) => panic!("{e}"),
+        });
+    });
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().measurement_time(std::time::Duration::from_secs(3)).warm_up_time(std::time::Duration::from_secs(1));
+    targets = sampling
+}
+criterion_main!(benches);
