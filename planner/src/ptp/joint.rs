@@ -37,14 +37,9 @@ impl fmt::Display for JointMoveError {
 
 impl std::error::Error for JointMoveError {}
 
-/// One joint's motion within a move.
-#[derive(Debug, Clone, PartialEq)]
-enum Axis {
-    /// The joint does not move.
-    Still,
-    /// Moves by `sign · profile distance`.
-    Moving { sign: f64, motion: Box<Stretched> },
-}
+/// One joint's motion within a move: `None` when the joint does not move, else the direction
+/// (±1) and the stretched profile of the distance.
+type Axis = Option<(f64, Stretched)>;
 
 /// A synchronised rest-to-rest move of all joints from `start` to `goal`.
 #[derive(Debug, Clone, PartialEq)]
@@ -97,7 +92,7 @@ impl JointMove {
         let mut axes = Vec::with_capacity(profiles.len());
         for (joint, p) in profiles.into_iter().enumerate() {
             axes.push(match p {
-                None => Axis::Still,
+                None => None,
                 Some((sign, profile)) => {
                     let motion =
                         Stretched::new(profile, duration).map_err(|error| JointMoveError {
@@ -105,10 +100,7 @@ impl JointMove {
                             joint,
                             error,
                         })?;
-                    Axis::Moving {
-                        sign,
-                        motion: Box::new(motion),
-                    }
+                    Some((sign, motion))
                 }
             });
         }
@@ -143,23 +135,22 @@ impl JointMove {
 
     /// Time scale of joint `j`'s profile (1 for the slowest joint, 0 for a joint at rest).
     pub fn scale(&self, j: usize) -> f64 {
-        match &self.axes[j] {
-            Axis::Still => 0.0,
-            Axis::Moving { motion, .. } => motion.scale(),
-        }
+        self.axes[j]
+            .as_ref()
+            .map_or(0.0, |(_, motion)| motion.scale())
     }
 
     /// Write the joint state at move time `t` into `out`.
     fn state(&self, t: f64, out: &mut JointState) {
         for (j, axis) in self.axes.iter().enumerate() {
             match axis {
-                Axis::Still => {
+                None => {
                     out.q[j] = self.start[j];
                     out.qd[j] = 0.0;
                     out.qdd[j] = 0.0;
                     out.qddd[j] = 0.0;
                 }
-                Axis::Moving { sign, motion } => {
+                Some((sign, motion)) => {
                     let sign = *sign;
                     let s = motion.state_at(t);
                     out.q[j] = if t >= self.duration {

@@ -158,14 +158,7 @@ impl Profile {
     /// A sampler that wants the end state held should therefore not sample past `T` unless
     /// `ve = 0`. A NaN `t` gives a NaN state.
     pub fn state_at(&self, t: f64) -> State {
-        if t.is_nan() {
-            return State {
-                position: f64::NAN,
-                velocity: f64::NAN,
-                acceleration: f64::NAN,
-                jerk: f64::NAN,
-            };
-        }
+        // A NaN `t` fails every comparison below and lands in phase 1 with d = NaN: a NaN state.
         if t < 0.0 {
             return State {
                 position: self.v0 * t,
@@ -186,10 +179,14 @@ impl Profile {
         while k < 6 && t >= self.t[k + 1] {
             k += 1;
         }
-        let jk = self.phase_jerks()[k];
+        let jk = if t.is_nan() {
+            f64::NAN
+        } else {
+            self.phase_jerks()[k]
+        };
         let d = t - self.t[k];
         State {
-            position: self.p[k] + d * (self.v[k] + d * (0.5 * self.a[k] + d * jk / 6.0)),
+            position: self.p[k] + d * (self.v[k] + d * (0.5 * self.a[k] + d * jk * (1.0 / 6.0))),
             velocity: self.v[k] + d * (self.a[k] + 0.5 * d * jk),
             acceleration: self.a[k] + d * jk,
             jerk: jk,
