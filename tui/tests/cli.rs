@@ -388,7 +388,7 @@ fn a_job_file_shows_its_robot() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(
-        out.starts_with("planning jobs arrive with the planner; showing the robot"),
+        out.starts_with("planning in the interactive session arrives later"),
         "{out}"
     );
     assert!(out.contains("tool position"), "{out}");

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use crate::error::Failure;
 
 /// The notice shown for a job file.
-pub const JOB_NOTICE: &str = "planning jobs arrive with the planner; showing the robot";
+pub const JOB_NOTICE: &str = "planning in the interactive session arrives later (plan headless with `trajtui plan JOB`); showing the robot";
 
 /// The robot file to open and how.
 #[derive(Debug, Clone, PartialEq, Eq)]
