@@ -189,40 +189,29 @@ pub struct AxisReport {
     pub jerk: Option<Peak>,
 }
 
-/// The six summary ratios of SPEC.md §4 (`max_ratio`): maxima over joints / task axes; `None`
-/// (JSON `null`) where nothing is limited.
+/// One value for each of the six summary quantities of SPEC.md §4 (`max_ratio`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-pub struct MaxRatio {
+pub struct PerQuantity<T> {
     /// Joint velocity.
-    pub joint_velocity: Option<f64>,
+    pub joint_velocity: T,
     /// Joint acceleration.
-    pub joint_acceleration: Option<f64>,
+    pub joint_acceleration: T,
     /// Joint jerk.
-    pub joint_jerk: Option<f64>,
+    pub joint_jerk: T,
     /// Cartesian velocity.
-    pub cartesian_velocity: Option<f64>,
+    pub cartesian_velocity: T,
     /// Cartesian acceleration.
-    pub cartesian_acceleration: Option<f64>,
+    pub cartesian_acceleration: T,
     /// Cartesian jerk.
-    pub cartesian_jerk: Option<f64>,
+    pub cartesian_jerk: T,
 }
 
+/// The six summary ratios (maxima over joints / task axes); `None` (JSON `null`) where nothing
+/// is limited.
+pub type MaxRatio = PerQuantity<Option<f64>>;
+
 /// The worst sample of each of the six summary ratios.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct WorstSamples {
-    /// Joint velocity.
-    pub joint_velocity: Option<Peak>,
-    /// Joint acceleration.
-    pub joint_acceleration: Option<Peak>,
-    /// Joint jerk.
-    pub joint_jerk: Option<Peak>,
-    /// Cartesian velocity.
-    pub cartesian_velocity: Option<Peak>,
-    /// Cartesian acceleration.
-    pub cartesian_acceleration: Option<Peak>,
-    /// Cartesian jerk.
-    pub cartesian_jerk: Option<Peak>,
-}
+pub type WorstSamples = PerQuantity<Option<Peak>>;
 
 /// What kind of rule a sample broke.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
