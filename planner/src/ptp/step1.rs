@@ -208,13 +208,21 @@ fn peak_velocity(
         (du + dd - x, gu + gd)
     };
     let (s_lo, s_hi) = ((lo - vlo).sqrt(), (hi - vlo).sqrt());
+    // Start at an upper bound of the root that is close to it. A ramp changing the velocity
+    // by Δ covers at least (v_start + v_end)·√(Δ/j) (its duration is 2√(Δ/j) without a
+    // constant-acceleration phase and Δ/a + a/j ≥ 2√(Δ/j) with one). With Δ = s² for the
+    // ramp from vlo and Δ = c + s² ≥ s² for the other (c = vlo − min(v0, ve)), the
+    // distance is at least (2s³ + (4·vlo − c)·s)/√j, so the root s of that cubic bounds
+    // the true root from above, and Newton descends from it monotonically.
+    let c = vlo - v0.min(ve);
+    let start = depressed_cubic_root(0.5 * (4.0 * vlo - c), 0.5 * x * j.sqrt()).clamp(s_lo, s_hi);
     let s = safeguarded_newton(
         g,
         s_lo,
         s_hi,
         Some(d_lo - x),
         Some(d_hi - x),
-        Some(s_hi),
+        Some(start),
         4.0 * f64::EPSILON * s_hi,
         true, // d(lo) ≤ x ≤ d(hi) was established with `distance_at`
     )
@@ -223,6 +231,13 @@ fn peak_velocity(
     // The ramp from the larger end velocity changes by exactly s², the other by
     // (vlo − other) + s².
     Ok(((vlo + s2).clamp(lo, hi), (vlo - v0) + s2, (vlo - ve) + s2))
+}
+
+/// The real root of `s³ + p·s − q = 0` for `p ≥ 0`, `q ≥ 0` (Cardano; one real root).
+fn depressed_cubic_root(p: f64, q: f64) -> f64 {
+    let w = 0.5 * q + (0.25 * q * q + p * p * p / 27.0).sqrt();
+    let r = w.cbrt();
+    if r > 0.0 { r - p / (3.0 * r) } else { 0.0 }
 }
 
 /// The end velocity `w` between `v0` and `ve` whose direct ramp from `v0` covers exactly
