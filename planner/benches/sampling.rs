@@ -9,11 +9,12 @@
 use std::path::Path;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use trajgen::RuntimeRobot;
 use trajgen::job::Job;
-use trajgen::ptp::{JointPath, PtpLimits};
+use trajgen::plan::joint_path;
+use trajgen::ptp::JointPath;
 use trajgen::sampling::{sample, sample_times};
 use trajgen::trajectory::{JointState, Trajectory};
-use trajgen::{Kinematics, RuntimeRobot};
 
 fn setup() -> (JointPath, RuntimeRobot, f64) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/jobs/ur5-joint-ptp.toml");
@@ -21,30 +22,10 @@ fn setup() -> (JointPath, RuntimeRobot, f64) {
         Ok(x) => x,
         Err(e) => panic!("{e}"),
     };
-    let limits: Vec<PtpLimits> = job
-        .effective_joint_limits(robot.joint_limits())
-        .iter()
-        .map(|l| {
-            PtpLimits::new(
-                l.velocity.unwrap_or(1.0),
-                l.acceleration.unwrap_or(1.0),
-                l.jerk.unwrap_or(1.0),
-            )
-        })
-        .collect();
-    let waypoints: Vec<Vec<f64>> = job
-        .waypoints
-        .iter()
-        .filter_map(|w| match &w.target {
-            trajgen::job::Target::Joints(q) => Some(q.clone()),
-            _ => None,
-        })
-        .collect();
-    let traj = match JointPath::through(&waypoints, &limits) {
-        Ok(t) => t,
+    match joint_path(&job, &robot) {
+        Ok(traj) => (traj, robot, job.sample_rate),
         Err(e) => panic!("{e}"),
-    };
-    (traj, robot, job.sample_rate)
+    }
 }
 
 fn sampling(c: &mut Criterion) {

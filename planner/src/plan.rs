@@ -95,50 +95,51 @@ pub fn cartesian_limits(job: &Job, task_dim: usize) -> Option<CartesianLimits> {
 /// The limits a job's trajectory is checked against: its effective joint limits and its
 /// Cartesian limits.
 pub fn check_limits<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> CheckLimits {
+    let cartesian = cartesian_limits(job, robot.task().dim());
     let joint: Vec<JointLimits> = job.effective_joint_limits(robot.joint_limits());
     CheckLimits {
         joint: joint.iter().map(Into::into).collect(),
-        cartesian: cartesian_limits(job, robot.task().dim())
-            .map(|c| crate::check::CartesianCheckLimits::from_limits(&c, robot.task().dim())),
+        ..CheckLimits::from_robot(robot, cartesian.as_ref())
     }
+}
+
+/// The joint-space point-to-point trajectory of a `ptp` job in joint space: synchronised moves
+/// through its joint waypoints with its effective joint limits.
+pub fn joint_path<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<JointPath, PlanError> {
+    let limits = ptp_limits(&job.effective_joint_limits(robot.joint_limits()))?;
+    let waypoints: Vec<Vec<f64>> = job
+        .waypoints
+        .iter()
+        .map(|w| match &w.target {
+            Target::Joints(q) => Ok(q.clone()),
+            _ => Err(PlanError::Unsupported(
+                "a Cartesian waypoint in a joint-space job".into(),
+            )),
+        })
+        .collect::<Result<_, _>>()?;
+    JointPath::through(&waypoints, &limits).map_err(PlanError::Move)
 }
 
 /// Plan a job that [`Job::validate`] accepted for `robot`.
 pub fn plan<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<Plan, PlanError> {
     let started = Instant::now();
-    let (path, waypoints) = match (job.planner, job.space) {
-        (PlannerKind::Ptp, Space::Joint) => {
-            let limits = ptp_limits(&job.effective_joint_limits(robot.joint_limits()))?;
-            let waypoints: Vec<Vec<f64>> = job
-                .waypoints
-                .iter()
-                .map(|w| match &w.target {
-                    Target::Joints(q) => Ok(q.clone()),
-                    _ => Err(PlanError::Unsupported(
-                        "a Cartesian waypoint in a joint-space job".into(),
-                    )),
-                })
-                .collect::<Result<_, _>>()?;
-            (
-                JointPath::through(&waypoints, &limits).map_err(PlanError::Move)?,
-                waypoints.len(),
-            )
-        }
+    let path = match (job.planner, job.space) {
+        (PlannerKind::Ptp, Space::Joint) => joint_path(job, robot)?,
         (planner, space) => {
+            let space = Space::ALL
+                .iter()
+                .find(|(_, s)| *s == space)
+                .map_or("?", |(name, _)| *name);
             return Err(PlanError::Unsupported(format!(
-                "planner \"{}\" in {} space",
-                planner.as_str(),
-                match space {
-                    Space::Joint => "joint",
-                    Space::Cartesian => "cartesian",
-                }
+                "planner \"{}\" in {space} space",
+                planner.as_str()
             )));
         }
     };
     let samples = sample(&path, robot, job.sample_rate).map_err(PlanError::Sample)?;
     let table = SampleTable::from_samples(&samples);
     let report = check(&table, &check_limits(job, robot), &CheckOptions::default());
-    let events = event_times(job, &path, &samples, waypoints);
+    let events = event_times(job, &path, &samples);
     Ok(Plan {
         planner: job.planner,
         duration: path.duration(),
@@ -167,10 +168,11 @@ fn ptp_limits(limits: &[JointLimits]) -> Result<Vec<PtpLimits>, PlanError> {
 
 /// Times of the job's events: on arrival at a waypoint, or at a fraction of the duration of
 /// the segment leaving it.
-fn event_times(job: &Job, path: &JointPath, samples: &Samples, waypoints: usize) -> Vec<EventTime> {
+fn event_times(job: &Job, path: &JointPath, samples: &Samples) -> Vec<EventTime> {
+    let waypoints = job.waypoints.len();
     let times = samples.times();
     let mut out = Vec::new();
-    for (k, w) in job.waypoints.iter().enumerate().take(waypoints) {
+    for (k, w) in job.waypoints.iter().enumerate() {
         for e in &w.events {
             let time = match e.at {
                 EventAt::Arrival => path.arrival_time(k),
