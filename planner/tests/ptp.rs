@@ -2,10 +2,10 @@
 //! (thesis Sec. 4.2.1, App. E–F): end conditions, limits, continuity, "one limit active",
 //! the 17 cases of Figure E.1, the too-short error, and time-optimality against rsruckig.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config as ProptestConfig, TestCaseError};
+use proptest::test_runner::{Config as ProptestConfig, RngSeed, TestCaseError};
 use rsruckig::prelude::{InputParameter, Ruckig, ThrowErrorHandler, Trajectory, daov_stack};
 use trajgen::ptp::{
     Profile, PtpError, PtpLimits, PtpProblem, classify, ramp_distance, time_optimal,
@@ -16,6 +16,9 @@ const REL: f64 = 1e-9;
 /// Property-test bookkeeping: index 0 counts `TooShort`, 1..=17 the cases.
 static OUTCOMES: [AtomicUsize; 18] = [const { AtomicUsize::new(0) }; 18];
 static RUN: AtomicUsize = AtomicUsize::new(0);
+/// Largest relative end-position error of a root-solved profile (cases 10–17), as f64 bits
+/// (non-negative floats order like their bits).
+static WORST_SHORT_END: AtomicU64 = AtomicU64::new(0);
 const PROPTEST_CASES: u32 = 100_000;
 
 /// Checks every property of an `Ok` profile; returns a description of the first failure.
@@ -189,6 +192,9 @@ proptest! {
     #![proptest_config(ProptestConfig {
         cases: PROPTEST_CASES,
         failure_persistence: None,
+        // A fixed seed: every run checks the same 100 000 problems (change the constant
+        // to explore others).
+        rng_seed: RngSeed::Fixed(0x7472_616a_6765_6e31),
         ..ProptestConfig::default()
     })]
 
@@ -200,6 +206,11 @@ proptest! {
         let r = match time_optimal(&pb) {
             Ok(p) => {
                 OUTCOMES[usize::from(p.case())].fetch_add(1, Ordering::Relaxed);
+                if p.case() >= 10 {
+                    let end = p.state_at(p.duration()).position;
+                    let rel = ((end - pb.distance) / pb.distance).abs();
+                    WORST_SHORT_END.fetch_max(rel.to_bits(), Ordering::Relaxed);
+                }
                 check_profile(&pb, &p)
             }
             Err(e) => {
@@ -210,6 +221,8 @@ proptest! {
         if RUN.fetch_add(1, Ordering::Relaxed) + 1 == PROPTEST_CASES as usize {
             let counts: Vec<usize> = OUTCOMES.iter().map(|c| c.load(Ordering::Relaxed)).collect();
             eprintln!("proptest: {PROPTEST_CASES} cases; TooShort {}, cases 1..=17 {:?}", counts[0], &counts[1..]);
+            let worst = f64::from_bits(WORST_SHORT_END.load(Ordering::Relaxed));
+            eprintln!("proptest: worst relative end-position error of cases 10-17: {worst:e}");
         }
         if let Err(msg) = r {
             return Err(TestCaseError::fail(format!("{pb:?}: {msg}")));
@@ -343,6 +356,28 @@ fn too_short_reports_reachable_end_velocity() {
             }
             other => panic!("{pb:?}: {other:?}"),
         }
+    }
+}
+
+/// Regression: braking from vmax to rest with a tiny `amax²/jmax`, where the ramp distance
+/// is nearly flat in the end velocity near 0. The reachable end velocity used to be
+/// corrected one ulp at a time (about 10⁹ steps, seconds); it is now bisected (at most
+/// a few hundred halvings).
+#[test]
+fn too_short_with_a_flat_ramp_distance() {
+    let pb = PtpProblem::new(
+        83.01378841613895,
+        6.171751397721159,
+        0.0,
+        PtpLimits::new(6.171751397721159, 0.22942307164948147, 7856.421825427144),
+    );
+    match time_optimal(&pb) {
+        Err(ref e @ PtpError::TooShort { .. }) => {
+            if let Err(msg) = check_too_short(&pb, e) {
+                panic!("{msg}");
+            }
+        }
+        other => panic!("{other:?}"),
     }
 }
 

@@ -12,7 +12,7 @@
 //! The method (module `step1`): first assume a cruise phase at `vmax` ((4.4)–(4.11)); if
 //! the distance is too short for it, the peak velocity is found from the distance
 //! equation — closed form (4.13) when both ramps reach `amax`, otherwise a bracketed,
-//! safeguarded Newton solve with a tolerance stop. When even the direct ramp from `v0` to
+//! safeguarded Halley solve with a tolerance stop (module `peak`). When even the direct ramp from `v0` to
 //! `ve` is longer than `x`, [`PtpError::TooShort`] reports the reachable end velocity
 //! (used by LSwB, Sec. 4.3). Invalid input gives [`PtpError::InvalidParameter`].
 //!
@@ -33,6 +33,7 @@
 mod error;
 mod joint;
 mod limits;
+mod peak;
 mod profile;
 mod roots;
 mod step1;

@@ -59,7 +59,7 @@ impl Profile {
         for k in 0..7 {
             let (d, jk) = (tau[k], jerks[k]);
             t[k + 1] = t[k] + d;
-            p[k + 1] = p[k] + d * (v[k] + d * (0.5 * a[k] + d * jk / 6.0));
+            p[k + 1] = p[k] + d * (v[k] + d * (0.5 * a[k] + d * jk * (1.0 / 6.0)));
             v[k + 1] = v[k] + d * (a[k] + 0.5 * d * jk);
             a[k + 1] = a[k] + d * jk;
         }

@@ -103,6 +103,77 @@ where
     Err(RootError::NoConvergence)
 }
 
+/// Finds `s ∈ [lo, hi]` with `f(s) = 0` by Halley steps, where `f` returns
+/// `(value, first derivative, second derivative)`.
+///
+/// The caller has proven the sign change analytically: `rising` means `f(lo) < 0 ≤ f(hi)`,
+/// otherwise `f(lo) > 0 ≥ f(hi)`; rounding near an end then only moves the result within
+/// rounding of that end. Each iterate takes the Halley step when it stays inside the
+/// bracket and at most half the step before last, else the Newton step under the same
+/// conditions, else bisection, so the bracket keeps shrinking.
+///
+/// Stops when a Halley step is at most `step_rtol·|s|` (cubic convergence: the error left
+/// after that step is of the order of `step_rtol³`), or any step or the bracket is at most
+/// `xtol`, or `f` is exactly 0. Never stops on an iteration count: the cap only turns a
+/// (practically impossible) failure into [`RootError::NoConvergence`].
+pub(crate) fn safeguarded_halley<F>(
+    mut f: F,
+    lo: f64,
+    hi: f64,
+    rising: bool,
+    start: f64,
+    step_rtol: f64,
+    xtol: f64,
+) -> Result<f64, RootError>
+where
+    F: FnMut(f64) -> (f64, f64, f64),
+{
+    let (mut neg, mut pos) = if rising { (lo, hi) } else { (hi, lo) };
+    let mut s = if (lo..=hi).contains(&start) {
+        start
+    } else {
+        0.5 * (lo + hi)
+    };
+    let mut dx_old = 2.0 * (hi - lo).abs();
+    let mut dx = dx_old;
+    for _ in 0..MAX_ITER {
+        let (fs, d1, d2) = f(s);
+        if fs == 0.0 {
+            return Ok(s);
+        }
+        if fs < 0.0 {
+            neg = s;
+        } else {
+            pos = s;
+        }
+        let (a, b) = if neg < pos { (neg, pos) } else { (pos, neg) };
+        let accept = |next: f64| {
+            next.is_finite() && next > a && next < b && 2.0 * (next - s).abs() <= dx_old
+        };
+        let halley = s - 2.0 * fs * d1 / (2.0 * d1 * d1 - fs * d2);
+        let (next, cubic) = if accept(halley) {
+            (halley, true)
+        } else {
+            let newton = s - fs / d1;
+            (
+                if accept(newton) {
+                    newton
+                } else {
+                    0.5 * (a + b)
+                },
+                false,
+            )
+        };
+        dx_old = dx;
+        dx = (next - s).abs();
+        s = next;
+        if (cubic && dx <= step_rtol * s.abs()) || dx <= xtol || b - a <= xtol {
+            return Ok(s);
+        }
+    }
+    Err(RootError::NoConvergence)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -23,9 +23,10 @@
 //!    increasing, so the root is unique. Its regime (which ramps reach `amax`) is fixed
 //!    by evaluating `d` at the breakpoints `v0 + A`, `ve + A`:
 //!    * both ramps reach `amax` ((4.12)): the quadratic (4.13), solved in closed form;
-//!    * otherwise ((4.14)–(4.16), quartic/cubic in square roots): a safeguarded Newton
-//!      solve on the bracket, in the variable `s = √(vp − max(v0, ve))`, in which `d` is
-//!      smooth (no infinite slope at `vp = max(v0, ve)`).
+//!    * otherwise ((4.14)–(4.16)): a bracketed Halley solve in the variable
+//!      `s = √(vp − max(v0, ve))`, in which `d` is smooth (no infinite slope at
+//!      `vp = max(v0, ve)`) and, per regime, a quartic polynomial or a cubic plus one
+//!      square root (module [`super::peak`]).
 //! 3. If `x < d(max(v0, ve))`, the direct ramp from `v0` to `ve`, the distance is too short
 //!    to change the velocity ([`PtpError::TooShort`]); the reachable end velocity solves
 //!    `D(v0 → w) = x` for `w` between `v0` and `ve` (the ramp distance is concave in `√|w − v0|`
@@ -33,6 +34,7 @@
 
 use super::error::PtpError;
 use super::limits::PtpProblem;
+use super::peak::peak_velocity;
 use super::profile::Profile;
 use super::roots::{RootError, safeguarded_newton};
 
@@ -141,103 +143,11 @@ pub fn time_optimal(problem: &PtpProblem) -> Result<Profile, PtpError> {
     let (vp, du, dd) = if x <= x_min {
         (vlo, vlo - v0, vlo - ve)
     } else {
-        peak_velocity(x, v0, ve, vlo, vmax, a, j, x_min, d_max)?
+        peak_velocity(x, v0, ve, vmax, a, j)?
     };
     let up = Ramp::new(du, a, j);
     let down = Ramp::new(dd, a, j);
     build(up, 0.0, down, j, v0, ve, vp)
-}
-
-/// Total distance with `τ4 = 0` at peak velocity `vp` (left side of (4.13)).
-#[inline]
-fn distance_at(vp: f64, v0: f64, ve: f64, a: f64, j: f64) -> f64 {
-    ramp_distance(v0, vp, a, j) + ramp_distance(ve, vp, a, j)
-}
-
-/// Solves `d(vp) = x` for `vp ∈ (vlo, vmax)`, given `d(vlo) = d_vlo < x < d(vmax) = d_vmax`.
-///
-/// Returns `(vp, vp − v0, vp − ve)`. The two velocity changes are returned separately
-/// because near `vp = vlo` they are far more precise than `vp − v0` recomputed from the
-/// rounded `vp` (a change of one ulp of `vp` shifts a square-root ramp's distance by
-/// `~√ulp`).
-#[allow(clippy::too_many_arguments)]
-fn peak_velocity(
-    x: f64,
-    v0: f64,
-    ve: f64,
-    vlo: f64,
-    vmax: f64,
-    a: f64,
-    j: f64,
-    d_vlo: f64,
-    d_vmax: f64,
-) -> Result<(f64, f64, f64), PtpError> {
-    let big_a = a * a / j;
-    // Narrow [lo, hi] to one regime using the breakpoints min(v0,ve)+A ≤ max(v0,ve)+A.
-    let (mut lo, mut hi, mut d_lo, mut d_hi) = (vlo, vmax, d_vlo, d_vmax);
-    for b in [v0.min(ve) + big_a, vlo + big_a] {
-        if b > lo && b < hi {
-            let d_b = distance_at(b, v0, ve, a, j);
-            if d_b >= x {
-                (hi, d_hi) = (b, d_b);
-                break;
-            }
-            (lo, d_lo) = (b, d_b);
-        }
-    }
-    let mid = 0.5 * (lo + hi);
-    if mid - v0 >= big_a && mid - ve >= big_a {
-        // (4.12)–(4.13): both ramps reach amax; the quadratic
-        // 2 vp² + 2 A vp + C = 0, C = A (v0 + ve) − v0² − ve² − 2 a x, in the
-        // cancellation-free form vp = −C / (A + √(A² − 2C)).
-        let c = big_a * (v0 + ve) - v0 * v0 - ve * ve - 2.0 * a * x;
-        let vp = (-c / (big_a + (big_a * big_a - 2.0 * c).max(0.0).sqrt())).clamp(lo, hi);
-        return Ok((vp, vp - v0, vp - ve));
-    }
-    // (4.14)–(4.16): at least one ramp stays below amax. Newton on s = √(vp − vlo).
-    // Within one regime g(s) = d(vlo + s²) − x is increasing and convex in s (each ramp
-    // distance is a polynomial in s² with non-negative coefficients, or
-    // (m + s²)·√(c + s²) with c ≥ 0, whose second derivative in s is
-    // (6s⁴ + 9cs² + 2c² + mc)/(c + s²)^{3/2} ≥ 0), so Newton started at the upper end
-    // of the bracket descends monotonically onto the root.
-    let g = |s: f64| {
-        // Velocity changes as (vlo − v0) + s², not vp − v0: exact for the ramp from vlo.
-        let (s2, vp) = (s * s, vlo + s * s);
-        let (du, gu) = ramp_distance_ds(v0, vp, (vlo - v0) + s2, s, 1.0, a, j);
-        let (dd, gd) = ramp_distance_ds(ve, vp, (vlo - ve) + s2, s, 1.0, a, j);
-        (du + dd - x, gu + gd)
-    };
-    let (s_lo, s_hi) = ((lo - vlo).sqrt(), (hi - vlo).sqrt());
-    // Start at an upper bound of the root that is close to it. A ramp changing the velocity
-    // by Δ covers at least (v_start + v_end)·√(Δ/j) (its duration is 2√(Δ/j) without a
-    // constant-acceleration phase and Δ/a + a/j ≥ 2√(Δ/j) with one). With Δ = s² for the
-    // ramp from vlo and Δ = c + s² ≥ s² for the other (c = vlo − min(v0, ve)), the
-    // distance is at least (2s³ + (4·vlo − c)·s)/√j, so the root s of that cubic bounds
-    // the true root from above, and Newton descends from it monotonically.
-    let c = vlo - v0.min(ve);
-    let start = depressed_cubic_root(0.5 * (4.0 * vlo - c), 0.5 * x * j.sqrt()).clamp(s_lo, s_hi);
-    let s = safeguarded_newton(
-        g,
-        s_lo,
-        s_hi,
-        Some(d_lo - x),
-        Some(d_hi - x),
-        Some(start),
-        4.0 * f64::EPSILON * s_hi,
-        true, // d(lo) ≤ x ≤ d(hi) was established with `distance_at`
-    )
-    .map_err(root_error("peak velocity"))?;
-    let s2 = s * s;
-    // The ramp from the larger end velocity changes by exactly s², the other by
-    // (vlo − other) + s².
-    Ok(((vlo + s2).clamp(lo, hi), (vlo - v0) + s2, (vlo - ve) + s2))
-}
-
-/// The real root of `s³ + p·s − q = 0` for `p ≥ 0`, `q ≥ 0` (Cardano; one real root).
-fn depressed_cubic_root(p: f64, q: f64) -> f64 {
-    let w = 0.5 * q + (0.25 * q * q + p * p * p / 27.0).sqrt();
-    let r = w.cbrt();
-    if r > 0.0 { r - p / (3.0 * r) } else { 0.0 }
 }
 
 /// The end velocity `w` between `v0` and `ve` whose direct ramp from `v0` covers exactly
@@ -270,16 +180,28 @@ fn reachable_end_velocity(
         true,
     )
     .map_err(root_error("reachable end velocity"))?;
-    // Round towards v0 until the direct ramp fits within x, so that the reported end
-    // velocity is itself accepted by `time_optimal` (w carries the rounding of v0 ± s²).
-    let mut w = (v0 + sigma * s * s).clamp(v0.min(ve), v0.max(ve));
-    while w != v0 && ramp_distance(v0, w, a, j) > x {
-        w = if sigma > 0.0 {
-            w.next_down()
-        } else {
-            w.next_up()
-        };
+    // Move towards v0 until the direct ramp fits within x, so that the reported end
+    // velocity is itself accepted by `time_optimal` (w carries the rounding of v0 ± s²,
+    // and where the ramp distance is flat in w that can be many ulps). Between v0 and the
+    // first crossing the ramp is shorter than x (its distance is concave in √|w − v0|), so
+    // bisection between v0 (fits) and w (too long) ends on the last float that fits.
+    let w = (v0 + sigma * s * s).clamp(v0.min(ve), v0.max(ve));
+    if ramp_distance(v0, w, a, j) <= x {
+        return Ok(w);
     }
+    let (mut fits, mut too_long) = (v0, w);
+    loop {
+        let mid = 0.5 * (fits + too_long);
+        if mid == fits || mid == too_long {
+            break;
+        }
+        if ramp_distance(v0, mid, a, j) <= x {
+            fits = mid;
+        } else {
+            too_long = mid;
+        }
+    }
+    let w = fits;
     Ok(w)
 }
 
