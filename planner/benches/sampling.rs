@@ -1,8 +1,11 @@
 //! Sampling throughput: the UR5 joint-space job of `robots/jobs/ur5-joint-ptp.toml` (four
 //! waypoints, three synchronised 6-joint moves) evaluated on its 2 kHz sample grid.
 //!
-//! * `joint_states`: q, q̇, q̈, q⃛ of all six joints at every sample (the setpoint stream);
-//!   throughput is reported in joint-samples (samples × joints).
+//! * `joint_states`: q, q̇, q̈, q⃛ of all six joints at every sample (the setpoint stream),
+//!   one `Trajectory::joint_state` call per sample; throughput is reported in joint-samples
+//!   (samples × joints).
+//! * `joint_states_batch`: the same values by `Trajectory::joint_states` over the whole
+//!   grid, which walks moves and phases once (what `sampling::sample` uses).
 //! * `with_task`: the full `sampling::sample`, which adds the task position, velocity,
 //!   acceleration and jerk through the generated-tape kinematics (order 3) at every sample.
 
@@ -14,7 +17,7 @@ use trajgen::job::Job;
 use trajgen::plan::joint_path;
 use trajgen::ptp::JointPath;
 use trajgen::sampling::{sample, sample_times};
-use trajgen::trajectory::{JointState, Trajectory};
+use trajgen::trajectory::{JointRows, JointState, Trajectory};
 
 fn setup() -> (JointPath, RuntimeRobot, f64) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/jobs/ur5-joint-ptp.toml");
@@ -50,6 +53,27 @@ fn sampling(c: &mut Criterion) {
                 row[3 * n..].copy_from_slice(&js.qddd);
             }
             std::hint::black_box(&out);
+        });
+    });
+    group.bench_function("joint_states_batch", |b| {
+        let len = times.len() * traj.dof();
+        let (mut q, mut qd, mut qdd, mut qddd) = (
+            vec![0.0; len],
+            vec![0.0; len],
+            vec![0.0; len],
+            vec![0.0; len],
+        );
+        b.iter(|| {
+            traj.joint_states(
+                std::hint::black_box(&times),
+                &mut JointRows {
+                    q: &mut q,
+                    qd: &mut qd,
+                    qdd: &mut qdd,
+                    qddd: &mut qddd,
+                },
+            );
+            std::hint::black_box((&q, &qd, &qdd, &qddd));
         });
     });
     group.sample_size(10);

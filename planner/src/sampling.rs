@@ -11,7 +11,7 @@ use std::collections::TryReserveError;
 
 use thiserror::Error;
 
-use crate::trajectory::{JointState, TaskState, Trajectory, task_state};
+use crate::trajectory::{JointRows, JointState, TaskState, Trajectory, task_state};
 use crate::{Kinematics, TaskDerivatives, TaskKind};
 
 /// The thesis's setpoint rate, Hz.
@@ -234,6 +234,7 @@ where
                 samples: rows,
                 source,
             })?;
+        v.resize(len, 0.0);
         Ok(v)
     };
     let mut out = Samples {
@@ -249,20 +250,29 @@ where
         xddd: alloc(m)?,
         t,
     };
+    traj.joint_states(
+        &out.t,
+        &mut JointRows {
+            q: &mut out.q,
+            qd: &mut out.qd,
+            qdd: &mut out.qdd,
+            qddd: &mut out.qddd,
+        },
+    );
     let mut js = JointState::new(n);
     let mut ts = TaskState::new(m);
     let mut scratch = TaskDerivatives::for_robot(kin, 3);
-    for &tk in &out.t {
-        traj.joint_state(tk, &mut js);
+    for k in 0..rows {
+        let (jr, tr) = (k * n..(k + 1) * n, k * m..(k + 1) * m);
+        js.q.copy_from_slice(&out.q[jr.clone()]);
+        js.qd.copy_from_slice(&out.qd[jr.clone()]);
+        js.qdd.copy_from_slice(&out.qdd[jr.clone()]);
+        js.qddd.copy_from_slice(&out.qddd[jr]);
         task_state(kin, &js, &mut scratch, &mut ts);
-        out.q.extend_from_slice(&js.q);
-        out.qd.extend_from_slice(&js.qd);
-        out.qdd.extend_from_slice(&js.qdd);
-        out.qddd.extend_from_slice(&js.qddd);
-        out.x.extend_from_slice(&ts.x);
-        out.xd.extend_from_slice(&ts.xd);
-        out.xdd.extend_from_slice(&ts.xdd);
-        out.xddd.extend_from_slice(&ts.xddd);
+        out.x[tr.clone()].copy_from_slice(&ts.x);
+        out.xd[tr.clone()].copy_from_slice(&ts.xd);
+        out.xdd[tr.clone()].copy_from_slice(&ts.xdd);
+        out.xddd[tr].copy_from_slice(&ts.xddd);
     }
     Ok(out)
 }

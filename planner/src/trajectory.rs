@@ -100,6 +100,76 @@ pub trait Trajectory {
     /// # Panics
     /// May panic if `out` was sized for another number of joints.
     fn joint_state(&self, t: f64, out: &mut JointState);
+
+    /// Joint states at every time of `times` into `out` (row `k` for `times[k]`).
+    ///
+    /// Bit for bit what [`joint_state`](Trajectory::joint_state) gives at each time; a
+    /// trajectory may override it to walk its pieces once for non-decreasing times
+    /// (a sampler's grid) instead of searching per time. The default calls
+    /// `joint_state` per time.
+    ///
+    /// # Panics
+    /// If a buffer of `out` is not `times.len() · dof()` long.
+    fn joint_states(&self, times: &[f64], out: &mut JointRows<'_>) {
+        joint_states_per_time(self, times, out);
+    }
+}
+
+/// [`Trajectory::joint_states`] by one [`Trajectory::joint_state`] call per time (the
+/// trait's default, also the fallback of overrides for times they cannot walk).
+///
+/// # Panics
+/// If a buffer of `out` is not `times.len() · traj.dof()` long.
+pub fn joint_states_per_time<T: Trajectory + ?Sized>(
+    traj: &T,
+    times: &[f64],
+    out: &mut JointRows<'_>,
+) {
+    let n = traj.dof();
+    out.check(times.len(), n);
+    let mut js = JointState::new(n);
+    for (k, &t) in times.iter().enumerate() {
+        traj.joint_state(t, &mut js);
+        out.set_row(k, &js);
+    }
+}
+
+/// Row-major output of [`Trajectory::joint_states`]: sample `k`, joint `j` at index
+/// `k · dof + j` of each buffer.
+#[derive(Debug)]
+pub struct JointRows<'a> {
+    /// Joint positions.
+    pub q: &'a mut [f64],
+    /// Joint velocities.
+    pub qd: &'a mut [f64],
+    /// Joint accelerations.
+    pub qdd: &'a mut [f64],
+    /// Joint jerks.
+    pub qddd: &'a mut [f64],
+}
+
+impl JointRows<'_> {
+    /// Panics unless every buffer holds `rows · dof` values.
+    pub fn check(&self, rows: usize, dof: usize) {
+        let len = rows * dof;
+        assert!(
+            self.q.len() == len
+                && self.qd.len() == len
+                && self.qdd.len() == len
+                && self.qddd.len() == len,
+            "joint rows: buffers must hold {rows} × {dof} values"
+        );
+    }
+
+    /// Copies `js` into row `k`.
+    pub fn set_row(&mut self, k: usize, js: &JointState) {
+        let n = js.dof();
+        let r = k * n..(k + 1) * n;
+        self.q[r.clone()].copy_from_slice(&js.q);
+        self.qd[r.clone()].copy_from_slice(&js.qd);
+        self.qdd[r.clone()].copy_from_slice(&js.qdd);
+        self.qddd[r].copy_from_slice(&js.qddd);
+    }
 }
 
 impl<T: Trajectory + ?Sized> Trajectory for &T {
@@ -112,6 +182,9 @@ impl<T: Trajectory + ?Sized> Trajectory for &T {
     fn joint_state(&self, t: f64, out: &mut JointState) {
         (**self).joint_state(t, out)
     }
+    fn joint_states(&self, times: &[f64], out: &mut JointRows<'_>) {
+        (**self).joint_states(times, out)
+    }
 }
 
 impl<T: Trajectory + ?Sized> Trajectory for Box<T> {
@@ -123,6 +196,9 @@ impl<T: Trajectory + ?Sized> Trajectory for Box<T> {
     }
     fn joint_state(&self, t: f64, out: &mut JointState) {
         (**self).joint_state(t, out)
+    }
+    fn joint_states(&self, times: &[f64], out: &mut JointRows<'_>) {
+        (**self).joint_states(times, out)
     }
 }
 

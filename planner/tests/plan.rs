@@ -108,3 +108,60 @@ fn ur5_joint_job_is_feasible_and_its_csv_passes_the_check() -> Result<(), Box<dy
     assert_eq!(robot.dof(), 6);
     Ok(())
 }
+
+/// The phase-walking batch evaluation of a joint path equals per-time evaluation bit for
+/// bit: on the 2 kHz grid, on a grid reaching past both ends, on times that go back (the
+/// per-time fallback) and with a NaN.
+#[test]
+fn batch_joint_states_equal_per_time_evaluation() -> Result<(), Box<dyn std::error::Error>> {
+    use trajgen::trajectory::JointRows;
+    let (job, robot) = Job::load(&job_path("ur5-joint-ptp.toml"))?;
+    let traj = trajgen::plan::joint_path(&job, &robot)?;
+    let n = traj.dof();
+    let mut grid = trajgen::sampling::sample_times(traj.duration(), 2000.0)?;
+    let mut wide: Vec<f64> = (-50..=6100).map(|k| f64::from(k) * 5e-4).collect();
+    wide.extend(traj.moves().iter().scan(0.0, |t, m| {
+        *t += m.duration();
+        Some(*t)
+    }));
+    wide.sort_by(f64::total_cmp);
+    let back = vec![1.0, 0.5, 2.5, 0.1, 3.0, -1.0];
+    let nan = vec![0.2, f64::NAN, 0.4];
+    grid.push(traj.duration());
+    for times in [grid, wide, back, nan] {
+        let len = times.len() * n;
+        let (mut q, mut qd, mut qdd, mut qddd) = (
+            vec![0.0; len],
+            vec![0.0; len],
+            vec![0.0; len],
+            vec![0.0; len],
+        );
+        traj.joint_states(
+            &times,
+            &mut JointRows {
+                q: &mut q,
+                qd: &mut qd,
+                qdd: &mut qdd,
+                qddd: &mut qddd,
+            },
+        );
+        let mut js = JointState::new(n);
+        for (k, &t) in times.iter().enumerate() {
+            traj.joint_state(t, &mut js);
+            let r = k * n..(k + 1) * n;
+            for (batch, single) in [
+                (&q, &js.q),
+                (&qd, &js.qd),
+                (&qdd, &js.qdd),
+                (&qddd, &js.qddd),
+            ] {
+                let same = batch[r.clone()]
+                    .iter()
+                    .zip(single.iter())
+                    .all(|(a, b)| a.to_bits() == b.to_bits());
+                assert!(same, "t = {t}: {:?} vs {:?}", &batch[r.clone()], single);
+            }
+        }
+    }
+    Ok(())
+}

@@ -8,7 +8,7 @@
 use std::fmt;
 
 use super::{PtpError, PtpLimits, PtpProblem, Stretched, time_optimal};
-use crate::trajectory::{JointState, Trajectory};
+use crate::trajectory::{JointRows, JointState, Trajectory, joint_states_per_time};
 
 /// Why a joint-space move could not be planned.
 #[derive(Debug, Clone, PartialEq)]
@@ -140,6 +140,42 @@ impl JointMove {
             .map_or(0.0, |(_, motion)| motion.scale())
     }
 
+    /// Joint states at the non-decreasing move times `times[k] − t0` into rows
+    /// `row0 + k` of `out`: per joint one walk over its phases, each value computed exactly
+    /// as [`JointMove::state`] computes it.
+    fn states(&self, times: &[f64], t0: f64, row0: usize, out: &mut JointRows<'_>) {
+        let n = self.start.len();
+        for (j, axis) in self.axes.iter().enumerate() {
+            let rows = (row0..row0 + times.len()).map(|k| k * n + j);
+            match axis {
+                None => {
+                    for r in rows {
+                        out.q[r] = self.start[j];
+                        out.qd[r] = 0.0;
+                        out.qdd[r] = 0.0;
+                        out.qddd[r] = 0.0;
+                    }
+                }
+                Some((sign, motion)) => {
+                    let sign = *sign;
+                    let mut phase = 0;
+                    for (r, &tk) in rows.zip(times) {
+                        let t = tk - t0;
+                        let s = motion.state_from(t, &mut phase);
+                        out.q[r] = if t >= self.duration {
+                            self.goal[j]
+                        } else {
+                            self.start[j] + sign * s.position
+                        };
+                        out.qd[r] = sign * s.velocity;
+                        out.qdd[r] = sign * s.acceleration;
+                        out.qddd[r] = sign * s.jerk;
+                    }
+                }
+            }
+        }
+    }
+
     /// Write the joint state at move time `t` into `out`.
     fn state(&self, t: f64, out: &mut JointState) {
         for (j, axis) in self.axes.iter().enumerate() {
@@ -232,5 +268,26 @@ impl Trajectory for JointPath {
         // The last move whose start is at or before t (the first for t < 0 or NaN).
         let k = self.starts.partition_point(|&s| s <= t).saturating_sub(1);
         self.moves[k].state(t - self.starts[k], out);
+    }
+
+    /// One pass over moves and phases for non-decreasing `times` (any other order, or a
+    /// NaN, takes the per-time default), identical to [`JointPath::joint_state`] per time.
+    fn joint_states(&self, times: &[f64], out: &mut JointRows<'_>) {
+        out.check(times.len(), self.dof());
+        // `w[0] <= w[1]` is false for a NaN, so this also sends NaN times to the fallback.
+        if !times.windows(2).all(|w| w[0] <= w[1]) || times.first().is_some_and(|t| t.is_nan()) {
+            return joint_states_per_time(self, times, out);
+        }
+        // Move k serves starts[k] ≤ t < starts[k + 1] (the first also t < 0, the last
+        // everything after), as the search in `joint_state` decides.
+        let mut begin = 0;
+        for (k, mv) in self.moves.iter().enumerate() {
+            let end = match self.starts.get(k + 1) {
+                Some(&next) => begin + times[begin..].partition_point(|&t| t < next),
+                None => times.len(),
+            };
+            mv.states(&times[begin..end], self.starts[k], begin, out);
+            begin = end;
+        }
     }
 }

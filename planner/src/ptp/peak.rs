@@ -23,11 +23,15 @@
 //! bracket regardless.
 
 use super::error::PtpError;
-use super::roots::{RootError, safeguarded_halley};
+use super::roots::{HalleyTolerance, RootError, safeguarded_halley};
 
 /// Stop when a Halley step is at most this fraction of `s`: the step's error is then of
 /// the order of the cube of this (the method converges cubically), far below `f64`.
-const HALLEY_STEP_TOL: f64 = 1e-4;
+const HALLEY_STEP_TOL: f64 = 1e-6;
+
+/// Stop when the predicted error after a Halley step (its asymptotic error constant times
+/// the step cubed, see [`HalleyTolerance`]) is at most this fraction of `s`.
+const HALLEY_PREDICTED_TOL: f64 = 1e-14;
 
 /// Solves `d(vp) = x` for `vp ∈ (vlo, vmax)`, given `d(vlo) < x < d(vmax)` (checked by
 /// the caller).
@@ -76,10 +80,12 @@ pub(super) fn peak_velocity(
         );
         let k0 = 0.5 * m * (c + big_a) / a - x;
         let g = |s: f64| {
-            let f = (((k4 * s + k3) * s + k2) * s + k1) * s + k0;
-            let df = ((4.0 * k4 * s + 3.0 * k3) * s + 2.0 * k2) * s + k1;
+            // Estrin's scheme (shorter dependency chains than Horner).
+            let s2 = s * s;
+            let f = (k0 + k1 * s) + s2 * ((k2 + k3 * s) + k4 * s2);
+            let df = (k1 + 2.0 * k2 * s) + s2 * (3.0 * k3 + 4.0 * k4 * s);
             let ddf = (12.0 * k4 * s + 6.0 * k3) * s + 2.0 * k2;
-            (f, df, ddf)
+            [f, df, ddf, 24.0 * k4 * s + 6.0 * k3]
         };
         let start = cubic_bound(x * rj, vlo, c).clamp(lo, hi);
         (lo, hi, solve(g, lo, hi, true, start)?)
@@ -115,10 +121,12 @@ fn neither_at_amax(xs: f64, vlo: f64, c: f64, m: f64, hi: f64) -> Result<f64, Pt
     if (2.0 * vlo + start * start) * start <= xs {
         let (k3, k2, k1, k0) = (-2.0 * xs, c * c, -4.0 * vlo * xs, xs * xs - m * m * c);
         let q = |s: f64| {
-            let f = (((c * s + k3) * s + k2) * s + k1) * s + k0;
-            let df = ((4.0 * c * s + 3.0 * k3) * s + 2.0 * k2) * s + k1;
+            // Estrin's scheme (shorter dependency chains than Horner).
+            let s2 = s * s;
+            let f = (k0 + k1 * s) + s2 * ((k2 + k3 * s) + c * s2);
+            let df = (k1 + 2.0 * k2 * s) + s2 * (3.0 * k3 + 4.0 * c * s);
             let ddf = (12.0 * c * s + 6.0 * k3) * s + 2.0 * k2;
-            (f, df, ddf)
+            [f, df, ddf, 24.0 * c * s + 6.0 * k3]
         };
         return solve(q, 0.0, start, false, start);
     }
@@ -135,7 +143,7 @@ fn neither_at_amax(xs: f64, vlo: f64, c: f64, m: f64, hi: f64) -> Result<f64, Pt
         let f = (2.0 * vlo + s2) * s + w * u - xs;
         let df = 2.0 * vlo + 3.0 * s2 + 2.0 * s * u + w * s_u;
         let ddf = 6.0 * s + 2.0 * u + 4.0 * s2 * inv_u + w * c * inv_u * inv_u * inv_u;
-        (f, df, ddf)
+        [f, df, ddf, f64::NAN]
     };
     solve(g, 0.0, hi, true, start)
 }
@@ -155,20 +163,18 @@ fn cubic_bound(xs: f64, vlo: f64, c: f64) -> f64 {
 /// [`safeguarded_halley`].
 fn solve<F>(g: F, lo: f64, hi: f64, rising: bool, start: f64) -> Result<f64, PtpError>
 where
-    F: FnMut(f64) -> (f64, f64, f64),
+    F: FnMut(f64) -> [f64; 4],
 {
-    // d(lo) < x ≤ d(hi) was established by the caller with `distance_at`.
-    safeguarded_halley(
-        g,
-        lo,
-        hi,
-        rising,
-        start,
-        HALLEY_STEP_TOL,
-        4.0 * f64::EPSILON * hi,
-    )
-    .map_err(|_: RootError| PtpError::NoConvergence {
-        what: "peak velocity",
+    let tol = HalleyTolerance {
+        step_rtol: HALLEY_STEP_TOL,
+        predicted_rtol: HALLEY_PREDICTED_TOL,
+        xtol: 4.0 * f64::EPSILON * hi,
+    };
+    // g(lo) < 0 ≤ g(hi) (or the reverse) was established by the caller.
+    safeguarded_halley(g, lo, hi, rising, start, tol).map_err(|_: RootError| {
+        PtpError::NoConvergence {
+            what: "peak velocity",
+        }
     })
 }
 

@@ -63,7 +63,7 @@ impl Profile {
             v[k + 1] = v[k] + d * (a[k] + 0.5 * d * jk);
             a[k + 1] = a[k] + d * jk;
         }
-        let case = classify(&tau).ok_or(PtpError::NoConvergence {
+        let case = classify_with_total(&tau, t[7]).ok_or(PtpError::NoConvergence {
             what: "case classification (empty profile)",
         })?;
         Ok(Self {
@@ -158,7 +158,17 @@ impl Profile {
     /// A sampler that wants the end state held should therefore not sample past `T` unless
     /// `ve = 0`. A NaN `t` gives a NaN state.
     pub fn state_at(&self, t: f64) -> State {
-        // A NaN `t` fails every comparison below and lands in phase 1 with d = NaN: a NaN state.
+        self.state_from(t, &mut 0)
+    }
+
+    /// [`Profile::state_at`] with the phase search starting at phase `*phase` (0-based)
+    /// and `*phase` updated to the phase of `t`. For non-decreasing times, starting from the
+    /// previous answer gives exactly the result of [`Profile::state_at`] while the whole
+    /// walk passes over the phases once (a sampler's loop); for an earlier `t` the phase
+    /// found is wrong, so reset `*phase` to 0 when times go back.
+    pub fn state_from(&self, t: f64, phase: &mut usize) -> State {
+        // A NaN `t` fails every comparison below and stays in phase `*phase` with d = NaN:
+        // a NaN state.
         if t < 0.0 {
             return State {
                 position: self.v0 * t,
@@ -175,10 +185,11 @@ impl Profile {
                 jerk: 0.0,
             };
         }
-        let mut k = 0;
+        let mut k = (*phase).min(6);
         while k < 6 && t >= self.t[k + 1] {
             k += 1;
         }
+        *phase = k;
         let jk = if t.is_nan() {
             f64::NAN
         } else {
@@ -231,7 +242,11 @@ enum Ramp {
 /// |        | none  | jerk  | 8    | |        | none | full | 17   |
 /// |        | none  | none  | 9    | |        |      |      |      |
 pub fn classify(tau: &[f64; 7]) -> Option<u8> {
-    let total: f64 = tau.iter().sum();
+    classify_with_total(tau, tau.iter().sum())
+}
+
+/// [`classify`] with the duration `total = τ1 + … + τ7` already known.
+fn classify_with_total(tau: &[f64; 7], total: f64) -> Option<u8> {
     if total.is_nan() || total <= 0.0 {
         return None;
     }

@@ -103,8 +103,22 @@ where
     Err(RootError::NoConvergence)
 }
 
+/// Stopping tolerances of [`safeguarded_halley`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct HalleyTolerance {
+    /// Stop after a Halley step of at most `step_rtol·|s|` (cubic convergence: the error
+    /// left is of the order of `step_rtol³`).
+    pub step_rtol: f64,
+    /// Stop after a Halley step whose predicted remaining error `|C|·|Δs|³` is at most
+    /// `predicted_rtol·|s|`, where `C = f″²/(4f′²) − f‴/(6f′)` is Halley's asymptotic
+    /// error constant at the iterate (needs `f‴`; a NaN third derivative disables it).
+    pub predicted_rtol: f64,
+    /// Stop when a step or the bracket is at most this wide (absolute).
+    pub xtol: f64,
+}
+
 /// Finds `s ∈ [lo, hi]` with `f(s) = 0` by Halley steps, where `f` returns
-/// `(value, first derivative, second derivative)`.
+/// `[value, f′, f″, f‴]` (`f‴` may be NaN when not known).
 ///
 /// The caller has proven the sign change analytically: `rising` means `f(lo) < 0 ≤ f(hi)`,
 /// otherwise `f(lo) > 0 ≥ f(hi)`; rounding near an end then only moves the result within
@@ -112,21 +126,19 @@ where
 /// bracket and at most half the step before last, else the Newton step under the same
 /// conditions, else bisection, so the bracket keeps shrinking.
 ///
-/// Stops when a Halley step is at most `step_rtol·|s|` (cubic convergence: the error left
-/// after that step is of the order of `step_rtol³`), or any step or the bracket is at most
-/// `xtol`, or `f` is exactly 0. Never stops on an iteration count: the cap only turns a
-/// (practically impossible) failure into [`RootError::NoConvergence`].
+/// Stops on the tolerances of [`HalleyTolerance`] or when `f` is exactly 0, never on an
+/// iteration count: the cap only turns a (practically impossible) failure into
+/// [`RootError::NoConvergence`].
 pub(crate) fn safeguarded_halley<F>(
     mut f: F,
     lo: f64,
     hi: f64,
     rising: bool,
     start: f64,
-    step_rtol: f64,
-    xtol: f64,
+    tol: HalleyTolerance,
 ) -> Result<f64, RootError>
 where
-    F: FnMut(f64) -> (f64, f64, f64),
+    F: FnMut(f64) -> [f64; 4],
 {
     let (mut neg, mut pos) = if rising { (lo, hi) } else { (hi, lo) };
     let mut s = if (lo..=hi).contains(&start) {
@@ -137,7 +149,7 @@ where
     let mut dx_old = 2.0 * (hi - lo).abs();
     let mut dx = dx_old;
     for _ in 0..MAX_ITER {
-        let (fs, d1, d2) = f(s);
+        let [fs, d1, d2, d3] = f(s);
         if fs == 0.0 {
             return Ok(s);
         }
@@ -155,19 +167,26 @@ where
             (halley, true)
         } else {
             let newton = s - fs / d1;
-            (
-                if accept(newton) {
-                    newton
-                } else {
-                    0.5 * (a + b)
-                },
-                false,
-            )
+            let next = if accept(newton) {
+                newton
+            } else {
+                0.5 * (a + b)
+            };
+            (next, false)
         };
         dx_old = dx;
         dx = (next - s).abs();
         s = next;
-        if (cubic && dx <= step_rtol * s.abs()) || dx <= xtol || b - a <= xtol {
+        if cubic {
+            // |C|·dx³ ≤ rtol·|s| with C = (3f″² − 2f′f‴)/(12f′²), free of divisions.
+            let predicted = (3.0 * d2 * d2 - 2.0 * d1 * d3).abs() * (dx * dx * dx);
+            if dx <= tol.step_rtol * s.abs()
+                || predicted <= tol.predicted_rtol * s.abs() * 12.0 * d1 * d1
+            {
+                return Ok(s);
+            }
+        }
+        if dx <= tol.xtol || b - a <= tol.xtol {
             return Ok(s);
         }
     }

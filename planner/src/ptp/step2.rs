@@ -63,10 +63,17 @@ impl Stretched {
 
     /// State at time `t`; outside `[0, duration]` the start or end state (at rest).
     pub fn state_at(&self, t: f64) -> State {
+        self.state_from(t, &mut 0)
+    }
+
+    /// [`Stretched::state_at`] with the phase cursor of [`Profile::state_from`]: exactly the
+    /// same result, without a phase search per call for non-decreasing times.
+    pub fn state_from(&self, t: f64, phase: &mut usize) -> State {
         let k = self.scale;
-        let s = self
-            .profile
-            .state_at((k * t.clamp(0.0, self.duration)).min(self.profile.duration()));
+        let s = self.profile.state_from(
+            (k * t.clamp(0.0, self.duration)).min(self.profile.duration()),
+            phase,
+        );
         State {
             position: s.position,
             velocity: k * s.velocity,
