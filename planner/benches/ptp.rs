@@ -2,8 +2,10 @@
 //! `calculate` on the same problems, in the same run.
 //!
 //! Problems: the thesis Fig. 4.1 example (case 3, closed form), a long move with a cruise
-//! phase (case 1), a short move whose peak velocity needs the Newton root solve (case 13)
-//! and a short move solved by the quadratic (4.13) (case 10).
+//! phase (case 1), a short move between different velocities whose peak velocity needs the
+//! root solve (case 13, the slowest path), a short rest-to-rest move (case 13 too, where the
+//! root's starting bound is already exact) and a short move solved by the quadratic (4.13)
+//! (case 10).
 //!
 //! Run with `cargo bench -p trajgen --bench ptp`.
 
@@ -27,6 +29,10 @@ fn problems() -> Vec<(&'static str, PtpProblem)> {
         (
             "short_newton",
             PtpProblem::new(0.05, 0.1, 0.3, PtpLimits::new(2.0, 10.0, 100.0)),
+        ),
+        (
+            "short_rest_to_rest",
+            PtpProblem::new(0.05, 0.0, 0.0, PtpLimits::new(2.0, 10.0, 100.0)),
         ),
         (
             "short_quadratic",

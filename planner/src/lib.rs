@@ -10,12 +10,21 @@
 //! assert!((p[0] - 1.0).abs() < 1e-12 && (p[1] - 1.0).abs() < 1e-12);
 //! ```
 
+pub mod cartesian_ptp;
 pub mod check;
 pub mod export;
+pub mod ik;
 pub mod job;
+pub mod lswb;
+pub mod motion;
+pub mod path;
+pub mod path_ik;
 pub mod plan;
 pub mod sampling;
+pub mod timing;
 pub mod trajectory;
+
+mod tensor;
 
 pub mod ptp;
 pub use trajgen_kinematics as kinematics;

@@ -6,10 +6,16 @@
 use std::fmt;
 use std::time::Instant;
 
+use crate::cartesian_ptp::{CartesianPtp, CartesianPtpError, CartesianWaypoint};
 use crate::check::{CheckLimits, CheckOptions, CheckReport, check};
 use crate::export::SampleTable;
+use crate::ik::IkSettings;
 use crate::job::{EventAt, Job, PlannerKind, Space, Target};
 use crate::kinematics::description::CartesianLimits;
+use crate::lswb::{
+    CartesianLswb, JointFit, JointLswb, LswbError, LswbOptions, LswbWaypoint, plan_cartesian,
+};
+use crate::motion::IkTrajectory;
 use crate::ptp::{JointMoveError, JointPath, PtpLimits};
 use crate::sampling::{SampleError, Samples, sample};
 use crate::trajectory::Trajectory;
@@ -59,6 +65,10 @@ pub enum PlanError {
     },
     /// A point-to-point move failed.
     Move(JointMoveError),
+    /// A Cartesian point-to-point motion failed.
+    Cartesian(Box<CartesianPtpError>),
+    /// A linear-segments-with-blends motion could not be planned.
+    Lswb(Box<LswbError>),
     /// Sampling failed.
     Sample(SampleError),
 }
@@ -75,6 +85,8 @@ impl fmt::Display for PlanError {
                 )
             }
             PlanError::Move(e) => write!(f, "{e}"),
+            PlanError::Cartesian(e) => write!(f, "{e}"),
+            PlanError::Lswb(e) => write!(f, "{e}"),
             PlanError::Sample(e) => write!(f, "{e}"),
         }
     }
@@ -120,11 +132,153 @@ pub fn joint_path<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<JointP
     JointPath::through(&waypoints, &limits).map_err(PlanError::Move)
 }
 
+/// The Cartesian point-to-point motion of a `ptp` job in Cartesian space: straight lines
+/// through its waypoints with its Cartesian limits, IK from its start configuration.
+pub fn cartesian_path<'k, K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &'k K,
+) -> Result<CartesianPtp<'k, K>, PlanError> {
+    let waypoints: Vec<CartesianWaypoint> = job
+        .waypoints
+        .iter()
+        .map(|w| match w.target.cartesian() {
+            Some(position) => Ok(CartesianWaypoint {
+                position,
+                rpy: w.rpy,
+            }),
+            None => Err(PlanError::Unsupported(
+                "a joint waypoint in a Cartesian job".into(),
+            )),
+        })
+        .collect::<Result<_, _>>()?;
+    let limits = cartesian_limits(job, robot.task().dim()).ok_or_else(|| {
+        PlanError::Cartesian(Box::new(CartesianPtpError::MissingLimit {
+            what: "velocity",
+        }))
+    })?;
+    let start = job.start_configuration(robot.joint_limits());
+    CartesianPtp::through(robot, &waypoints, &limits, &start, IkSettings::default())
+        .map_err(|e| PlanError::Cartesian(Box::new(e)))
+}
+
+/// The LSwB waypoints of a Cartesian job: position (and roll-pitch-yaw for pose robots), blend
+/// radius and transition of each.
+fn cartesian_lswb_waypoints<K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &K,
+) -> Result<Vec<LswbWaypoint>, PlanError> {
+    let pose = robot.task() == crate::TaskKind::Pose;
+    job.waypoints
+        .iter()
+        .map(|w| {
+            let Some(position) = w.target.cartesian() else {
+                return Err(PlanError::Unsupported(
+                    "a joint waypoint in a Cartesian job".into(),
+                ));
+            };
+            let mut point = position.to_vec();
+            if pose {
+                // Job::validate requires rpy on pose robots; a missing one is reported here
+                // rather than planned with a made-up orientation.
+                let Some(rpy) = w.rpy else {
+                    return Err(PlanError::Unsupported(
+                        "a pose robot's waypoint without rpy".into(),
+                    ));
+                };
+                point.extend_from_slice(&rpy);
+            }
+            Ok(LswbWaypoint::new(point, w.blend, w.transition))
+        })
+        .collect()
+}
+
+/// IK settings for LSwB motions: the default ones with a step tolerance far below rounding, so
+/// that the polish of every evaluation reaches the rounding level instead of stopping at the
+/// default `1e-14` step (the checker's differences of the sampled positions amplify what is
+/// left; at a limit held over a whole stencil, `1e-14` of IK error is a visible excess).
+pub fn lswb_ik_settings() -> IkSettings {
+    IkSettings {
+        step_tolerance: 1e-18,
+        ..IkSettings::default()
+    }
+}
+
+/// The Cartesian LSwB motion of an `lswb` job in Cartesian space (thesis Sec. 4.3): segments
+/// and blends through its waypoints with its Cartesian limits, mapped to the joints by IK from
+/// its start configuration, with pieces slowed where the joint limits require it
+/// ([`crate::lswb::plan_cartesian`]). Also returns how it was fitted into the joint limits; the
+/// times it passes the waypoints are `traj.motion().lswb().arrival_times()`.
+pub fn cartesian_lswb<'k, K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &'k K,
+) -> Result<(IkTrajectory<'k, K, CartesianLswb>, JointFit), PlanError> {
+    let waypoints = cartesian_lswb_waypoints(job, robot)?;
+    let task = robot.task();
+    let limits = cartesian_limits(job, task.dim()).ok_or_else(|| {
+        PlanError::Lswb(Box::new(LswbError::InvalidLimit {
+            axis: 0,
+            what: "velocity",
+            value: f64::NAN,
+        }))
+    })?;
+    let joint = job.effective_joint_limits(robot.joint_limits());
+    let start = job.start_configuration(robot.joint_limits());
+    plan_cartesian(
+        robot,
+        &waypoints,
+        &limits,
+        &joint,
+        &start,
+        lswb_ik_settings(),
+        &LswbOptions::default(),
+    )
+    .map_err(|e| PlanError::Lswb(Box::new(e)))
+}
+
+/// The joint-space LSwB motion of an `lswb` job in joint space (Sec. 4.4): segments and blends
+/// through its joint waypoints with its effective joint limits.
+pub fn joint_lswb<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<JointLswb, PlanError> {
+    let limits = job.effective_joint_limits(robot.joint_limits());
+    // Every joint needs all three limits (reported by joint as for ptp).
+    ptp_limits(&limits)?;
+    let waypoints: Vec<LswbWaypoint> = job
+        .waypoints
+        .iter()
+        .map(|w| match &w.target {
+            Target::Joints(q) => Ok(LswbWaypoint::new(q.clone(), w.blend, w.transition)),
+            _ => Err(PlanError::Unsupported(
+                "a Cartesian waypoint in a joint-space job".into(),
+            )),
+        })
+        .collect::<Result<_, _>>()?;
+    JointLswb::plan(&waypoints, &limits).map_err(|e| PlanError::Lswb(Box::new(e)))
+}
+
 /// Plan a job that [`Job::validate`] accepted for `robot`.
 pub fn plan<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<Plan, PlanError> {
     let started = Instant::now();
-    let path = match (job.planner, job.space) {
-        (PlannerKind::Ptp, Space::Joint) => joint_path(job, robot)?,
+    let count = job.waypoints.len();
+    let (traj, arrivals): (Box<dyn Trajectory + '_>, Vec<f64>) = match (job.planner, job.space) {
+        (PlannerKind::Ptp, Space::Joint) => {
+            let path = joint_path(job, robot)?;
+            let arrivals = (0..count).map(|k| path.arrival_time(k)).collect();
+            (Box::new(path), arrivals)
+        }
+        (PlannerKind::Ptp, Space::Cartesian) => {
+            let path = cartesian_path(job, robot)?;
+            let arrivals = (0..count).map(|k| path.arrival_time(k)).collect();
+            (Box::new(path), arrivals)
+        }
+        (PlannerKind::Lswb, Space::Cartesian) => {
+            let (traj, _fit) = cartesian_lswb(job, robot)?;
+            let arrivals = traj.motion().lswb().arrival_times().to_vec();
+            (Box::new(traj), arrivals)
+        }
+        (PlannerKind::Lswb, Space::Joint) => {
+            let motion = joint_lswb(job, robot)?;
+            let arrivals = motion.lswb().arrival_times().to_vec();
+            (Box::new(motion), arrivals)
+        }
         (planner, space) => {
             let space = Space::ALL
                 .iter()
@@ -136,13 +290,13 @@ pub fn plan<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<Plan, PlanEr
             )));
         }
     };
-    let samples = sample(&path, robot, job.sample_rate).map_err(PlanError::Sample)?;
+    let samples = sample(&traj, robot, job.sample_rate).map_err(PlanError::Sample)?;
     let table = SampleTable::from_samples(&samples);
     let report = check(&table, &check_limits(job, robot), &CheckOptions::default());
-    let events = event_times(job, &path, &samples);
+    let events = event_times(job, &arrivals, &samples);
     Ok(Plan {
         planner: job.planner,
-        duration: path.duration(),
+        duration: traj.duration(),
         compute_ms: started.elapsed().as_secs_f64() * 1e3,
         samples,
         report,
@@ -166,21 +320,20 @@ fn ptp_limits(limits: &[JointLimits]) -> Result<Vec<PtpLimits>, PlanError> {
         .collect()
 }
 
-/// Times of the job's events: on arrival at a waypoint, or at a fraction of the duration of
-/// the segment leaving it.
-fn event_times(job: &Job, path: &JointPath, samples: &Samples) -> Vec<EventTime> {
+/// Times of the job's events: on arrival at a waypoint (`arrivals[k]`), or at a fraction of
+/// the duration of the segment leaving it.
+fn event_times(job: &Job, arrivals: &[f64], samples: &Samples) -> Vec<EventTime> {
     let waypoints = job.waypoints.len();
     let times = samples.times();
     let mut out = Vec::new();
     for (k, w) in job.waypoints.iter().enumerate() {
         for e in &w.events {
             let time = match e.at {
-                EventAt::Arrival => path.arrival_time(k),
+                EventAt::Arrival => arrivals[k],
                 EventAt::Fraction(f) if k + 1 < waypoints => {
-                    let start = path.arrival_time(k);
-                    start + f * (path.arrival_time(k + 1) - start)
+                    arrivals[k] + f * (arrivals[k + 1] - arrivals[k])
                 }
-                EventAt::Fraction(_) => path.arrival_time(k),
+                EventAt::Fraction(_) => arrivals[k],
             };
             let sample = times
                 .partition_point(|&t| t < time)

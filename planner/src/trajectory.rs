@@ -11,6 +11,7 @@
 //! where `H(a, b)ᵢ = Σⱼₖ Hᵢⱼₖ aⱼ bₖ` and `T(a, b, c)ᵢ = Σⱼₖₗ Tᵢⱼₖₗ aⱼ bₖ cₗ` run over the full
 //! symmetric tensors.
 
+use crate::tensor::{hessian_form, third_form};
 use crate::{Kinematics, TaskDerivatives};
 
 /// Joint positions and their first three time derivatives at one instant.
@@ -240,34 +241,9 @@ pub fn task_state<K: Kinematics + ?Sized>(
             a += jac * qdd[j];
             jk += jac * qddd[j];
         }
-        // H(qd, qd) and H(qdd, qd) over the unique entries j ≤ k.
-        let (mut h_vv, mut h_av) = (0.0, 0.0);
-        for j in 0..n {
-            let hjj = d.hessian(i, j, j);
-            h_vv += hjj * qd[j] * qd[j];
-            h_av += hjj * qdd[j] * qd[j];
-            for k in j + 1..n {
-                let h = d.hessian(i, j, k);
-                h_vv += 2.0 * h * qd[j] * qd[k];
-                h_av += h * (qdd[j] * qd[k] + qdd[k] * qd[j]);
-            }
-        }
-        // T(qd, qd, qd) over the unique entries j ≤ k ≤ l with multiplicity 1, 3 or 6.
-        let mut t_vvv = 0.0;
-        for j in 0..n {
-            for k in j..n {
-                for l in k..n {
-                    let mult = if j == l {
-                        1.0
-                    } else if j == k || k == l {
-                        3.0
-                    } else {
-                        6.0
-                    };
-                    t_vvv += mult * d.third(i, j, k, l) * qd[j] * qd[k] * qd[l];
-                }
-            }
-        }
+        let h_vv = hessian_form(d, i, qd, qd);
+        let h_av = hessian_form(d, i, qdd, qd);
+        let t_vvv = third_form(d, i, qd);
         out.xd[i] = v;
         out.xdd[i] = a + h_vv;
         out.xddd[i] = jk + 3.0 * h_av + t_vvv;

@@ -172,3 +172,44 @@ fn ptp_prints_the_thesis_example() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("too short"));
 }
+
+/// The straight line (6.2) as a Cartesian point-to-point job: the 1-D optimum (≈ 1.590 s),
+/// feasible with every ratio ≤ 1, and `trajtui check` accepts the CSV.
+#[test]
+fn straight_line_cartesian_job_plans_feasible_and_check_accepts_its_csv() {
+    let dir = scratch("line");
+    let csv = dir.join("line.csv");
+    let csv_arg = csv.to_string_lossy().into_owned();
+    let o = trajtui(&[
+        "plan",
+        "robots/jobs/straight-line.toml",
+        "-o",
+        &csv_arg,
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = json(&o);
+    assert_eq!(s["feasible"], true);
+    let duration = s["duration"].as_f64().unwrap_or(f64::NAN);
+    assert!((duration - 1.5902).abs() < 1e-4, "duration {duration}");
+    for key in [
+        "joint_velocity",
+        "joint_acceleration",
+        "joint_jerk",
+        "cartesian_velocity",
+        "cartesian_acceleration",
+        "cartesian_jerk",
+    ] {
+        let r = s["max_ratio"][key].as_f64().unwrap_or(f64::NAN);
+        assert!(r <= 1.0, "{key} = {r}");
+    }
+    let o = trajtui(&[
+        "check",
+        "robots/scorbot.toml",
+        &csv_arg,
+        "--job",
+        "robots/jobs/straight-line.toml",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
+}

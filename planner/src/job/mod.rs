@@ -15,6 +15,10 @@
 //! space = "joint"             # "cartesian" | "joint" (default "cartesian"; pcm is always cartesian)
 //! sample_rate = 2000.0        # Hz, > 0 (default 2000, the thesis's setpoint rate)
 //! seed = 1                    # integer >= 0 for planners with randomness (default 0)
+//! start_joints = [0.0, 0.5, -1.0]  # Cartesian jobs: the joint configuration inverse kinematics
+//!                             # starts from, which picks the arm's branch (elbow up or down);
+//!                             # one value per joint inside the position limits (default: every
+//!                             # joint at 0, moved into its limits)
 //!
 //! [limits.cartesian]          # optional process limits (5.4): a scalar (every task axis) or one
 //! velocity = 0.37             # positive value per task axis (3 for position robots, 6 for pose)
@@ -57,7 +61,7 @@ use std::path::{Path, PathBuf};
 
 pub use error::{JobError, JobErrorKind};
 
-use trajgen_kinematics::description::LoadOptions;
+use trajgen_kinematics::description::{JointLimits, LoadOptions};
 
 /// Which planner a job asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -292,6 +296,8 @@ pub struct Job {
     pub sample_rate: f64,
     /// Seed for planners with randomness.
     pub seed: u64,
+    /// `start_joints`: where inverse kinematics starts in a Cartesian job.
+    pub start_joints: Option<Vec<f64>>,
     /// Process limits, if the job gives them.
     pub cartesian: Option<CartesianLimits>,
     /// Actuator limit overrides.
@@ -305,6 +311,21 @@ pub struct Job {
 }
 
 impl Job {
+    /// The configuration inverse kinematics starts from: `start_joints`, or every joint at 0
+    /// moved into its position limits.
+    pub fn start_configuration(&self, limits: &[JointLimits]) -> Vec<f64> {
+        match &self.start_joints {
+            Some(q) => q.clone(),
+            None => limits
+                .iter()
+                .map(|l| match l.position {
+                    Some([lo, hi]) => 0.0f64.clamp(lo, hi),
+                    None => 0.0,
+                })
+                .collect(),
+        }
+    }
+
     /// Read and check a job file (everything that needs no robot).
     pub fn from_file(path: &Path) -> Result<Job, JobError> {
         let bytes = std::fs::read(path).map_err(|e| {

@@ -519,6 +519,10 @@ pub(super) fn parse(text: &str, path: &Path) -> Result<Job, JobError> {
         }
         None => 0,
     };
+    let start_joints = match &raw.start_joints {
+        Some(j) => Some(ctx.numbers(j, "start_joints", None, "one value per joint")?),
+        None => None,
+    };
     let limits = raw.limits.as_ref();
     let cartesian = match limits.and_then(|l| l.cartesian.as_ref()) {
         Some(c) => Some(ctx.cartesian(c)?),
@@ -645,6 +649,7 @@ pub(super) fn parse(text: &str, path: &Path) -> Result<Job, JobError> {
         space,
         sample_rate,
         seed,
+        start_joints,
         cartesian,
         joint,
         waypoints,

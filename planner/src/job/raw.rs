@@ -14,6 +14,7 @@ pub(crate) struct RawJob {
     pub space: Option<Spanned<String>>,
     pub sample_rate: Option<Spanned<f64>>,
     pub seed: Option<Spanned<u64>>,
+    pub start_joints: Option<Spanned<Vec<f64>>>,
     pub limits: Option<RawLimits>,
     pub waypoints: Option<Vec<Spanned<RawWaypoint>>>,
     pub path: Option<Spanned<toml::Table>>,

@@ -85,33 +85,14 @@ impl Job {
             }
         }
 
+        if let Some(q) = &self.start_joints {
+            self.check_joint_values(q, "start_joints", limits)?;
+        }
         for (i, w) in self.waypoints.iter().enumerate() {
             let base = format!("waypoints[{i}]");
             match &w.target {
                 Target::Joints(q) => {
-                    let key = format!("{base}.joints");
-                    if q.len() != dof {
-                        return Err(self.error(
-                            &key,
-                            JobErrorKind::Count,
-                            format!("{} joint values, but the robot has {dof} joints", q.len()),
-                        ));
-                    }
-                    for (j, (v, l)) in q.iter().zip(limits).enumerate() {
-                        if let Some([lo, hi]) = l.position
-                            && !(lo..=hi).contains(v)
-                        {
-                            return Err(self.error(
-                                &key,
-                                JobErrorKind::Value,
-                                format!(
-                                    "joint {} value {v} is outside its position limits [{lo}, {hi}] \
-                                     (key {key}[{j}])",
-                                    j + 1
-                                ),
-                            ));
-                        }
-                    }
+                    self.check_joint_values(q, &format!("{base}.joints"), limits)?;
                 }
                 Target::Position(_) | Target::Cylindrical { .. } => match (task, w.rpy) {
                     (TaskKind::Pose, None) => {
@@ -182,5 +163,38 @@ impl Job {
                 jerk: pick(&self.joint.jerk, j, l.jerk),
             })
             .collect()
+    }
+
+    /// One value per joint, each inside its position limits.
+    fn check_joint_values(
+        &self,
+        q: &[f64],
+        key: &str,
+        limits: &[JointLimits],
+    ) -> Result<(), JobError> {
+        let dof = limits.len();
+        if q.len() != dof {
+            return Err(self.error(
+                key,
+                JobErrorKind::Count,
+                format!("{} joint values, but the robot has {dof} joints", q.len()),
+            ));
+        }
+        for (j, (v, l)) in q.iter().zip(limits).enumerate() {
+            if let Some([lo, hi]) = l.position
+                && !(lo..=hi).contains(v)
+            {
+                return Err(self.error(
+                    key,
+                    JobErrorKind::Value,
+                    format!(
+                        "joint {} value {v} is outside its position limits [{lo}, {hi}] \
+                         (key {key}[{j}])",
+                        j + 1
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 }

@@ -1,0 +1,96 @@
+//! Typed errors of the LSwB planner. Waypoints are numbered from 1 in messages (the fields hold
+//! 0-based indices into the caller's waypoint list); segment `k` runs from waypoint `k` to the
+//! next one kept.
+
+use thiserror::Error;
+
+use crate::motion::MotionError;
+use crate::ptp::PtpError;
+
+/// Why a linear-segments-with-blends motion could not be planned (thesis Sec. 4.3).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum LswbError {
+    /// Fewer than two waypoints were given.
+    #[error("linear segments with blends need at least 2 waypoints, got {0}")]
+    TooFewWaypoints(usize),
+    /// After coincident waypoints were dropped, fewer than two distinct ones remain.
+    #[error("all {0} waypoints coincide: there is no segment to travel")]
+    AllCoincident(usize),
+    /// A waypoint has the wrong number of coordinates.
+    #[error("waypoint {}: {got} coordinates, expected {expected}", .waypoint + 1)]
+    Dimension {
+        /// Waypoint, 0-based.
+        waypoint: usize,
+        /// Coordinates expected (task axes or joints).
+        expected: usize,
+        /// Coordinates given.
+        got: usize,
+    },
+    /// A waypoint coordinate is NaN or infinite.
+    #[error("waypoint {}: coordinate {} is {value}, not a finite number", .waypoint + 1, .axis + 1)]
+    NonFinite {
+        /// Waypoint, 0-based.
+        waypoint: usize,
+        /// Coordinate, 0-based.
+        axis: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// A blend radius is negative, NaN or infinite.
+    #[error("waypoint {}: blend radius {radius} must be finite and >= 0", .waypoint + 1)]
+    InvalidRadius {
+        /// Waypoint, 0-based.
+        waypoint: usize,
+        /// The radius given.
+        radius: f64,
+    },
+    /// A velocity, acceleration or jerk limit is missing, or not finite and positive.
+    #[error("axis {}: {what} limit {value} must be finite and > 0 (missing limits read as NaN)", .axis + 1)]
+    InvalidLimit {
+        /// Axis (task axis or joint), 0-based.
+        axis: usize,
+        /// `"velocity"`, `"acceleration"` or `"jerk"`.
+        what: &'static str,
+        /// The value given (NaN when missing).
+        value: f64,
+    },
+    /// A limit list has the wrong length.
+    #[error("{what} limits: {got} values for {expected} axes (give one, or one per axis)")]
+    LimitCount {
+        /// `"velocity"`, `"acceleration"` or `"jerk"`.
+        what: &'static str,
+        /// Axes of the motion.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+    /// The one-dimensional profile of a linear segment failed.
+    #[error("segment from waypoint {} to {}: {error}", .from + 1, .to + 1)]
+    Segment {
+        /// Waypoint the segment starts at, 0-based.
+        from: usize,
+        /// Waypoint it ends at, 0-based.
+        to: usize,
+        /// The profile error.
+        error: PtpError,
+    },
+    /// A blend came out with no positive speed (never expected: the waypoint checks keep a
+    /// line of positive length between every blend and a stop).
+    #[error("waypoint {}: the blend speed came out as {speed}, not positive", .waypoint + 1)]
+    BlendSpeed {
+        /// Waypoint, 0-based.
+        waypoint: usize,
+        /// The speed.
+        speed: f64,
+    },
+    /// The acceleration compensation is outside `[5, 15/2]`.
+    #[error("acceleration compensation kappa = {0} must lie in [5, 7.5]")]
+    InvalidKappa(f64),
+    /// Inverse kinematics along the Cartesian motion failed.
+    #[error("{0}")]
+    Ik(Box<MotionError>),
+    /// The speed planning of Fig. 4.3 did not settle (never expected; reported rather than
+    /// looping).
+    #[error("the segment speeds did not settle after {0} recalculations")]
+    NoConvergence(usize),
+}
