@@ -502,3 +502,31 @@ fn durations_match_ruckig() {
     );
     assert!(worst <= 1e-6, "{worst_pb:?}");
 }
+
+/// Short moves with v0 = ve (rest to rest and equal cruise-in/out speeds) take the closed-form
+/// cubic of (4.16); the end position is as exact as the root-solved cases (worst 5.3e-12
+/// relative, at x = 3.7e-9 passing at half vmax, where the profile's own accumulation of
+/// `vlo·τ` terms dominates; the Halley path gives the same).
+#[test]
+fn equal_end_velocities_short_moves_are_exact() {
+    let mut worst = 0.0f64;
+    for e in -8..=3 {
+        for v in [0.0, 0.1, 0.5] {
+            let limits = PtpLimits::new(2.0, 10.0f64.powi(e.max(-2)), 100.0);
+            let x = 10f64.powi(e) * 0.37;
+            let pb = PtpProblem::new(x, v * limits.vmax, v * limits.vmax, limits);
+            let p = solve(&pb);
+            if p.case() >= 10 {
+                let end = p.state_at(p.duration());
+                worst = worst.max(((end.position - x) / x).abs());
+                if let Err(msg) = check_profile(&pb, &p) {
+                    panic!("{pb:?}: {msg}");
+                }
+            }
+        }
+    }
+    assert!(
+        worst <= 1e-11,
+        "worst relative end-position error {worst:e}"
+    );
+}

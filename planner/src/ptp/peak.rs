@@ -117,6 +117,12 @@ fn neither_at_amax(xs: f64, vlo: f64, c: f64, m: f64, hi: f64) -> Result<f64, Pt
     //   Q(s) = c s⁴ − 2X s³ + c² s² − 4·vlo·X s + X² − m² c,  X = x√j,
     // and Q = (L − R)(L + R) has the opposite sign of g, since L − R < 0. L is
     // increasing, so L ≤ 0 on the whole bracket once it holds at its upper end.
+    if c == 0.0 {
+        // v0 = ve (rest to rest among them): u = s, so g = 2(2·vlo + s²)s − x√j and the
+        // root is that of the depressed cubic s³ + 2·vlo·s = x√j/2, in closed form
+        // ((4.16) with τ1 = τ5). Within a few ulps: [`cbrt_positive`] is accurate to rounding.
+        return Ok(depressed_cubic_root(2.0 * vlo, 0.5 * xs, PRECISE).clamp(0.0, hi));
+    }
     let start = cubic_bound(xs, vlo, c).min(hi);
     if (2.0 * vlo + start * start) * start <= xs {
         let (k3, k2, k1, k0) = (-2.0 * xs, c * c, -4.0 * vlo * xs, xs * xs - m * m * c);
@@ -156,7 +162,7 @@ fn neither_at_amax(xs: f64, vlo: f64, c: f64, m: f64, hi: f64) -> Result<f64, Pt
 /// the other, d ≥ (2s³ + (4·vlo − c)·s)/√j: the root of that cubic bounds the true root
 /// from above (with a margin for its own rounding).
 fn cubic_bound(xs: f64, vlo: f64, c: f64) -> f64 {
-    depressed_cubic_root(0.5 * (4.0 * vlo - c), 0.5 * xs) * (1.0 + START_MARGIN)
+    depressed_cubic_root(0.5 * (4.0 * vlo - c), 0.5 * xs, ROUGH) * (1.0 + START_MARGIN)
 }
 
 /// The bracketed Halley solve shared by the root regimes; `rising` as in
@@ -178,30 +184,37 @@ where
     })
 }
 
-/// Relative margin added to the cubic bound so that its rounding (about 1e-12, see
+/// Relative margin added to the cubic bound so that its error (≲ 2e-12 with [`ROUGH`], see
 /// [`cbrt_positive`]) can never put it below the root it bounds.
 const START_MARGIN: f64 = 1e-10;
 
 /// The real root of `s³ + p·s − q = 0` for `p ≥ 0`, `q > 0` (Cardano; one real root),
 /// in the cancellation-free form `s = q / (r² + p/3 + (p/(3r))²)`, `r³ = q/2 + √(q²/4 + p³/27)`
-/// (the usual `r − p/(3r)` loses all digits when `p³ ≫ q²`). Relative error ≲ 1e-11.
-fn depressed_cubic_root(p: f64, q: f64) -> f64 {
-    let r = cbrt_positive(0.5 * q + (0.25 * q * q + p * p * p / 27.0).sqrt());
+/// (the usual `r − p/(3r)` loses all digits when `p³ ≫ q²`). Relative error: that of the
+/// cube root with `steps` Halley steps ([`cbrt_positive`]), plus a few ulps.
+fn depressed_cubic_root(p: f64, q: f64, steps: usize) -> f64 {
+    let r = cbrt_positive(0.5 * q + (0.25 * q * q + p * p * p / 27.0).sqrt(), steps);
     let k = p / (3.0 * r);
     let s = q / (r * r + p / 3.0 + k * k);
     if s.is_finite() { s } else { 0.0 }
 }
 
+/// Halley steps of [`cbrt_positive`] for a result accurate to rounding.
+const PRECISE: usize = 3;
+
+/// Halley steps of [`cbrt_positive`] for a start value (relative error ≲ 2e-12).
+const ROUGH: usize = 2;
+
 /// Cube root of `w > 0`: an initial guess from the exponent bits (within about 6 %) and
-/// two Halley steps, each of which cubes the relative error (times 2/3): ≲ 2e-12 relative.
-/// Several times cheaper than a correctly rounded `cbrt`, and only used for a start value.
-/// Subnormal, huge or non-finite `w` take [`f64::cbrt`].
-fn cbrt_positive(w: f64) -> f64 {
+/// `steps` Halley steps, each of which cubes the relative error (times 2/3): about 1e-4,
+/// 2e-12, then rounding (a few ulps). Several times cheaper than the correctly rounded `cbrt`
+/// of the platform library. Subnormal, huge or non-finite `w` take [`f64::cbrt`].
+fn cbrt_positive(w: f64, steps: usize) -> f64 {
     if !(f64::MIN_POSITIVE..=1e300).contains(&w) {
         return w.cbrt();
     }
     let mut r = f64::from_bits(w.to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
-    for _ in 0..2 {
+    for _ in 0..steps {
         let r3 = r * r * r;
         r *= (r3 + 2.0 * w) / (2.0 * r3 + w);
     }
@@ -214,15 +227,20 @@ mod tests {
 
     #[test]
     fn fast_cube_root_is_accurate_over_all_magnitudes() {
-        let mut worst = 0.0f64;
+        let (mut worst, mut rough) = (0.0f64, 0.0f64);
         for e in -300..300 {
             for m in 0..64 {
                 let w = (1.0 + m as f64 / 64.0) * 10f64.powi(e);
-                let r = cbrt_positive(w);
-                worst = worst.max(((r - w.cbrt()) / w.cbrt()).abs());
+                let exact = w.cbrt();
+                worst = worst.max(((cbrt_positive(w, PRECISE) - exact) / exact).abs());
+                rough = rough.max(((cbrt_positive(w, ROUGH) - exact) / exact).abs());
             }
         }
-        assert!(worst < 0.1 * START_MARGIN, "worst relative error {worst:e}");
+        assert!(worst < 8.0 * f64::EPSILON, "worst relative error {worst:e}");
+        assert!(
+            rough < 0.1 * START_MARGIN,
+            "rough: worst relative error {rough:e}"
+        );
     }
 
     #[test]
@@ -234,7 +252,7 @@ mod tests {
             (1e-9, 3.0),
             (4.0, 1e-300),
         ] {
-            let s = depressed_cubic_root(p, q);
+            let s = depressed_cubic_root(p, q, PRECISE);
             let residual = s * s * s + p * s - q;
             assert!(
                 residual.abs() <= 1e-10 * q,
