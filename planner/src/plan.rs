@@ -13,7 +13,8 @@ use crate::ik::IkSettings;
 use crate::job::{EventAt, Job, PlannerKind, Space, Target};
 use crate::kinematics::description::CartesianLimits;
 use crate::lswb::{
-    CartesianLswb, JointFit, JointLswb, LswbError, LswbOptions, LswbWaypoint, plan_cartesian,
+    CartesianLswb, JointFit, JointLswb, LswbError, LswbOptions, LswbWaypoint, PieceKind,
+    plan_cartesian,
 };
 use crate::motion::IkTrajectory;
 use crate::ptp::{JointMoveError, JointPath, PtpLimits};
@@ -36,6 +37,9 @@ pub struct Plan {
     pub report: CheckReport,
     /// The job's I/O events with their times and sample indices.
     pub events: Vec<EventTime>,
+    /// What the planner changed in the task to make it plannable, one sentence each (LSwB:
+    /// waypoint adjustments of Sec. 4.3, pieces slowed to keep the joint limits).
+    pub notes: Vec<String>,
 }
 
 /// When an I/O event fires in the planned trajectory.
@@ -258,6 +262,7 @@ pub fn joint_lswb<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<JointL
 pub fn plan<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<Plan, PlanError> {
     let started = Instant::now();
     let count = job.waypoints.len();
+    let mut notes = Vec::new();
     let (traj, arrivals): (Box<dyn Trajectory + '_>, Vec<f64>) = match (job.planner, job.space) {
         (PlannerKind::Ptp, Space::Joint) => {
             let path = joint_path(job, robot)?;
@@ -270,12 +275,26 @@ pub fn plan<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<Plan, PlanEr
             (Box::new(path), arrivals)
         }
         (PlannerKind::Lswb, Space::Cartesian) => {
-            let (traj, _fit) = cartesian_lswb(job, robot)?;
-            let arrivals = traj.motion().lswb().arrival_times().to_vec();
+            let (traj, fit) = cartesian_lswb(job, robot)?;
+            let lswb = traj.motion().lswb();
+            notes.extend(lswb.adjustments().iter().map(ToString::to_string));
+            notes.extend(fit.slowed.iter().map(|p| {
+                let piece = match p.kind {
+                    PieceKind::Segment => format!("the segment from waypoint {}", p.waypoint + 1),
+                    PieceKind::Blend => format!("the blend at waypoint {}", p.waypoint + 1),
+                };
+                format!(
+                    "{piece} is slowed to keep the joint limits (time factor {:.4}, velocity \
+                     limit factor {:.4})",
+                    p.time, p.velocity
+                )
+            }));
+            let arrivals = lswb.arrival_times().to_vec();
             (Box::new(traj), arrivals)
         }
         (PlannerKind::Lswb, Space::Joint) => {
             let motion = joint_lswb(job, robot)?;
+            notes.extend(motion.lswb().adjustments().iter().map(ToString::to_string));
             let arrivals = motion.lswb().arrival_times().to_vec();
             (Box::new(motion), arrivals)
         }
@@ -301,6 +320,7 @@ pub fn plan<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<Plan, PlanEr
         samples,
         report,
         events,
+        notes,
     })
 }
 

@@ -12,7 +12,7 @@ use trajgen::plan::{EventTime, plan};
 use crate::cli::PlanArgs;
 use crate::error::{Failure, written};
 
-/// The JSON summary of SPEC.md §4, plus the events.
+/// The JSON summary of SPEC.md §4, plus the events and the planner's notes.
 #[derive(Debug, Serialize)]
 struct Summary<'a> {
     planner: &'static str,
@@ -22,6 +22,8 @@ struct Summary<'a> {
     max_ratio: &'a MaxRatio,
     feasible: bool,
     events: &'a [EventTime],
+    /// What the planner changed (LSwB waypoint adjustments, slowed pieces).
+    notes: &'a [String],
 }
 
 /// Where the events of `output` go: `traj.csv` → `traj.events.csv`.
@@ -47,6 +49,7 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
         max_ratio: &result.report.max_ratio,
         feasible: result.report.feasible,
         events: &result.events,
+        notes: &result.notes,
     };
     let text = if args.json {
         serde_json::to_string(&summary).map_err(|e| Failure::File(e.to_string()))?
@@ -63,6 +66,9 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
                 format!("INFEASIBLE: {}", result.report)
             }
         );
+        for n in summary.notes {
+            t.push_str(&format!("\nnote: {n}"));
+        }
         for e in summary.events {
             t.push_str(&format!(
                 "\nevent {} (waypoint {}): t = {:.6} s, sample {}",

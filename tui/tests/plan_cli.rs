@@ -213,3 +213,17 @@ fn straight_line_cartesian_job_plans_feasible_and_check_accepts_its_csv() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// LSwB through the command line: the thesis pick and place (Table 6.4) is feasible, faster
+/// than the thesis's 5.8325 s, and the summary lists what the planner changed.
+#[test]
+fn pick_and_place_lswb_plans_feasible_with_notes() {
+    let o = trajtui(&["plan", "robots/jobs/pick-and-place.toml", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = json(&o);
+    assert_eq!(s["planner"], "lswb");
+    assert_eq!(s["feasible"], true);
+    let duration = s["duration"].as_f64().unwrap_or(f64::NAN);
+    assert!(duration < 5.8325, "duration {duration}");
+    assert!(s["notes"].is_array(), "{s}");
+}
