@@ -14,10 +14,12 @@ pub enum IkFailure {
     /// The target is reachable from the seed only with a joint outside its position limits:
     /// the iteration stalled against the limits, and without them it converges.
     #[error(
-        "the target is reachable only with joint {joint} outside its limits (it would be at {value})"
+        "the target is reachable only with joint {} outside its limits (it would be at {value})",
+        .joint + 1
     )]
     JointLimit {
-        /// Index of the joint whose limit blocks the solution (the one furthest outside).
+        /// Index (0-based; 1-based in the message) of the joint whose limit blocks the solution
+        /// (the one furthest outside).
         joint: usize,
         /// Its value in the solution found without limits.
         value: f64,
@@ -40,9 +42,12 @@ pub enum IkFailure {
         got: usize,
     },
     /// A joint's position limits are not finite-or-absent with lower ≤ upper.
-    #[error("joint {joint} has invalid position limits (lower must not exceed upper)")]
+    #[error(
+        "joint {} has invalid position limits (lower must not exceed upper)",
+        .joint + 1
+    )]
     InvalidLimits {
-        /// Index of the joint.
+        /// Index of the joint (0-based; 1-based in the message).
         joint: usize,
     },
     /// A setting is out of its domain.
