@@ -1,106 +1,24 @@
-//! A robust bracketed scalar root solve: safeguarded Newton with bisection fallback
-//! (the classic `rtsafe` scheme).
+//! A robust bracketed scalar root solve: safeguarded Halley steps with Newton and bisection
+//! fallbacks (the `rtsafe` scheme with a third-order step; with `f″ = 0` the steps are
+//! Newton steps).
 //!
 //! The bracket always contains a sign change; every iterate that leaves the bracket, or
 //! that does not shrink the step fast enough, is replaced by a bisection step, so the
 //! bracket width at least halves every two iterations. The loop stops on a tolerance
-//! (step or bracket width below `xtol`, or an exact zero), never on an iteration count:
-//! the iteration cap only turns a (practically impossible) failure into an error.
+//! (a step, the bracket, or the predicted error, see [`HalleyTolerance`]), never on an
+//! iteration count: the iteration cap only turns a (practically impossible) failure into an
+//! error.
 
 /// Maximum number of iterations before giving up with an error. With the bisection
 /// safeguard this allows a bracket reduction far below `f64` resolution, so hitting it
 /// means the function is not continuous (a bug), never "slow convergence".
 const MAX_ITER: usize = 400;
 
-/// The root solve failed: no sign change on the bracket, or no convergence.
+/// The root solve failed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum RootError {
-    /// `f(lo)` and `f(hi)` have the same strict sign (or one is NaN).
-    NotBracketed,
     /// The tolerance was not met within [`MAX_ITER`] iterations.
     NoConvergence,
-}
-
-/// Finds `s ∈ [lo, hi]` with `f(s) = 0`, where `f` returns `(value, derivative)` and
-/// `f_lo = f(lo)`, `f_hi = f(hi)` (values the caller already has, or `None` to evaluate
-/// them) have opposite signs; a zero at either end is returned as is.
-///
-/// `start` is the first iterate; it may be an end of the bracket (Newton from the end on
-/// the convex side converges monotonically). `None` starts at the secant point of the
-/// bracket. Stops when the last step or the bracket is at most `xtol` wide, or `f` is
-/// exactly 0.
-///
-/// `known_bracket`: the caller has proven the sign change analytically; if rounding in
-/// `f` makes both ends show the same sign, the root is within rounding of an end, and
-/// the end with the smaller `|f|` is returned instead of [`RootError::NotBracketed`].
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn safeguarded_newton<F>(
-    mut f: F,
-    lo: f64,
-    hi: f64,
-    f_lo: Option<f64>,
-    f_hi: Option<f64>,
-    start: Option<f64>,
-    xtol: f64,
-    known_bracket: bool,
-) -> Result<f64, RootError>
-where
-    F: FnMut(f64) -> (f64, f64),
-{
-    let flo = f_lo.unwrap_or_else(|| f(lo).0);
-    if flo == 0.0 {
-        return Ok(lo);
-    }
-    let fhi = f_hi.unwrap_or_else(|| f(hi).0);
-    if fhi == 0.0 {
-        return Ok(hi);
-    }
-    if flo.is_nan() || fhi.is_nan() {
-        return Err(RootError::NotBracketed);
-    }
-    if (flo > 0.0) == (fhi > 0.0) {
-        return if known_bracket {
-            Ok(if flo.abs() <= fhi.abs() { lo } else { hi })
-        } else {
-            Err(RootError::NotBracketed)
-        };
-    }
-    // Orient: f(neg) < 0 < f(pos).
-    let (mut neg, mut pos) = if flo < 0.0 { (lo, hi) } else { (hi, lo) };
-    let secant = lo - flo * (hi - lo) / (fhi - flo);
-    let mut s = match start {
-        Some(g) if (lo..=hi).contains(&g) => g,
-        _ if secant > lo && secant < hi => secant,
-        _ => 0.5 * (lo + hi),
-    };
-    // Allow any first Newton step that stays inside the bracket.
-    let mut dx_old = 2.0 * (hi - lo).abs();
-    let mut dx = dx_old;
-    for _ in 0..MAX_ITER {
-        let (fs, dfs) = f(s);
-        if fs == 0.0 {
-            return Ok(s);
-        }
-        if fs < 0.0 {
-            neg = s;
-        } else {
-            pos = s;
-        }
-        let (a, b) = if neg < pos { (neg, pos) } else { (pos, neg) };
-        let newton = s - fs / dfs;
-        let newton_ok = newton.is_finite()
-            && newton > a
-            && newton < b
-            && (2.0 * fs).abs() <= (dx_old * dfs).abs();
-        dx_old = dx;
-        let next = if newton_ok { newton } else { 0.5 * (a + b) };
-        dx = (next - s).abs();
-        s = next;
-        if dx <= xtol || b - a <= xtol {
-            return Ok(s);
-        }
-    }
-    Err(RootError::NoConvergence)
 }
 
 /// Stopping tolerances of [`safeguarded_halley`].
@@ -197,74 +115,52 @@ where
 mod tests {
     use super::*;
 
+    const TIGHT: HalleyTolerance = HalleyTolerance {
+        step_rtol: 0.0,
+        predicted_rtol: 0.0,
+        xtol: 1e-15,
+    };
+
     #[test]
-    fn finds_cube_root() {
-        let r = safeguarded_newton(
-            |s| (s * s * s - 2.0, 3.0 * s * s),
-            0.0,
-            2.0,
-            None,
-            None,
-            Some(1.0),
-            1e-15,
-            false,
-        );
-        let r = r.unwrap_or(f64::NAN);
+    fn finds_cube_root_by_halley() {
+        let f = |s: f64| [s * s * s - 2.0, 3.0 * s * s, 6.0 * s, 6.0];
+        let r = safeguarded_halley(f, 0.0, 2.0, true, 1.0, TIGHT).unwrap_or(f64::NAN);
+        assert!((r - 2f64.cbrt()).abs() < 1e-14, "{r}");
+    }
+
+    #[test]
+    fn newton_steps_when_the_second_derivative_is_zero() {
+        let f = |s: f64| [s * s * s - 2.0, 3.0 * s * s, 0.0, f64::NAN];
+        let r = safeguarded_halley(f, 0.0, 2.0, true, 2.0, TIGHT).unwrap_or(f64::NAN);
         assert!((r - 2f64.cbrt()).abs() < 1e-14, "{r}");
     }
 
     #[test]
     fn decreasing_function_and_bad_derivative() {
         // Derivative deliberately useless: bisection must still converge.
-        let r = safeguarded_newton(
-            |s| (1.0 - s, 0.0),
-            0.0,
-            3.0,
-            None,
-            None,
-            Some(2.9),
-            1e-14,
-            false,
-        );
-        let r = r.unwrap_or(f64::NAN);
+        let f = |s: f64| [1.0 - s, 0.0, 0.0, f64::NAN];
+        let tol = HalleyTolerance {
+            xtol: 1e-14,
+            ..TIGHT
+        };
+        let r = safeguarded_halley(f, 0.0, 3.0, false, 2.9, tol).unwrap_or(f64::NAN);
         assert!((r - 1.0).abs() < 1e-13, "{r}");
     }
 
     #[test]
-    fn not_bracketed() {
-        let r = safeguarded_newton(
-            |s| (s * s + 1.0, 2.0 * s),
-            -1.0,
-            1.0,
-            None,
-            None,
-            None,
-            1e-14,
-            false,
-        );
-        assert_eq!(r, Err(RootError::NotBracketed));
-    }
-
-    #[test]
-    fn known_bracket_returns_nearest_end() {
-        let r = safeguarded_newton(
-            |s| (s + 1e-17, 1.0),
-            0.0,
-            1.0,
-            None,
-            None,
-            None,
-            1e-14,
-            true,
-        );
-        assert_eq!(r, Ok(0.0));
-    }
-
-    #[test]
-    fn zero_at_endpoint() {
-        assert_eq!(
-            safeguarded_newton(|s| (s, 1.0), 0.0, 1.0, None, None, None, 1e-14, false),
-            Ok(0.0)
-        );
+    fn predicted_error_stops_early_and_exactly() {
+        let mut evals = 0;
+        let f = |s: f64| {
+            evals += 1;
+            [s * s - 2.0, 2.0 * s, 2.0, 0.0]
+        };
+        let tol = HalleyTolerance {
+            step_rtol: 0.0,
+            predicted_rtol: 1e-15,
+            xtol: 0.0,
+        };
+        let r = safeguarded_halley(f, 1.0, 2.0, true, 1.5, tol).unwrap_or(f64::NAN);
+        assert!((r - 2f64.sqrt()).abs() <= 4.0 * f64::EPSILON, "{r}");
+        assert!(evals <= 3, "{evals} evaluations");
     }
 }

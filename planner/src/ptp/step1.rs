@@ -36,7 +36,7 @@ use super::error::PtpError;
 use super::limits::PtpProblem;
 use super::peak::peak_velocity;
 use super::profile::Profile;
-use super::roots::{RootError, safeguarded_newton};
+use super::roots::{HalleyTolerance, RootError, safeguarded_halley};
 
 /// Relative tolerance below the direct-ramp distance within which `x` is still accepted
 /// (and served by the direct ramp, whose distance then differs from `x` by at most this).
@@ -165,21 +165,20 @@ fn reachable_end_velocity(
         let dv = s * s;
         let w = v0 + sigma * dv;
         let (d, dd) = ramp_distance_ds(v0, w, dv, s, sigma, a, j);
-        (d - x, dd)
+        // No second derivative: the steps are Newton steps (Halley with f″ = 0).
+        [d - x, dd, 0.0, f64::NAN]
     };
     let s_hi = (ve - v0).abs().sqrt();
-    // g(0) = −x < 0 and g(s_hi) = D(v0 → ve) − x > 0 were established by the caller.
-    let s = safeguarded_newton(
-        g,
-        0.0,
-        s_hi,
-        Some(-x),
-        Some(x_min - x),
-        None,
-        4.0 * f64::EPSILON * s_hi,
-        true,
-    )
-    .map_err(root_error("reachable end velocity"))?;
+    // g(0) = −x < 0 and g(s_hi) = D(v0 → ve) − x > 0 were established by the caller; start
+    // at the secant point. Quadratic convergence: stop on the step only at rounding level.
+    let tol = HalleyTolerance {
+        step_rtol: 0.0,
+        predicted_rtol: 0.0,
+        xtol: 4.0 * f64::EPSILON * s_hi,
+    };
+    let start = s_hi * x / x_min;
+    let s = safeguarded_halley(g, 0.0, s_hi, true, start, tol)
+        .map_err(root_error("reachable end velocity"))?;
     // Move towards v0 until the direct ramp fits within x, so that the reported end
     // velocity is itself accepted by `time_optimal` (w carries the rounding of v0 ± s²,
     // and where the ramp distance is flat in w that can be many ulps). Between v0 and the
