@@ -130,8 +130,11 @@ impl<'k, K: Kinematics + ?Sized, M: TaskMotion> IkTrajectory<'k, K, M> {
         let intervals =
             ((duration * 100.0).ceil() as usize).clamp(DEFAULT_KNOT_INTERVALS, MAX_KNOT_INTERVALS);
         let dt = duration / intervals as f64;
+        // Polish to rounding: the step test must not stop the iteration first (a step of
+        // 1e-14 rad is still a 1e-14 m error on a short arm).
         let polish = IkSettings {
             task_tolerance: POLISH_TOLERANCE.min(settings.task_tolerance),
+            step_tolerance: settings.step_tolerance.min(1e-18),
             ..settings
         };
         let wrap_start = |error: IkError| MotionError::Ik {
