@@ -196,17 +196,6 @@ fn cartesian_lswb_waypoints<K: Kinematics + ?Sized>(
         .collect()
 }
 
-/// IK settings for LSwB motions: the default ones with a step tolerance far below rounding, so
-/// that the polish of every evaluation reaches the rounding level instead of stopping at the
-/// default `1e-14` step (the checker's differences of the sampled positions amplify what is
-/// left; at a limit held over a whole stencil, `1e-14` of IK error is a visible excess).
-pub fn lswb_ik_settings() -> IkSettings {
-    IkSettings {
-        step_tolerance: 1e-18,
-        ..IkSettings::default()
-    }
-}
-
 /// The Cartesian LSwB motion of an `lswb` job in Cartesian space (thesis Sec. 4.3): segments
 /// and blends through its waypoints with its Cartesian limits, mapped to the joints by IK from
 /// its start configuration, with pieces slowed where the joint limits require it
@@ -233,7 +222,7 @@ pub fn cartesian_lswb<'k, K: Kinematics + ?Sized>(
         &limits,
         &joint,
         &start,
-        lswb_ik_settings(),
+        IkSettings::default(),
         &LswbOptions::default(),
     )
     .map_err(|e| PlanError::Lswb(Box::new(e)))

@@ -13,6 +13,7 @@ use proptest::test_runner::{Config as ProptestConfig, RngSeed};
 use trajgen::TaskKind;
 use trajgen::check::{CheckOptions, check};
 use trajgen::export::SampleTable;
+use trajgen::ik::IkSettings;
 use trajgen::job::Job;
 use trajgen::kinematics::description::CartesianLimits;
 use trajgen::lswb::{
@@ -23,7 +24,7 @@ use trajgen::lswb::{
 };
 use trajgen::motion::TaskMotion;
 use trajgen::path::TaskPathPoint;
-use trajgen::plan::{cartesian_lswb, check_limits, lswb_ik_settings, plan};
+use trajgen::plan::{cartesian_lswb, check_limits, plan};
 use trajgen::sampling::sample;
 
 type TestResult = Result<(), Box<dyn Error>>;
@@ -480,7 +481,7 @@ fn smaller_acceleration_compensation_brings_pick_and_place_under_five_seconds() 
         &limits,
         &joint,
         &start,
-        lswb_ik_settings(),
+        IkSettings::default(),
         &options,
     )?;
     let samples = sample(&traj, &robot, job.sample_rate)?;
@@ -994,7 +995,7 @@ fn pose_robot_lswb_through_ik_is_feasible() -> TestResult {
         &limits,
         robot.joint_limits(),
         &q0,
-        lswb_ik_settings(),
+        IkSettings::default(),
         &LswbOptions::default(),
     )?;
     let samples = sample(&traj, &robot, 2000.0)?;

@@ -140,65 +140,42 @@ impl JointMove {
             .map_or(0.0, |(_, motion)| motion.scale())
     }
 
+    /// Position, velocity, acceleration and jerk of joint `j` at move time `t`, the phase
+    /// search of its profile starting at `*phase` (see [`Stretched::state_from`]).
+    fn axis_state(&self, j: usize, t: f64, phase: &mut usize) -> [f64; 4] {
+        match &self.axes[j] {
+            None => [self.start[j], 0.0, 0.0, 0.0],
+            Some((sign, motion)) => {
+                let s = motion.state_from(t, phase);
+                let q = if t >= self.duration {
+                    self.goal[j]
+                } else {
+                    self.start[j] + sign * s.position
+                };
+                [q, sign * s.velocity, sign * s.acceleration, sign * s.jerk]
+            }
+        }
+    }
+
     /// Joint states at the non-decreasing move times `times[k] − t0` into rows
-    /// `row0 + k` of `out`: per joint one walk over its phases, each value computed exactly
-    /// as [`JointMove::state`] computes it.
+    /// `row0 + k` of `out`: per joint one walk over its phases, each value exactly what
+    /// [`JointMove::state`] gives.
     fn states(&self, times: &[f64], t0: f64, row0: usize, out: &mut JointRows<'_>) {
         let n = self.start.len();
-        for (j, axis) in self.axes.iter().enumerate() {
-            let rows = (row0..row0 + times.len()).map(|k| k * n + j);
-            match axis {
-                None => {
-                    for r in rows {
-                        out.q[r] = self.start[j];
-                        out.qd[r] = 0.0;
-                        out.qdd[r] = 0.0;
-                        out.qddd[r] = 0.0;
-                    }
-                }
-                Some((sign, motion)) => {
-                    let sign = *sign;
-                    let mut phase = 0;
-                    for (r, &tk) in rows.zip(times) {
-                        let t = tk - t0;
-                        let s = motion.state_from(t, &mut phase);
-                        out.q[r] = if t >= self.duration {
-                            self.goal[j]
-                        } else {
-                            self.start[j] + sign * s.position
-                        };
-                        out.qd[r] = sign * s.velocity;
-                        out.qdd[r] = sign * s.acceleration;
-                        out.qddd[r] = sign * s.jerk;
-                    }
-                }
+        for j in 0..n {
+            let mut phase = 0;
+            for (k, &tk) in times.iter().enumerate() {
+                let r = (row0 + k) * n + j;
+                [out.q[r], out.qd[r], out.qdd[r], out.qddd[r]] =
+                    self.axis_state(j, tk - t0, &mut phase);
             }
         }
     }
 
     /// Write the joint state at move time `t` into `out`.
     fn state(&self, t: f64, out: &mut JointState) {
-        for (j, axis) in self.axes.iter().enumerate() {
-            match axis {
-                None => {
-                    out.q[j] = self.start[j];
-                    out.qd[j] = 0.0;
-                    out.qdd[j] = 0.0;
-                    out.qddd[j] = 0.0;
-                }
-                Some((sign, motion)) => {
-                    let sign = *sign;
-                    let s = motion.state_at(t);
-                    out.q[j] = if t >= self.duration {
-                        self.goal[j]
-                    } else {
-                        self.start[j] + sign * s.position
-                    };
-                    out.qd[j] = sign * s.velocity;
-                    out.qdd[j] = sign * s.acceleration;
-                    out.qddd[j] = sign * s.jerk;
-                }
-            }
+        for j in 0..self.start.len() {
+            [out.q[j], out.qd[j], out.qdd[j], out.qddd[j]] = self.axis_state(j, t, &mut 0);
         }
     }
 }
