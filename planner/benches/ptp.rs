@@ -7,14 +7,24 @@
 //! root's starting bound is already exact) and a short move solved by the quadratic (4.13)
 //! (case 10).
 //!
+//! A second group times two fixed random mixes (4096 problems each, seeded): `all`, over
+//! many decades of distance, velocities and limits (every case), and `short`, distances
+//! between the direct ramp and the cruise threshold (the root-solved cases 10–17). Each
+//! iteration solves the whole mix; the time per problem is the reported time / 4096.
+//!
 //! Run with `cargo bench -p trajgen --bench ptp`.
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use rsruckig::prelude::*;
-use trajgen::ptp::{PtpLimits, PtpProblem, time_optimal};
+use trajgen::ptp::{PtpLimits, PtpProblem, ramp_distance, time_optimal};
+
+/// Problems per random mix.
+const MIX: usize = 4096;
 
 fn problems() -> Vec<(&'static str, PtpProblem)> {
     vec![
@@ -90,11 +100,91 @@ fn bench_ptp(c: &mut Criterion) {
     group.finish();
 }
 
+/// A random mix of `MIX` problems that both planners solve (no `TooShort`), with
+/// durations that agree; `short` keeps the distance below the cruise threshold.
+fn mix(seed: u64, short: bool) -> Vec<PtpProblem> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let log_uniform = |rng: &mut ChaCha8Rng, lo: f64, hi: f64| -> f64 {
+        (lo.ln() + rng.random::<f64>() * (hi.ln() - lo.ln())).exp()
+    };
+    let mut out = Vec::with_capacity(MIX);
+    let mut otg = Ruckig::<1, ThrowErrorHandler>::new(None, 0.001);
+    let mut traj = Trajectory::new(None);
+    while out.len() < MIX {
+        let vmax = log_uniform(&mut rng, 1e-2, 1e2);
+        let amax = log_uniform(&mut rng, 1e-1, 1e3);
+        let jmax = log_uniform(&mut rng, 1e0, 1e4);
+        let fraction = |rng: &mut ChaCha8Rng| match rng.random::<f64>() {
+            r if r < 0.2 => 0.0,
+            _ => rng.random::<f64>(),
+        };
+        let (v0, ve) = (fraction(&mut rng) * vmax, fraction(&mut rng) * vmax);
+        let x = if short {
+            let lo = ramp_distance(v0, ve, amax, jmax);
+            let hi = ramp_distance(v0, vmax, amax, jmax) + ramp_distance(vmax, ve, amax, jmax);
+            lo + log_uniform(&mut rng, 1e-6, 1.0) * (hi - lo)
+        } else {
+            log_uniform(&mut rng, 1e-4, 1e3)
+        };
+        let problem = PtpProblem::new(x, v0, ve, PtpLimits::new(vmax, amax, jmax));
+        let Ok(profile) = time_optimal(&problem) else {
+            continue;
+        };
+        let input = ruckig_input(&problem);
+        if otg.calculate(&input, &mut traj).is_ok()
+            && ((profile.duration() - traj.get_duration()) / traj.get_duration()).abs() < 1e-6
+        {
+            out.push(problem);
+        }
+    }
+    out
+}
+
+fn bench_mix(c: &mut Criterion) {
+    let mut group = c.benchmark_group("ptp_1d_mix");
+    for (name, seed, short) in [("all", 1, false), ("short", 2, true)] {
+        let problems = mix(seed, short);
+        let inputs: Vec<InputParameter<1>> = problems.iter().map(ruckig_input).collect();
+        let mut cases = [0usize; 18];
+        for p in &problems {
+            if let Ok(profile) = time_optimal(p) {
+                cases[usize::from(profile.case())] += 1;
+            }
+        }
+        eprintln!("mix {name}: {MIX} problems, cases 1..=17 {:?}", &cases[1..]);
+        group.bench_function(BenchmarkId::new("trajgen", name), |b| {
+            b.iter(|| {
+                let mut total = 0.0;
+                for p in &problems {
+                    if let Ok(profile) = time_optimal(black_box(p)) {
+                        total += profile.duration();
+                    }
+                }
+                total
+            })
+        });
+        let mut otg = Ruckig::<1, ThrowErrorHandler>::new(None, 0.001);
+        let mut traj = Trajectory::new(None);
+        group.bench_function(BenchmarkId::new("rsruckig", name), |b| {
+            b.iter(|| {
+                let mut total = 0.0;
+                for input in &inputs {
+                    if otg.calculate(black_box(input), &mut traj).is_ok() {
+                        total += traj.get_duration();
+                    }
+                }
+                total
+            })
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default()
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2));
-    targets = bench_ptp
+    targets = bench_ptp, bench_mix
 }
 criterion_main!(benches);

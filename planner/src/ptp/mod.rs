@@ -30,11 +30,13 @@
 //! # Ok::<(), trajgen::ptp::PtpError>(())
 //! ```
 
+mod cubic;
 mod error;
 mod joint;
 mod limits;
 mod peak;
 mod profile;
+mod ramp;
 mod roots;
 mod step1;
 mod step2;
@@ -43,5 +45,6 @@ pub use error::PtpError;
 pub use joint::{JointMove, JointMoveError, JointPath};
 pub use limits::{PtpLimits, PtpProblem};
 pub use profile::{CASE_EPSILON, Profile, State, classify};
-pub use step1::{ramp_distance, time_optimal};
+pub use ramp::ramp_distance;
+pub use step1::time_optimal;
 pub use step2::Stretched;

@@ -22,7 +22,9 @@
 //! started above the root descend onto it; [`safeguarded_halley`] keeps them inside the
 //! bracket regardless.
 
+use super::cubic::{depressed_cubic_guess, depressed_cubic_root};
 use super::error::PtpError;
+use super::ramp::Ramp;
 use super::roots::{HalleyTolerance, RootError, safeguarded_halley};
 
 /// Stop when a Halley step is at most this fraction of `s`: the step's error is then of
@@ -36,10 +38,11 @@ const HALLEY_PREDICTED_TOL: f64 = 1e-14;
 /// Solves `d(vp) = x` for `vp ∈ (vlo, vmax)`, given `d(vlo) < x < d(vmax)` (checked by
 /// the caller).
 ///
-/// Returns `(vp, vp − v0, vp − ve)`. The two velocity changes are returned separately
-/// because near `vp = vlo` they are far more precise than `vp − v0` recomputed from the
-/// rounded `vp` (a change of one ulp of `vp` shifts a square-root ramp's distance by
-/// `~√ulp`).
+/// Returns `(vp, up ramp, down ramp)`. The ramps' time parameters are computed from `s`
+/// itself, not from `vp` (a change of one ulp of `vp` shifts a square-root ramp's distance
+/// by `~√ulp`): the ramp from `vlo` lasts `2s/√j`, the other `2√(c + s²)/√j` or, at
+/// amax, its (4.9) form.
+#[inline]
 pub(super) fn peak_velocity(
     x: f64,
     v0: f64,
@@ -47,25 +50,31 @@ pub(super) fn peak_velocity(
     vmax: f64,
     a: f64,
     j: f64,
-) -> Result<(f64, f64, f64), PtpError> {
+) -> Result<(f64, Ramp, Ramp), PtpError> {
     let (vlo, vmin) = (v0.max(ve), v0.min(ve));
     let (c, m) = (vlo - vmin, vlo + vmin);
     let big_a = a * a / j;
     let rj = j.sqrt();
+    let (inv_rj, a_j) = (1.0 / rj, a / j);
     let s_max = (vmax - vlo).sqrt();
     // The regime holding the root, from the sign of d − x at the breakpoints, which in s
     // are s1 = √(A − c) (the larger ramp reaches amax; its Δ = A, so √(Δ) = a/√j) and
     // s2 = a/√j (the smaller ramp reaches amax too).
     let s1 = (big_a - c).max(0.0).sqrt();
     let s2 = a / rj;
-    let (lo, hi, s) = if s1 > 0.0
+    let (lo, hi, s, larger) = if s1 > 0.0
         && (s1 >= s_max || {
             // d·√j at s1 with neither ramp at amax (u = √(c + s1²) = a/√j there).
             let s1_sq = big_a - c;
             (2.0 * vlo + s1_sq) * s1 + (m + s1_sq) * s2 >= x * rj
         }) {
         let hi = s1.min(s_max);
-        (0.0, hi, neither_at_amax(x * rj, vlo, c, m, hi)?)
+        let s = neither_at_amax(x * rj, vlo, c, m, hi)?;
+        let larger = Ramp {
+            t_jerk: ((c + s * s).sqrt() * inv_rj).min(a_j),
+            t_acc: 0.0,
+        };
+        (0.0, hi, s, larger)
     } else if s2 >= s_max || {
         // d at s2 with the larger ramp at amax (the smaller one just reaches it).
         0.5 * (m + big_a) * ((c + big_a) / a + a / j) + (2.0 * vlo + big_a) * (a / j) >= x
@@ -87,8 +96,12 @@ pub(super) fn peak_velocity(
             let ddf = (12.0 * k4 * s + 6.0 * k3) * s + 2.0 * k2;
             [f, df, ddf, 24.0 * k4 * s + 6.0 * k3]
         };
-        let start = cubic_bound(x * rj, vlo, c).clamp(lo, hi);
-        (lo, hi, solve(g, lo, hi, true, start)?)
+        // The guess of [`upper_start`] (a ramp-duration bound): here only a start, since
+        // the bracket is the regime's own.
+        let start = depressed_cubic_guess(0.5 * (4.0 * vlo - c), 0.5 * x * rj)
+            .map_or(hi, |s| s.clamp(lo, hi));
+        let s = solve(g, lo, hi, true, start)?;
+        (lo, hi, s, Ramp::new(c + s * s, a, j))
     } else {
         // (4.12)–(4.13): both ramps reach amax; the quadratic
         // 2 vp² + 2 A vp + C = 0, C = A (v0 + ve) − v0² − ve² − 2 a x, in the
@@ -96,20 +109,24 @@ pub(super) fn peak_velocity(
         let cq = big_a * (v0 + ve) - v0 * v0 - ve * ve - 2.0 * a * x;
         let vp = (-cq / (big_a + (big_a * big_a - 2.0 * cq).max(0.0).sqrt()))
             .clamp((vlo + big_a).min(vmax), vmax);
-        return Ok((vp, vp - v0, vp - ve));
+        return Ok((vp, Ramp::new(vp - v0, a, j), Ramp::new(vp - ve, a, j)));
     };
-    let s2 = s * s;
-    // The ramp from the larger end velocity changes by exactly s², the other by
-    // (vlo − other) + s².
-    Ok((
-        (vlo + s2).clamp(vlo + lo * lo, vlo + hi * hi),
-        (vlo - v0) + s2,
-        (vlo - ve) + s2,
-    ))
+    // The ramp from vlo changes the velocity by exactly s², without reaching amax.
+    let smaller = Ramp {
+        t_jerk: (s * inv_rj).min(a_j),
+        t_acc: 0.0,
+    };
+    let vp = (vlo + s * s).clamp(vlo + lo * lo, vlo + hi * hi);
+    Ok(if v0 >= ve {
+        (vp, smaller, larger)
+    } else {
+        (vp, larger, smaller)
+    })
 }
 
 /// `s` in the regime where neither ramp reaches amax ((4.14)–(4.16)), on `[0, hi]`;
 /// `xs = x·√j`.
+#[inline]
 fn neither_at_amax(xs: f64, vlo: f64, c: f64, m: f64, hi: f64) -> Result<f64, PtpError> {
     // Scaled by √j, g(s) = L(s) + R(s) with L = (2·vlo + s²)·s − x√j and
     // R = (m + s²)·√(c + s²) ≥ 0. Where L ≤ 0, g = 0 is equivalent to L² = R², which
@@ -120,10 +137,21 @@ fn neither_at_amax(xs: f64, vlo: f64, c: f64, m: f64, hi: f64) -> Result<f64, Pt
     if c == 0.0 {
         // v0 = ve (rest to rest among them): u = s, so g = 2(2·vlo + s²)s − x√j and the
         // root is that of the depressed cubic s³ + 2·vlo·s = x√j/2, in closed form
-        // ((4.16) with τ1 = τ5). Within a few ulps: [`cbrt_positive`] is accurate to rounding.
-        return Ok(depressed_cubic_root(2.0 * vlo, 0.5 * xs, PRECISE).clamp(0.0, hi));
+        // ((4.16) with τ1 = τ5), to a few ulps.
+        return Ok(depressed_cubic_root(2.0 * vlo, 0.5 * xs).clamp(0.0, hi));
     }
-    let start = cubic_bound(xs, vlo, c).min(hi);
+    // g and its first two derivatives; u = √(c + s²) > 0 since c > 0.
+    let g = |s: f64| {
+        let s2 = s * s;
+        let u = (c + s2).sqrt();
+        let inv_u = 1.0 / u;
+        let w = m + s2;
+        let f = (2.0 * vlo + s2) * s + w * u - xs;
+        let df = 2.0 * vlo + 3.0 * s2 + 2.0 * s * u + w * s * inv_u;
+        let ddf = 6.0 * s + 2.0 * u + 4.0 * s2 * inv_u + w * c * inv_u * inv_u * inv_u;
+        [f, df, ddf, f64::NAN]
+    };
+    let start = upper_start(xs, vlo, c, m, hi);
     if (2.0 * vlo + start * start) * start <= xs {
         let (k3, k2, k1, k0) = (-2.0 * xs, c * c, -4.0 * vlo * xs, xs * xs - m * m * c);
         let q = |s: f64| {
@@ -136,34 +164,54 @@ fn neither_at_amax(xs: f64, vlo: f64, c: f64, m: f64, hi: f64) -> Result<f64, Pt
         };
         return solve(q, 0.0, start, false, start);
     }
-    let g = |s: f64| {
-        let s2 = s * s;
-        let u = (c + s2).sqrt();
-        // u = 0 only at s = c = 0, where (m + s²)·s/u → m and c/u³ does not occur.
-        let (s_u, inv_u) = if u > 0.0 {
-            (s / u, 1.0 / u)
-        } else {
-            (1.0, 0.0)
-        };
-        let w = m + s2;
-        let f = (2.0 * vlo + s2) * s + w * u - xs;
-        let df = 2.0 * vlo + 3.0 * s2 + 2.0 * s * u + w * s_u;
-        let ddf = 6.0 * s + 2.0 * u + 4.0 * s2 * inv_u + w * c * inv_u * inv_u * inv_u;
-        [f, df, ddf, f64::NAN]
-    };
     solve(g, 0.0, hi, true, start)
 }
 
-/// An upper bound of the root `s`, close to it when `c ≪ s²`; `xs = x·√j`.
+/// A start for the root solve in the regime where neither ramp reaches amax (`c > 0`):
+/// an upper bound of the root `s`, at most `hi`, usually within a few percent of it.
 ///
-/// A ramp changing the velocity by Δ lasts at least 2√(Δ/j) (exactly that without a
-/// constant-acceleration phase, Δ/a + a/j ≥ 2√(Δ/j) with one), so it covers at least
-/// (v_start + v_end)·√(Δ/j). With Δ = s² for the ramp from vlo and Δ = c + s² ≥ s² for
-/// the other, d ≥ (2s³ + (4·vlo − c)·s)/√j: the root of that cubic bounds the true root
-/// from above (with a margin for its own rounding).
-fn cubic_bound(xs: f64, vlo: f64, c: f64) -> f64 {
-    depressed_cubic_root(0.5 * (4.0 * vlo - c), 0.5 * xs, ROUGH) * (1.0 + START_MARGIN)
+/// First a guess: a ramp changing the velocity by Δ lasts at least 2√(Δ/j) (exactly that
+/// without a constant-acceleration phase, Δ/a + a/j ≥ 2√(Δ/j) with one), so it covers at
+/// least (v_start + v_end)·√(Δ/j); with Δ = s² for the ramp from vlo and Δ = c + s² ≥ s²
+/// for the other, d ≥ (2s³ + (4·vlo − c)·s)/√j, and the root of that cubic (estimated by
+/// [`depressed_cubic_guess`]) is near the true root when `s² ≳ c`; a quadratic bound serves
+/// where `s² < 4c/9`, decided from `g` at that point. Then one Newton step on `g`: `g` is
+/// convex, so its tangent at any point lies below it, and the tangent's zero is at or
+/// above the root, from any guess. The result carries a few ulps of margin for the
+/// rounding of that step.
+#[inline]
+fn upper_start(xs: f64, vlo: f64, c: f64, m: f64, hi: f64) -> f64 {
+    let rc = c.sqrt();
+    // g·√j at s = (2/3)·√c, where √(c + s²) = √13·√c/3: below it the root has s² < 4c/9.
+    let split = rc
+        * ((2.0 * vlo + (4.0 / 9.0) * c) * (2.0 / 3.0) + (m + (4.0 / 9.0) * c) * (SQRT_13 / 3.0));
+    let s = if xs < split {
+        // s² ≪ c is possible here (x just above the direct ramp), where the cubic guess,
+        // which ignores c, is far off. √(c + s²) ≥ √c gives
+        // g ≥ √c·s² + 2·vlo·s + m√c − x√j, whose positive root (cancellation-free) bounds
+        // the root from above and is close to it when s² ≪ c.
+        let e = xs - m * rc;
+        (e / (vlo + (vlo * vlo + rc * e).sqrt())).max(0.0)
+    } else if let Some(s) = depressed_cubic_guess(0.5 * (4.0 * vlo - c), 0.5 * xs) {
+        s
+    } else {
+        return hi;
+    };
+    let s2 = s * s;
+    let u = (c + s2).sqrt();
+    let w = m + s2;
+    // g·u and g′·u (one division for the Newton step).
+    let gu = ((2.0 * vlo + s2) * s + w * u - xs) * u;
+    let dgu = (2.0 * vlo + 3.0 * s2) * u + 2.0 * s * (c + s2) + w * s;
+    let next = (s - gu / dgu) * (1.0 + NEWTON_MARGIN);
+    if next > 0.0 { next.min(hi) } else { hi }
 }
+
+/// √13, for the split point of [`upper_start`].
+const SQRT_13: f64 = 3.605_551_275_463_989;
+
+/// Relative margin on the Newton upper bound of [`upper_start`], for its rounding.
+const NEWTON_MARGIN: f64 = 16.0 * f64::EPSILON;
 
 /// The bracketed Halley solve shared by the root regimes; `rising` as in
 /// [`safeguarded_halley`].
@@ -184,80 +232,43 @@ where
     })
 }
 
-/// Relative margin added to the cubic bound so that its error (≲ 2e-12 with [`ROUGH`], see
-/// [`cbrt_positive`]) can never put it below the root it bounds.
-const START_MARGIN: f64 = 1e-10;
-
-/// The real root of `s³ + p·s − q = 0` for `p ≥ 0`, `q > 0` (Cardano; one real root),
-/// in the cancellation-free form `s = q / (r² + p/3 + (p/(3r))²)`, `r³ = q/2 + √(q²/4 + p³/27)`
-/// (the usual `r − p/(3r)` loses all digits when `p³ ≫ q²`). Relative error: that of the
-/// cube root with `steps` Halley steps ([`cbrt_positive`]), plus a few ulps.
-fn depressed_cubic_root(p: f64, q: f64, steps: usize) -> f64 {
-    let r = cbrt_positive(0.5 * q + (0.25 * q * q + p * p * p / 27.0).sqrt(), steps);
-    let k = p / (3.0 * r);
-    let s = q / (r * r + p / 3.0 + k * k);
-    if s.is_finite() { s } else { 0.0 }
-}
-
-/// Halley steps of [`cbrt_positive`] for a result accurate to rounding.
-const PRECISE: usize = 3;
-
-/// Halley steps of [`cbrt_positive`] for a start value (relative error ≲ 2e-12).
-const ROUGH: usize = 2;
-
-/// Cube root of `w > 0`: an initial guess from the exponent bits (within about 6 %) and
-/// `steps` Halley steps, each of which cubes the relative error (times 2/3): about 1e-4,
-/// 2e-12, then rounding (a few ulps). Several times cheaper than the correctly rounded `cbrt`
-/// of the platform library. Subnormal, huge or non-finite `w` take [`f64::cbrt`].
-fn cbrt_positive(w: f64, steps: usize) -> f64 {
-    if !(f64::MIN_POSITIVE..=1e300).contains(&w) {
-        return w.cbrt();
-    }
-    let mut r = f64::from_bits(w.to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
-    for _ in 0..steps {
-        let r3 = r * r * r;
-        r *= (r3 + 2.0 * w) / (2.0 * r3 + w);
-    }
-    r
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn fast_cube_root_is_accurate_over_all_magnitudes() {
-        let (mut worst, mut rough) = (0.0f64, 0.0f64);
-        for e in -300..300 {
-            for m in 0..64 {
-                let w = (1.0 + m as f64 / 64.0) * 10f64.powi(e);
-                let exact = w.cbrt();
-                worst = worst.max(((cbrt_positive(w, PRECISE) - exact) / exact).abs());
-                rough = rough.max(((cbrt_positive(w, ROUGH) - exact) / exact).abs());
-            }
-        }
-        assert!(worst < 8.0 * f64::EPSILON, "worst relative error {worst:e}");
-        assert!(
-            rough < 0.1 * START_MARGIN,
-            "rough: worst relative error {rough:e}"
-        );
+    /// `g` of [`neither_at_amax`] scaled by √j, at `s`.
+    fn g(s: f64, vlo: f64, c: f64, m: f64) -> f64 {
+        (2.0 * vlo + s * s) * s + (m + s * s) * (c + s * s).sqrt()
     }
 
     #[test]
-    fn cubic_root_without_cancellation() {
-        for (p, q) in [
-            (1.0, 1.0),
-            (1e12, 1e-6),
-            (0.0, 8.0),
-            (1e-9, 3.0),
-            (4.0, 1e-300),
-        ] {
-            let s = depressed_cubic_root(p, q, PRECISE);
-            let residual = s * s * s + p * s - q;
-            assert!(
-                residual.abs() <= 1e-10 * q,
-                "p {p} q {q}: s {s}, residual {residual:e}"
-            );
+    fn newton_start_bounds_the_root_from_above() {
+        // Roots placed over many decades: x√j built from a chosen s, then the start must
+        // not fall below it, and the usual start is close.
+        let (mut lowest, mut highest) = (f64::INFINITY, 0.0f64);
+        for ev in -8..=4 {
+            for ec in -12..=0 {
+                for es in -6..=3 {
+                    for frac in [0.0, 0.3, 0.7] {
+                        let vlo = 10f64.powi(ev);
+                        let c = vlo * 10f64.powi(ec) * (1.0 - frac * 0.5);
+                        let m = 2.0 * vlo - c;
+                        let s = vlo.sqrt() * 10f64.powf(es as f64 + frac);
+                        let xs = g(s, vlo, c, m);
+                        let start = upper_start(xs, vlo, c, m, f64::INFINITY);
+                        // At or above the root of the rounded xs: g there is not below
+                        // xs (up to the rounding of g itself).
+                        let excess = (g(start, vlo, c, m) - xs) / xs;
+                        lowest = lowest.min(excess);
+                        highest = highest.max(start / s);
+                    }
+                }
+            }
         }
+        assert!(
+            lowest >= -4.0 * f64::EPSILON,
+            "start below the root: {lowest:e}"
+        );
+        assert!(highest < 1.06, "start {highest} times the root");
     }
 }

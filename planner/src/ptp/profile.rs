@@ -53,15 +53,36 @@ impl Profile {
         ve: f64,
         peak_velocity: f64,
     ) -> Result<Self, PtpError> {
-        let jerks = Self::phase_jerks_of(jerk);
         let (mut t, mut p, mut v, mut a) = ([0.0; 8], [0.0; 8], [0.0; 8], [0.0; 8]);
         v[0] = v0;
-        for k in 0..7 {
-            let (d, jk) = (tau[k], jerks[k]);
+        // Phase k with jerk `jk`; the constant-acceleration phases (jerk 0: k = 1, 3, 5)
+        // drop the jerk terms, which are exactly zero there.
+        let mut phase = |k: usize, jk: Option<f64>| {
+            let d = tau[k];
             t[k + 1] = t[k] + d;
-            p[k + 1] = p[k] + d * (v[k] + d * (0.5 * a[k] + d * jk * (1.0 / 6.0)));
-            v[k + 1] = v[k] + d * (a[k] + 0.5 * d * jk);
-            a[k + 1] = a[k] + d * jk;
+            if let Some(jk) = jk {
+                p[k + 1] = p[k] + d * (v[k] + d * (0.5 * a[k] + d * jk * (1.0 / 6.0)));
+                v[k + 1] = v[k] + d * (a[k] + 0.5 * d * jk);
+                a[k + 1] = a[k] + d * jk;
+            } else {
+                p[k + 1] = p[k] + d * (v[k] + d * (0.5 * a[k]));
+                v[k + 1] = v[k] + d * a[k];
+                a[k + 1] = a[k];
+            }
+        };
+        for (k, jk) in [
+            Some(jerk),
+            None,
+            Some(-jerk),
+            None,
+            Some(-jerk),
+            None,
+            Some(jerk),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            phase(k, jk);
         }
         let case = classify_with_total(&tau, t[7]).ok_or(PtpError::NoConvergence {
             what: "case classification (empty profile)",

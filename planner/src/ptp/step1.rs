@@ -36,70 +36,12 @@ use super::error::PtpError;
 use super::limits::PtpProblem;
 use super::peak::peak_velocity;
 use super::profile::Profile;
+use super::ramp::{Ramp, ramp_distance, ramp_distance_ds};
 use super::roots::{HalleyTolerance, RootError, safeguarded_halley};
 
 /// Relative tolerance below the direct-ramp distance within which `x` is still accepted
 /// (and served by the direct ramp, whose distance then differs from `x` by at most this).
 const SHORT_TOLERANCE: f64 = 1e-12;
-
-/// Time parameters of one ramp: `τ1 = τ3 = t_jerk`, `τ2 = t_acc`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Ramp {
-    t_jerk: f64,
-    t_acc: f64,
-}
-
-impl Ramp {
-    /// (4.5)–(4.10): the ramp for a velocity change `dv ≥ 0`.
-    #[inline]
-    fn new(dv: f64, a: f64, j: f64) -> Self {
-        if dv * j >= a * a {
-            // (4.5)/(4.8) hold: (4.6)/(4.9).
-            Self {
-                t_jerk: a / j,
-                t_acc: (dv / a - a / j).max(0.0),
-            }
-        } else {
-            // (4.7)/(4.10).
-            Self {
-                t_jerk: (dv.max(0.0) / j).sqrt(),
-                t_acc: 0.0,
-            }
-        }
-    }
-
-    #[inline]
-    fn duration(self) -> f64 {
-        2.0 * self.t_jerk + self.t_acc
-    }
-}
-
-/// Distance of the direct ramp between velocities `u` and `w` (either order), the
-/// terms of (4.11).
-#[inline]
-pub fn ramp_distance(u: f64, w: f64, amax: f64, jmax: f64) -> f64 {
-    0.5 * (u + w) * Ramp::new((w - u).abs(), amax, jmax).duration()
-}
-
-/// Distance and its derivative with respect to `s` of a ramp between the base velocity
-/// `vb` and `w`, where `dv = |w − vb|` and `dw/d(s²) = sigma` (±1) and `dv = c + s²`, `c ≥ 0`.
-#[inline]
-fn ramp_distance_ds(vb: f64, w: f64, dv: f64, s: f64, sigma: f64, a: f64, j: f64) -> (f64, f64) {
-    let (t, dt_ds) = if dv * j >= a * a {
-        (dv / a + a / j, 2.0 * s / a)
-    } else {
-        let sq = (dv.max(0.0) / j).sqrt();
-        // dT/ds = 2s / (j √(dv/j)); at dv = 0 (then s = 0 and c = 0) the limit 2/√j.
-        let d = if sq > 0.0 {
-            2.0 * s / (j * sq)
-        } else {
-            2.0 / j.sqrt()
-        };
-        (2.0 * sq, d)
-    };
-    let mean = 0.5 * (vb + w);
-    (mean * t, sigma * s * t + mean * dt_ds)
-}
 
 fn root_error(what: &'static str) -> impl Fn(RootError) -> PtpError {
     move |_| PtpError::NoConvergence { what }
@@ -140,13 +82,11 @@ pub fn time_optimal(problem: &PtpProblem) -> Result<Profile, PtpError> {
             reachable_ve: reachable_end_velocity(x, v0, ve, a, j, x_min)?,
         });
     }
-    let (vp, du, dd) = if x <= x_min {
-        (vlo, vlo - v0, vlo - ve)
+    let (vp, up, down) = if x <= x_min {
+        (vlo, Ramp::new(vlo - v0, a, j), Ramp::new(vlo - ve, a, j))
     } else {
         peak_velocity(x, v0, ve, vmax, a, j)?
     };
-    let up = Ramp::new(du, a, j);
-    let down = Ramp::new(dd, a, j);
     build(up, 0.0, down, j, v0, ve, vp)
 }
 
