@@ -114,8 +114,10 @@ fn mix(seed: u64, short: bool) -> Vec<PtpProblem> {
         let vmax = log_uniform(&mut rng, 1e-2, 1e2);
         let amax = log_uniform(&mut rng, 1e-1, 1e3);
         let jmax = log_uniform(&mut rng, 1e0, 1e4);
+        // At rest, at vmax (cases 5–9 and 14–17), or anywhere between.
         let fraction = |rng: &mut ChaCha8Rng| match rng.random::<f64>() {
-            r if r < 0.2 => 0.0,
+            r if r < 0.15 => 0.0,
+            r if r < 0.3 => 1.0,
             _ => rng.random::<f64>(),
         };
         let (v0, ve) = (fraction(&mut rng) * vmax, fraction(&mut rng) * vmax);
