@@ -88,19 +88,11 @@ pub(super) fn peak_velocity(
             2.0 * vlo / rj,
         );
         let k0 = 0.5 * m * (c + big_a) / a - x;
-        let g = |s: f64| {
-            // Estrin's scheme (shorter dependency chains than Horner).
-            let s2 = s * s;
-            let f = (k0 + k1 * s) + s2 * ((k2 + k3 * s) + k4 * s2);
-            let df = (k1 + 2.0 * k2 * s) + s2 * (3.0 * k3 + 4.0 * k4 * s);
-            let ddf = (12.0 * k4 * s + 6.0 * k3) * s + 2.0 * k2;
-            [f, df, ddf, 24.0 * k4 * s + 6.0 * k3]
-        };
         // The guess of [`upper_start`] (a ramp-duration bound): here only a start, since
         // the bracket is the regime's own.
         let start = depressed_cubic_guess(0.5 * (4.0 * vlo - c), 0.5 * x * rj)
             .map_or(hi, |s| s.clamp(lo, hi));
-        let s = solve(g, lo, hi, true, start)?;
+        let s = solve(|s| quartic(k0, k1, k2, k3, k4, s), lo, hi, true, start)?;
         (lo, hi, s, Ramp::new(c + s * s, a, j))
     } else {
         // (4.12)–(4.13): both ramps reach amax; the quadratic
@@ -154,15 +146,7 @@ fn neither_at_amax(xs: f64, vlo: f64, c: f64, m: f64, hi: f64) -> Result<f64, Pt
     let start = upper_start(xs, vlo, c, m, hi);
     if (2.0 * vlo + start * start) * start <= xs {
         let (k3, k2, k1, k0) = (-2.0 * xs, c * c, -4.0 * vlo * xs, xs * xs - m * m * c);
-        let q = |s: f64| {
-            // Estrin's scheme (shorter dependency chains than Horner).
-            let s2 = s * s;
-            let f = (k0 + k1 * s) + s2 * ((k2 + k3 * s) + c * s2);
-            let df = (k1 + 2.0 * k2 * s) + s2 * (3.0 * k3 + 4.0 * c * s);
-            let ddf = (12.0 * c * s + 6.0 * k3) * s + 2.0 * k2;
-            [f, df, ddf, 24.0 * c * s + 6.0 * k3]
-        };
-        return solve(q, 0.0, start, false, start);
+        return solve(|s| quartic(k0, k1, k2, k3, c, s), 0.0, start, false, start);
     }
     solve(g, 0.0, hi, true, start)
 }
@@ -212,6 +196,17 @@ const SQRT_13: f64 = 3.605_551_275_463_989;
 
 /// Relative margin on the Newton upper bound of [`upper_start`], for its rounding.
 const NEWTON_MARGIN: f64 = 16.0 * f64::EPSILON;
+
+/// The quartic `k0 + k1 s + k2 s² + k3 s³ + k4 s⁴` of both polynomial regimes and its first
+/// three derivatives at `s`, by Estrin's scheme (shorter dependency chains than Horner).
+#[inline(always)]
+fn quartic(k0: f64, k1: f64, k2: f64, k3: f64, k4: f64, s: f64) -> [f64; 4] {
+    let s2 = s * s;
+    let f = (k0 + k1 * s) + s2 * ((k2 + k3 * s) + k4 * s2);
+    let df = (k1 + 2.0 * k2 * s) + s2 * (3.0 * k3 + 4.0 * k4 * s);
+    let ddf = (12.0 * k4 * s + 6.0 * k3) * s + 2.0 * k2;
+    [f, df, ddf, 24.0 * k4 * s + 6.0 * k3]
+}
 
 /// The bracketed Halley solve shared by the root regimes; `rising` as in
 /// [`safeguarded_halley`].
