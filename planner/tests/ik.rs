@@ -116,6 +116,24 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
         .sqrt()
 }
 
+/// Solves a UR5 target path by continuation from `q0`, checks every solution against its
+/// target by forward kinematics, and returns the solutions with the largest joint-space
+/// step between consecutive ones (from `q0` to the first included).
+fn solve_ur5_path(targets: &[IkTarget], q0: &[f64]) -> (Vec<Vec<f64>>, f64) {
+    let solutions = match solve_path(&Ur5, IkSettings::default(), targets, q0) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    };
+    let mut largest = 0.0f64;
+    let mut previous = q0.to_vec();
+    for (target, q) in targets.iter().zip(&solutions) {
+        assert!(independent_error(&Ur5, target, q) <= TOL * 1.01);
+        largest = largest.max(distance(q, &previous));
+        previous = q.clone();
+    }
+    (solutions, largest)
+}
+
 /// Outcome of a batch of random seeded solves.
 #[derive(Debug, Default)]
 struct Batch {
@@ -481,17 +499,7 @@ fn rpy_wrap_and_gimbal_lock_do_not_disturb_the_solve() {
             )
         })
         .collect();
-    let solutions = match solve_path(&Ur5, IkSettings::default(), &targets, &q0) {
-        Ok(s) => s,
-        Err(e) => panic!("{e}"),
-    };
-    let mut largest = 0.0f64;
-    let mut previous = q0.to_vec();
-    for (target, q) in targets.iter().zip(&solutions) {
-        assert!(independent_error(&Ur5, target, q) <= TOL * 1.01);
-        largest = largest.max(distance(q, &previous));
-        previous = q.clone();
-    }
+    let (solutions, largest) = solve_ur5_path(&targets, &q0);
     assert!(largest < 0.1, "a jump of {largest} rad");
     let Some(last) = solutions.last() else {
         panic!("no solutions")
@@ -740,33 +748,7 @@ fn ur5_continuation_along_a_line_keeps_its_branch() {
             )
         })
         .collect();
-    let mut dbg = IkContinuation::new(&Ur5, IkSettings::default(), &q0).ok();
-    if let Some(c) = dbg.as_mut() {
-        for (k, t) in targets.iter().enumerate() {
-            match c.solve_next(t) {
-                Ok(q) => {
-                    if k % 20 == 0 || k > 255 {
-                        eprintln!("DBG {k} {:?}", q)
-                    }
-                }
-                Err(e) => {
-                    eprintln!("DBG fail {k} {e} {:?}", e.closest);
-                    break;
-                }
-            }
-        }
-    }
-    let solutions = match solve_path(&Ur5, IkSettings::default(), &targets, &q0) {
-        Ok(s) => s,
-        Err(e) => panic!("{e}"),
-    };
-    let mut largest = 0.0f64;
-    let mut previous = q0.to_vec();
-    for (target, q) in targets.iter().zip(&solutions) {
-        assert!(independent_error(&Ur5, target, q) <= TOL * 1.01);
-        largest = largest.max(distance(q, &previous));
-        previous = q.clone();
-    }
+    let (_, largest) = solve_ur5_path(&targets, &q0);
     eprintln!("UR5 line: 401 targets, largest joint change between samples {largest:.4} rad");
     assert!(largest < 0.05, "{largest}");
 }
