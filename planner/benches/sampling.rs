@@ -13,11 +13,11 @@ use std::path::Path;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use trajgen::RuntimeRobot;
-use trajgen::job::Job;
+use trajgen::io::job::Job;
 use trajgen::plan::joint_path;
 use trajgen::ptp::JointPath;
-use trajgen::sampling::{sample, sample_times};
 use trajgen::trajectory::{JointRows, JointState, Trajectory};
+use trajgen::trajectory::{sample, sample_times};
 
 fn setup() -> (JointPath, RuntimeRobot, f64) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/jobs/ur5-joint-ptp.toml");

@@ -3,6 +3,18 @@
 //! Describe a robot once — at compile time with [`robot!`], or at run time with
 //! [`RuntimeRobot`] — and plan through the [`Kinematics`] trait both implement.
 //!
+//! The modules follow the pipeline, in the order data flows through it:
+//!
+//! 1. [`io`]: job files and CSV, the formats that feed the algorithms;
+//! 2. [`ik`]: inverse kinematics and joint-space path derivatives;
+//! 3. [`path`]: Cartesian paths `P(s)` with exact derivatives;
+//! 4. the planners: [`ptp`] (time-optimal point-to-point, joint and Cartesian), [`lswb`]
+//!    (linear segments with blends);
+//! 5. [`trajectory`]: the joint-space [`Trajectory`](trajectory::Trajectory) every planner
+//!    returns, task motions mapped through inverse kinematics, time laws and sampling;
+//! 6. [`check`]: the independent check of sampled trajectories against their limits;
+//! 7. [`plan`]: a job end to end — planner, samples, check, events.
+//!
 //! ```
 //! trajgen::robot!(pub struct Planar2R from "../robots/planar2r.toml");
 //!
@@ -10,23 +22,17 @@
 //! assert!((p[0] - 1.0).abs() < 1e-12 && (p[1] - 1.0).abs() < 1e-12);
 //! ```
 
-pub mod cartesian_ptp;
 pub mod check;
-pub mod export;
 pub mod ik;
-pub mod job;
+pub mod io;
 pub mod lswb;
-pub mod motion;
 pub mod path;
-pub mod path_ik;
 pub mod plan;
-pub mod sampling;
-pub mod timing;
+pub mod ptp;
 pub mod trajectory;
 
-mod tensor;
+mod numeric;
 
-pub mod ptp;
 pub use trajgen_kinematics as kinematics;
 pub use trajgen_kinematics::description::{JointLimits, LoadOptions, RobotDescription, TaskKind};
 pub use trajgen_kinematics::{Kinematics, PoseData, RuntimeRobot, TaskDerivatives};

@@ -5,14 +5,14 @@
 
 use std::path::{Path as FsPath, PathBuf};
 
-use trajgen::cartesian_ptp::{CartesianPtp, CartesianPtpError, CartesianWaypoint};
 use trajgen::ik::{IkSettings, IkSolver, IkTarget};
-use trajgen::job::Job;
-use trajgen::motion::MotionError;
+use trajgen::ik::{JointPathPoint, solve_along};
+use trajgen::io::job::Job;
 use trajgen::path::{Helix, Line, TaskPath};
-use trajgen::path_ik::{JointPathPoint, solve_along};
 use trajgen::plan::{PlanError, plan};
+use trajgen::ptp::{CartesianPtp, CartesianPtpError, CartesianWaypoint};
 use trajgen::ptp::{PtpLimits, PtpProblem, time_optimal};
+use trajgen::trajectory::MotionError;
 use trajgen::trajectory::{JointState, Trajectory};
 use trajgen::{Kinematics, LoadOptions, PoseData, RuntimeRobot};
 

@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use trajgen::job::{
+use trajgen::io::job::{
     EventAt, Job, JobError, JobErrorKind, LimitValue, PathShape, PlannerKind, Space, Target,
     Transition,
 };

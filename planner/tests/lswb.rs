@@ -12,9 +12,9 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config as ProptestConfig, RngSeed};
 use trajgen::TaskKind;
 use trajgen::check::{CheckOptions, check};
-use trajgen::export::SampleTable;
 use trajgen::ik::IkSettings;
-use trajgen::job::Job;
+use trajgen::io::csv::SampleTable;
+use trajgen::io::job::Job;
 use trajgen::kinematics::description::CartesianLimits;
 use trajgen::lswb::{
     Adjustment, BlendShape, CartesianLswb, KAPPA, Lswb, LswbError, LswbLimits, LswbOptions,
@@ -22,10 +22,10 @@ use trajgen::lswb::{
     SpeedLimit, Transition, check_waypoints, peak_acceleration, peak_jerk, plan_cartesian,
     speed_bound_acceleration, speed_bound_jerk, speed_bounds,
 };
-use trajgen::motion::TaskMotion;
 use trajgen::path::TaskPathPoint;
 use trajgen::plan::{cartesian_lswb, check_limits, plan};
-use trajgen::sampling::sample;
+use trajgen::trajectory::TaskMotion;
+use trajgen::trajectory::sample;
 
 type TestResult = Result<(), Box<dyn Error>>;
 
@@ -877,7 +877,7 @@ joints = [-0.4, -0.8, 0.9]
         .waypoints
         .iter()
         .map(|w| match &w.target {
-            trajgen::job::Target::Joints(q) => wp(q, w.blend, w.transition),
+            trajgen::io::job::Target::Joints(q) => wp(q, w.blend, w.transition),
             _ => wp(&[], 0.0, w.transition),
         })
         .collect();

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use trajgen::Kinematics;
 use trajgen::check::{CheckOptions, check};
-use trajgen::export::{read_csv, write_csv_file};
-use trajgen::job::Job;
+use trajgen::io::csv::{read_csv, write_csv_file};
+use trajgen::io::job::Job;
 use trajgen::plan::{check_limits, plan};
 use trajgen::ptp::{JointMove, PtpLimits, PtpProblem, time_optimal};
 use trajgen::trajectory::{JointState, Trajectory};
@@ -118,7 +118,7 @@ fn batch_joint_states_equal_per_time_evaluation() -> Result<(), Box<dyn std::err
     let (job, robot) = Job::load(&job_path("ur5-joint-ptp.toml"))?;
     let traj = trajgen::plan::joint_path(&job, &robot)?;
     let n = traj.dof();
-    let mut grid = trajgen::sampling::sample_times(traj.duration(), 2000.0)?;
+    let mut grid = trajgen::trajectory::sample_times(traj.duration(), 2000.0)?;
     let mut wide: Vec<f64> = (-50..=6100).map(|k| f64::from(k) * 5e-4).collect();
     wide.extend(traj.moves().iter().scan(0.0, |t, m| {
         *t += m.duration();

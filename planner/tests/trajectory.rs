@@ -8,8 +8,8 @@ use trajgen::check::{
     AxisCheckLimits, CartesianCheckLimits, CheckLimits, CheckOptions, JointCheckLimits,
     ViolationKind, check,
 };
-use trajgen::export::{CsvError, SampleTable, format_f64, read_csv, write_atomic, write_csv_file};
-use trajgen::sampling::{DEFAULT_SAMPLE_RATE, SampleError, Samples, sample, sample_times};
+use trajgen::io::csv::{CsvError, SampleTable, format_f64, read_csv, write_atomic, write_csv_file};
+use trajgen::trajectory::{DEFAULT_SAMPLE_RATE, SampleError, Samples, sample, sample_times};
 use trajgen::trajectory::{JointState, TaskState, Trajectory, task_state};
 use trajgen::{Kinematics, LoadOptions, RuntimeRobot, TaskDerivatives};
 

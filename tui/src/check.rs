@@ -3,8 +3,8 @@
 use std::io::Write;
 
 use trajgen::check::{CheckLimits, CheckOptions, check};
-use trajgen::export::read_csv;
-use trajgen::job::Job;
+use trajgen::io::csv::read_csv;
+use trajgen::io::job::Job;
 
 use crate::cli::CheckArgs;
 use crate::error::{Failure, written};

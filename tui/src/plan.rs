@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 use trajgen::check::MaxRatio;
-use trajgen::export::{write_atomic, write_csv_file};
-use trajgen::job::Job;
+use trajgen::io::csv::{write_atomic, write_csv_file};
+use trajgen::io::job::Job;
 use trajgen::plan::{EventTime, plan};
 
 use crate::cli::PlanArgs;

@@ -47,6 +47,7 @@
 //! ```
 
 mod continuation;
+mod derivatives;
 mod error;
 pub(crate) mod pseudo_inverse;
 mod settings;
@@ -54,6 +55,10 @@ mod solver;
 mod target;
 
 pub use continuation::{IkContinuation, solve_path};
+pub use derivatives::{
+    DerivativeScratch, JointPathPoint, PathIkError, SOLVE_RESIDUAL_TOLERANCE, path_derivatives,
+    solve_along,
+};
 pub use error::{IkError, IkFailure};
 pub use settings::IkSettings;
 pub use solver::{IkSolution, IkSolver, IkStats};

@@ -36,7 +36,7 @@
 //! the begin velocity of the one after) must keep every limit inside the blend. Rather than the
 //! magnitude bounds (4.36)/(4.38), which are exact only for NORMAL with a norm limit, the peaks
 //! `P_n = max_s |G⁽ⁿ⁾_k(s)|` of each limited component (or of the translational magnitude) are
-//! computed exactly from the polynomials ([`super::poly`]; closed form for NORMAL), and
+//! computed exactly from the polynomials ([`crate::numeric::poly`]; closed form for NORMAL), and
 //!
 //! `v ≤ v_max,k / P₁`, `v ≤ √(a_max,k ε / (h P₂))`, `v ≤ ∛(j_max,k ε² / (h² P₃))`,
 //!
@@ -44,8 +44,8 @@
 //! magnitude bound: `|u₂,k − u₁,k| ≤ |u₂ − u₁|`.
 
 use super::limits::LswbLimits;
-use super::poly::Poly;
-use crate::job::Transition;
+use super::waypoints::Transition;
+use crate::numeric::poly::Poly;
 
 /// Acceleration compensation `κ`: the Lloyd–Hayward optimum `15/2` of the average squared
 /// acceleration (4.30)–(4.32), the thesis's value and the default.

@@ -4,8 +4,8 @@
 
 use thiserror::Error;
 
-use crate::motion::MotionError;
 use crate::ptp::PtpError;
+use crate::trajectory::MotionError;
 
 /// Why a linear-segments-with-blends motion could not be planned (thesis Sec. 4.3).
 #[derive(Debug, Clone, PartialEq, Error)]

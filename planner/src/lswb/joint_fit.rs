@@ -23,7 +23,7 @@ use super::motion::{CartesianLswb, LswbOptions, PieceKind, Slowdown};
 use super::waypoints::LswbWaypoint;
 use crate::ik::IkSettings;
 use crate::kinematics::description::CartesianLimits;
-use crate::motion::IkTrajectory;
+use crate::trajectory::IkTrajectory;
 use crate::trajectory::{JointState, Trajectory};
 use crate::{JointLimits, Kinematics};
 

@@ -3,9 +3,9 @@
 
 use super::error::LswbError;
 use crate::JointLimits;
-use crate::cartesian_ptp::line_limits;
 use crate::kinematics::description::CartesianLimits;
 use crate::ptp::PtpLimits;
+use crate::ptp::line_limits;
 
 /// Limits of every axis, validated: finite and positive (thesis (4.45) per axis; with `norm`
 /// the first value bounds the magnitude of the first three components, the position).

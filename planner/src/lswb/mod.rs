@@ -20,7 +20,7 @@
 //!
 //! The result, [`Lswb`], is generic over the dimension: [`CartesianLswb`] carries a task vector
 //! (position, or position and roll-pitch-yaw moving linearly with the position (4.3)) and is a
-//! [`TaskMotion`](crate::motion::TaskMotion) for [`IkTrajectory`](crate::motion::IkTrajectory);
+//! [`TaskMotion`](crate::trajectory::TaskMotion) for [`IkTrajectory`](crate::trajectory::IkTrajectory);
 //! [`JointLswb`] is the joint-space form (Sec. 4.4) and a
 //! [`Trajectory`](crate::trajectory::Trajectory). Position, velocity and acceleration are
 //! continuous everywhere (pieces meet with equal velocity and zero acceleration), the jerk is
@@ -32,8 +32,7 @@
 //! smaller one lowers the blends' end jerk, which bounds most blend speeds at `15/2`).
 //!
 //! ```
-//! use trajgen::job::Transition;
-//! use trajgen::lswb::{Lswb, LswbLimits, LswbWaypoint};
+//! use trajgen::lswb::{Lswb, LswbLimits, LswbWaypoint, Transition};
 //!
 //! // A square corner in the plane, 0.1 m blend radius, per-axis limits.
 //! let wps = [
@@ -55,11 +54,10 @@ mod error;
 mod joint_fit;
 mod limits;
 mod motion;
-mod poly;
 mod segment;
 mod waypoints;
 
-pub use crate::job::Transition;
+pub use crate::numeric::poly::{MAX_DEGREE, Poly};
 pub use blend::{
     BlendBounds, BlendShape, KAPPA, KAPPA_MIN, NORMAL_ACCELERATION_PEAK, NORMAL_JERK_PEAK,
     SPECIAL_HALT, SpeedLimit, alpha, beta, cos_theta, peak_acceleration, peak_jerk,
@@ -74,9 +72,8 @@ pub use motion::{
     BlendReport, CartesianLswb, JointLswb, Lswb, LswbOptions, PieceKind, PieceSpan, SegmentReport,
     Slowdown,
 };
-pub use poly::{MAX_DEGREE, Poly};
 pub use segment::{Segment, SpeedPlan, plan_speeds};
 pub use waypoints::{
     Adjustment, COINCIDENT_TOLERANCE, CheckedWaypoint, CheckedWaypoints, LswbWaypoint,
-    MIN_BLEND_SHARE, STOP_SHARE, check_waypoints,
+    MIN_BLEND_SHARE, STOP_SHARE, Transition, check_waypoints,
 };

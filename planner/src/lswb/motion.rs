@@ -8,9 +8,9 @@ use super::limits::LswbLimits;
 use super::segment::{Segment, plan_speeds};
 use super::waypoints::{Adjustment, LswbWaypoint, check_waypoints};
 use crate::kinematics::description::CartesianLimits;
-use crate::motion::TaskMotion;
 use crate::path::{MAX_TASK_DIM, TaskPathPoint};
 use crate::ptp::{Profile, PtpLimits};
+use crate::trajectory::TaskMotion;
 use crate::trajectory::{JointState, Trajectory};
 use crate::{JointLimits, TaskKind};
 
@@ -552,7 +552,7 @@ impl Lswb {
 /// A Cartesian LSwB: the [`Lswb`] of a robot's task vector (position, or position and
 /// roll-pitch-yaw carried linearly through segments and blends, (4.3)), with the blend spheres
 /// in the position. A [`TaskMotion`], mapped to the joints by
-/// [`IkTrajectory`](crate::motion::IkTrajectory).
+/// [`IkTrajectory`](crate::trajectory::IkTrajectory).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CartesianLswb {
     task: TaskKind,

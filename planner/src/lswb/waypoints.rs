@@ -32,7 +32,6 @@
 use std::fmt;
 
 use super::error::LswbError;
-use crate::job::Transition;
 
 /// Two waypoints closer than this (relative to `max(1, largest |coordinate|)`) coincide, and a
 /// blend radius below it counts as zero.
@@ -45,6 +44,15 @@ pub const STOP_SHARE: f64 = 0.5;
 /// A blend radius below this share of the shorter of its two lines is made a stop (step 4 of
 /// the module docs; not in the thesis).
 pub const MIN_BLEND_SHARE: f64 = 1e-6;
+
+/// How a blended waypoint is passed (Sec. 4.3): the shape of its blend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Transition {
+    /// NORMAL: the blend stays inside the triangle of the corner.
+    Normal,
+    /// SPECIAL: the blend passes through the waypoint itself.
+    Special,
+}
 
 /// A waypoint as the planner takes it: a point of the motion's space (task vector or joint
 /// vector), a blend radius and the transition shape (thesis Sec. 4.3).

@@ -10,14 +10,16 @@
 //!   here the relative error is at the level of rounding (≈1e-15, checked against the closed
 //!   forms of circles, helices and Archimedean spirals in the tests).
 //! * [`ArcLength`]: `s(σ)` solves `L(s) = σ·L` on the bracketing table interval by Newton's
-//!   method (derivative `‖P_s‖`) with bisection whenever a step leaves the bracket, stopping
-//!   when `|L(s) − σL| ≤ 8ε·L` or the step is at rounding level (at most 100 iterations). So
+//!   method (derivative `‖P_s‖`) with bisection whenever a step leaves the bracket (the shared
+//!   safeguarded solve of `numeric::roots`), stopping when `|L(s) − σL| ≤ 8ε·L` or the step or
+//!   bracket is at rounding level. So
 //!   `s(σ)` is accurate to about `1e-15·L/‖P_s‖`, and `‖dQ/dσ‖ = L` holds to rounding by
 //!   construction of the chain rule.
 
 use super::error::PathError;
 use super::vec3::{combine, dot, norm, scale};
 use super::{Path, PathPoint};
+use crate::numeric::roots::{HalleyTolerance, safeguarded_newton};
 use std::cell::Cell;
 
 /// Gauss–Kronrod 15-point abscissae on [−1, 1] (non-negative half, descending; QUADPACK qk15).
@@ -306,38 +308,29 @@ impl<P: Path> ArcLength<P> {
         let target = sigma * self.length;
         let last = self.nodes.len() - 2;
         let k = self.cumulative[1..=last].partition_point(|&c| c <= target);
-        let (mut lo, mut hi) = (self.nodes[k], self.nodes[k + 1]);
+        let (lo, hi) = (self.nodes[k], self.nodes[k + 1]);
         let (c0, c1) = (self.cumulative[k], self.cumulative[k + 1]);
         if target <= c0 {
             return lo;
         }
-        let tol = 8.0 * f64::EPSILON * self.length;
-        let mut s = lo + (hi - lo) * ((target - c0) / (c1 - c0)).clamp(0.0, 1.0);
-        for _ in 0..100 {
-            let f = c0 + self.partial(k, s) - target;
-            if f.abs() <= tol {
-                break;
-            }
-            if f < 0.0 {
-                lo = s;
-            } else {
-                hi = s;
-            }
-            let v = speed(&self.path, s);
-            let newton = s - f / v;
-            let next = if newton > lo && newton < hi {
-                newton
-            } else {
-                0.5 * (lo + hi)
-            };
-            let done = (next - s).abs() <= 2.0 * f64::EPSILON * s.abs().max(f64::MIN_POSITIVE)
-                || hi - lo <= 2.0 * f64::EPSILON * hi.abs();
-            s = next;
-            if done {
-                break;
-            }
-        }
-        s
+        let start = lo + (hi - lo) * ((target - c0) / (c1 - c0)).clamp(0.0, 1.0);
+        let tol = HalleyTolerance {
+            step_rtol: 0.0,
+            predicted_rtol: 0.0,
+            xtol: 2.0 * f64::EPSILON * hi.abs(),
+            ftol: 8.0 * f64::EPSILON * self.length,
+        };
+        // L(s) − target rises from ≤ 0 at `lo` to ≥ 0 at `hi`: the bracket holds the root, so
+        // the solve converges (bisection safeguard); `start` only answers an iteration cap.
+        let root = safeguarded_newton(
+            |s| (c0 + self.partial(k, s) - target, speed(&self.path, s)),
+            lo,
+            hi,
+            true,
+            start,
+            tol,
+        );
+        root.unwrap_or(start)
     }
 
     /// `∫_{nodes[k]}^{s} ‖P_s‖` by one 15-point Kronrod rule (the table interval is resolved).

@@ -30,17 +30,17 @@
 //! # Ok::<(), trajgen::ptp::PtpError>(())
 //! ```
 
-mod cubic;
+mod cartesian;
 mod error;
 mod joint;
 mod limits;
 mod peak;
 mod profile;
 mod ramp;
-mod roots;
 mod step1;
 mod step2;
 
+pub use cartesian::{CartesianPtp, CartesianPtpError, CartesianWaypoint, LineMotion, line_limits};
 pub use error::PtpError;
 pub use joint::{JointMove, JointMoveError, JointPath};
 pub use limits::{PtpLimits, PtpProblem};

@@ -22,10 +22,10 @@
 //! started above the root descend onto it; [`safeguarded_halley`] keeps them inside the
 //! bracket regardless.
 
-use super::cubic::{depressed_cubic_guess, depressed_cubic_root};
 use super::error::PtpError;
 use super::ramp::Ramp;
-use super::roots::{HalleyTolerance, RootError, safeguarded_halley};
+use crate::numeric::cubic::{depressed_cubic_guess, depressed_cubic_root};
+use crate::numeric::roots::{HalleyTolerance, RootError, safeguarded_halley};
 
 /// Stop when a Halley step is at most this fraction of `s`: the step's error is then of
 /// the order of the cube of this (the method converges cubically), far below `f64`.
@@ -218,6 +218,7 @@ where
         step_rtol: HALLEY_STEP_TOL,
         predicted_rtol: HALLEY_PREDICTED_TOL,
         xtol: 4.0 * f64::EPSILON * hi,
+        ftol: 0.0,
     };
     // g(lo) < 0 ≤ g(hi) (or the reverse) was established by the caller.
     safeguarded_halley(g, lo, hi, rising, start, tol).map_err(|_: RootError| {

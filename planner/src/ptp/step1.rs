@@ -37,7 +37,7 @@ use super::limits::PtpProblem;
 use super::peak::peak_velocity;
 use super::profile::Profile;
 use super::ramp::{Ramp, ramp_distance, ramp_distance_ds};
-use super::roots::{HalleyTolerance, RootError, safeguarded_halley};
+use crate::numeric::roots::{HalleyTolerance, RootError, last_float_where, safeguarded_newton};
 
 /// Relative tolerance below the direct-ramp distance within which `x` is still accepted
 /// (and served by the direct ramp, whose distance then differs from `x` by at most this).
@@ -105,8 +105,7 @@ fn reachable_end_velocity(
         let dv = s * s;
         let w = v0 + sigma * dv;
         let (d, dd) = ramp_distance_ds(v0, w, dv, s, sigma, a, j);
-        // No second derivative: the steps are Newton steps (Halley with f″ = 0).
-        [d - x, dd, 0.0, f64::NAN]
+        (d - x, dd)
     };
     let s_hi = (ve - v0).abs().sqrt();
     // g(0) = −x < 0 and g(s_hi) = D(v0 → ve) − x > 0 were established by the caller; start
@@ -115,9 +114,10 @@ fn reachable_end_velocity(
         step_rtol: 0.0,
         predicted_rtol: 0.0,
         xtol: 4.0 * f64::EPSILON * s_hi,
+        ftol: 0.0,
     };
     let start = s_hi * x / x_min;
-    let s = safeguarded_halley(g, 0.0, s_hi, true, start, tol)
+    let s = safeguarded_newton(g, 0.0, s_hi, true, start, tol)
         .map_err(root_error("reachable end velocity"))?;
     // Move towards v0 until the direct ramp fits within x, so that the reported end
     // velocity is itself accepted by `time_optimal` (w carries the rounding of v0 ± s²,
@@ -128,20 +128,9 @@ fn reachable_end_velocity(
     if ramp_distance(v0, w, a, j) <= x {
         return Ok(w);
     }
-    let (mut fits, mut too_long) = (v0, w);
-    loop {
-        let mid = 0.5 * (fits + too_long);
-        if mid == fits || mid == too_long {
-            break;
-        }
-        if ramp_distance(v0, mid, a, j) <= x {
-            fits = mid;
-        } else {
-            too_long = mid;
-        }
-    }
-    let w = fits;
-    Ok(w)
+    Ok(last_float_where(v0, w, |mid| {
+        ramp_distance(v0, mid, a, j) <= x
+    }))
 }
 
 fn build(

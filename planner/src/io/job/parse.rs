@@ -322,7 +322,7 @@ impl Ctx<'_> {
                 t,
                 &format!("{base}.transition"),
                 "transition",
-                &Transition::ALL,
+                &super::TRANSITIONS,
             )?,
         };
         let mut events = Vec::new();

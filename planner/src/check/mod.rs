@@ -42,7 +42,7 @@ use std::fmt;
 
 use serde::Serialize;
 
-use crate::export::SampleTable;
+use crate::io::csv::SampleTable;
 use crate::kinematics::description::CartesianLimits;
 use crate::{JointLimits, Kinematics};
 

@@ -63,6 +63,8 @@ pub use error::{JobError, JobErrorKind};
 
 use trajgen_kinematics::description::{JointLimits, LoadOptions};
 
+pub use crate::lswb::Transition;
+
 /// Which planner a job asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PlannerKind {
@@ -107,22 +109,11 @@ impl Space {
         [("cartesian", Space::Cartesian), ("joint", Space::Joint)];
 }
 
-/// How a waypoint is passed (Sec. 4.3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Transition {
-    /// The usual blend.
-    Normal,
-    /// The special transition of Sec. 4.3.
-    Special,
-}
-
-impl Transition {
-    /// Every transition, with its name in job files.
-    pub const ALL: [(&'static str, Transition); 2] = [
-        ("normal", Transition::Normal),
-        ("special", Transition::Special),
-    ];
-}
+/// Every blend transition, with its name in job files.
+pub const TRANSITIONS: [(&str, Transition); 2] = [
+    ("normal", Transition::Normal),
+    ("special", Transition::Special),
+];
 
 /// A limit given as one number for every axis or joint, or one number per axis or joint.
 #[derive(Debug, Clone, PartialEq)]

@@ -18,7 +18,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use thiserror::Error;
 
 use crate::TaskKind;
-use crate::sampling::Samples;
+use crate::trajectory::Samples;
 
 /// Errors of CSV reading and writing; each names the file, and the line and column where they
 /// apply (1-based; `column` counts characters, `field` counts comma-separated fields).

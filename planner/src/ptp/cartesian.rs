@@ -14,10 +14,10 @@ use thiserror::Error;
 use crate::Kinematics;
 use crate::ik::IkSettings;
 use crate::kinematics::description::CartesianLimits;
-use crate::motion::{IkTrajectory, MotionError, PathAlong};
 use crate::path::{Line, Orientation, PathError, TaskPath};
 use crate::ptp::{PtpError, PtpLimits, PtpProblem, time_optimal};
-use crate::timing::ProfileLaw;
+use crate::trajectory::ProfileLaw;
+use crate::trajectory::{IkTrajectory, MotionError, PathAlong};
 use crate::trajectory::{JointState, Trajectory};
 
 /// A Cartesian waypoint: a position, and roll-pitch-yaw for pose robots.

@@ -1,6 +1,11 @@
-//! A robust bracketed scalar root solve: safeguarded Halley steps with Newton and bisection
-//! fallbacks (the `rtsafe` scheme with a third-order step; with `f″ = 0` the steps are
-//! Newton steps).
+//! Scalar root finding, the one place the planners solve `f(s) = 0`.
+//!
+//! * [`safeguarded_halley`]: a robust bracketed solve, safeguarded Halley steps with Newton and
+//!   bisection fallbacks (the `rtsafe` scheme with a third-order step; with `f″ = 0` the steps
+//!   are Newton steps, see [`safeguarded_newton`]). Used by the point-to-point peak velocity and
+//!   reachable end velocity, the roots of blend polynomials and the arc-length inverse.
+//! * [`last_float_where`]: bisection down to adjacent floats, for a result that must itself
+//!   satisfy a predicate exactly (not only to a tolerance).
 //!
 //! The bracket always contains a sign change; every iterate that leaves the bracket, or
 //! that does not shrink the step fast enough, is replaced by a bisection step, so the
@@ -33,6 +38,8 @@ pub(crate) struct HalleyTolerance {
     pub predicted_rtol: f64,
     /// Stop when a step or the bracket is at most this wide (absolute).
     pub xtol: f64,
+    /// Stop when `|f(s)|` is at most this (absolute; `0` stops only on an exact zero).
+    pub ftol: f64,
 }
 
 /// Finds `s ∈ [lo, hi]` with `f(s) = 0` by Halley steps, where `f` returns
@@ -68,7 +75,7 @@ where
     let mut dx = dx_old;
     for _ in 0..MAX_ITER {
         let [fs, d1, d2, d3] = f(s);
-        if fs == 0.0 {
+        if fs.abs() <= tol.ftol {
             return Ok(s);
         }
         if fs < 0.0 {
@@ -111,6 +118,52 @@ where
     Err(RootError::NoConvergence)
 }
 
+/// [`safeguarded_halley`] with Newton steps: `f` returns `(value, f′)`.
+pub(crate) fn safeguarded_newton<F>(
+    mut f: F,
+    lo: f64,
+    hi: f64,
+    rising: bool,
+    start: f64,
+    tol: HalleyTolerance,
+) -> Result<f64, RootError>
+where
+    F: FnMut(f64) -> (f64, f64),
+{
+    let newton = HalleyTolerance {
+        step_rtol: 0.0,
+        predicted_rtol: 0.0,
+        ..tol
+    };
+    safeguarded_halley(
+        |s| {
+            let (v, d) = f(s);
+            [v, d, 0.0, f64::NAN]
+        },
+        lo,
+        hi,
+        rising,
+        start,
+        newton,
+    )
+}
+
+/// The float nearest `no` (towards `yes`) on the `yes` side of a predicate that holds at `yes`
+/// and fails at `no`: bisection until the two are adjacent floats, then `yes`.
+pub(crate) fn last_float_where(mut yes: f64, mut no: f64, holds: impl Fn(f64) -> bool) -> f64 {
+    loop {
+        let mid = 0.5 * (yes + no);
+        if mid == yes || mid == no {
+            return yes;
+        }
+        if holds(mid) {
+            yes = mid;
+        } else {
+            no = mid;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,6 +172,7 @@ mod tests {
         step_rtol: 0.0,
         predicted_rtol: 0.0,
         xtol: 1e-15,
+        ftol: 0.0,
     };
 
     #[test]
@@ -158,9 +212,18 @@ mod tests {
             step_rtol: 0.0,
             predicted_rtol: 1e-15,
             xtol: 0.0,
+            ftol: 0.0,
         };
         let r = safeguarded_halley(f, 1.0, 2.0, true, 1.5, tol).unwrap_or(f64::NAN);
         assert!((r - 2f64.sqrt()).abs() <= 4.0 * f64::EPSILON, "{r}");
         assert!(evals <= 3, "{evals} evaluations");
+    }
+
+    #[test]
+    fn last_float_is_adjacent_to_the_first_failure() {
+        let x = last_float_where(0.0, 1.0, |x| x * x <= 0.5);
+        assert!(x * x <= 0.5);
+        let next = f64::from_bits(x.to_bits() + 1);
+        assert!(next * next > 0.5);
     }
 }

@@ -3,7 +3,7 @@
 use super::TaskMotion;
 use crate::TaskKind;
 use crate::path::{Path, TaskPath, TaskPathPoint};
-use crate::timing::TimeLaw;
+use crate::trajectory::TimeLaw;
 
 /// The task path `x(s)` travelled by the time law `s(t)`: by the chain rule
 ///

@@ -6,20 +6,20 @@
 use std::fmt;
 use std::time::Instant;
 
-use crate::cartesian_ptp::{CartesianPtp, CartesianPtpError, CartesianWaypoint};
 use crate::check::{CheckLimits, CheckOptions, CheckReport, check};
-use crate::export::SampleTable;
 use crate::ik::IkSettings;
-use crate::job::{EventAt, Job, PlannerKind, Space, Target};
+use crate::io::csv::SampleTable;
+use crate::io::job::{EventAt, Job, PlannerKind, Space, Target};
 use crate::kinematics::description::CartesianLimits;
 use crate::lswb::{
     CartesianLswb, JointFit, JointLswb, LswbError, LswbOptions, LswbWaypoint, PieceKind,
     plan_cartesian,
 };
-use crate::motion::IkTrajectory;
+use crate::ptp::{CartesianPtp, CartesianPtpError, CartesianWaypoint};
 use crate::ptp::{JointMoveError, JointPath, PtpLimits};
-use crate::sampling::{SampleError, Samples, sample};
+use crate::trajectory::IkTrajectory;
 use crate::trajectory::Trajectory;
+use crate::trajectory::{SampleError, Samples, sample};
 use crate::{JointLimits, Kinematics};
 
 /// A planned, sampled and checked job.

@@ -18,8 +18,8 @@ use thiserror::Error;
 
 use crate::ik::pseudo_inverse::{Damping, PseudoInverse};
 use crate::ik::{IkContinuation, IkError, IkSettings, IkTarget};
+use crate::numeric::tensor::{hessian_form, third_form};
 use crate::path::{Path, TaskPath, TaskPathPoint};
-use crate::tensor::{hessian_form, third_form};
 use crate::{Kinematics, TaskDerivatives};
 
 /// Largest relative residual `‖J x − b‖ / ‖b‖` accepted from a derivative solve. Regular

@@ -1,4 +1,4 @@
-//! Task-space motions and their joint-space trajectories.
+//! Task-space motions: what a Cartesian planner produces before inverse kinematics.
 //!
 //! A [`TaskMotion`] is the tool's task vector `x(t)` (position, plus roll-pitch-yaw for pose
 //! robots) with its first three time derivatives, as a planner in Cartesian space produces it:
@@ -7,12 +7,6 @@
 //! inverse kinematics, with `q̇, q̈, q⃛` from the Jacobian and its tensors
 //! (see [`IkTrajectory`]), and is the [`Trajectory`](crate::trajectory::Trajectory) a
 //! Cartesian planner returns.
-
-mod along;
-mod ik_trajectory;
-
-pub use along::PathAlong;
-pub use ik_trajectory::{DEFAULT_KNOT_INTERVALS, IkTrajectory, MotionError, POLISH_TOLERANCE};
 
 use crate::TaskKind;
 use crate::path::TaskPathPoint;

@@ -6,9 +6,9 @@ use thiserror::Error;
 
 use super::TaskMotion;
 use crate::Kinematics;
+use crate::ik::{DerivativeScratch, JointPathPoint, PathIkError, path_derivatives};
 use crate::ik::{IkContinuation, IkError, IkSettings, IkSolver, IkTarget};
 use crate::path::TaskPathPoint;
-use crate::path_ik::{DerivativeScratch, JointPathPoint, PathIkError, path_derivatives};
 use crate::trajectory::{JointState, Trajectory};
 
 /// Task error (m, rad) every evaluation aims for: rounding level, so that divided differences

@@ -6,9 +6,11 @@
 //! the squared magnitude of their translational part — is a polynomial in `s`. Its peak on
 //! `[0, 1]` is found exactly (to rounding) from the real roots of the derivative, which are
 //! isolated recursively: the roots of `p'` split `[0, 1]` into intervals on which `p` is
-//! monotone, so each holds at most one root of `p`, found by bisection. This is what bounds the
-//! blend speed where the closed forms (4.34)–(4.38) are not exact (SPECIAL shapes, per-axis
-//! limits), see [`super::blend`].
+//! monotone, so each holds at most one root of `p`, found by a safeguarded Newton solve. This is
+//! what bounds the blend speed where the closed forms (4.34)–(4.38) are not exact (SPECIAL
+//! shapes, per-axis limits), see [`crate::lswb::BlendShape`].
+
+use super::roots::{HalleyTolerance, safeguarded_newton};
 
 /// Largest degree held (the squared magnitude of the blend velocity has degree 10).
 pub const MAX_DEGREE: usize = 12;
@@ -169,38 +171,19 @@ impl Poly {
 }
 
 /// The root of `p` in `(a, b)` where `p` is monotone and `p(a) = fa` and `p(b)` have opposite
-/// signs: Newton steps kept inside the shrinking bracket (a bisection step where Newton would
-/// leave it), to adjacent floats or a vanishing step.
-fn bisect(p: &Poly, mut a: f64, fa: f64, mut b: f64) -> f64 {
-    let neg_at_a = fa < 0.0;
+/// signs: safeguarded Newton steps ([`safeguarded_newton`]) to a step of rounding size.
+fn bisect(p: &Poly, a: f64, fa: f64, b: f64) -> f64 {
     let dp = p.derivative();
-    let mut x = 0.5 * (a + b);
-    for _ in 0..200 {
-        let fx = p.eval(x);
-        if fx == 0.0 {
-            return x;
-        }
-        if (fx < 0.0) == neg_at_a {
-            a = x;
-        } else {
-            b = x;
-        }
-        let mid = 0.5 * (a + b);
-        if mid <= a || mid >= b {
-            return x;
-        }
-        let newton = x - fx / dp.eval(x);
-        let next = if newton > a && newton < b {
-            newton
-        } else {
-            mid
-        };
-        if (next - x).abs() <= 2.0 * f64::EPSILON * x.abs() {
-            return next;
-        }
-        x = next;
-    }
-    x
+    let tol = HalleyTolerance {
+        step_rtol: 0.0,
+        predicted_rtol: 0.0,
+        xtol: 2.0 * f64::EPSILON * a.abs().max(b.abs()),
+        ftol: 0.0,
+    };
+    let mid = 0.5 * (a + b);
+    // The bracket always holds a sign change, so the solve converges (bisection safeguard);
+    // the midpoint is only the answer of a (never seen) iteration cap.
+    safeguarded_newton(|x| (p.eval(x), dp.eval(x)), a, b, fa < 0.0, mid, tol).unwrap_or(mid)
 }
 
 #[cfg(test)]

@@ -11,7 +11,19 @@
 //! where `H(a, b)ᵢ = Σⱼₖ Hᵢⱼₖ aⱼ bₖ` and `T(a, b, c)ᵢ = Σⱼₖₗ Tᵢⱼₖₗ aⱼ bₖ cₗ` run over the full
 //! symmetric tensors.
 
-use crate::tensor::{hessian_form, third_form};
+mod along;
+mod ik_trajectory;
+mod motion;
+mod sampling;
+mod time_law;
+
+pub use along::PathAlong;
+pub use ik_trajectory::{DEFAULT_KNOT_INTERVALS, IkTrajectory, MotionError, POLISH_TOLERANCE};
+pub use motion::TaskMotion;
+pub use sampling::{DEFAULT_SAMPLE_RATE, MAX_SAMPLES, SampleError, Samples, sample, sample_times};
+pub use time_law::{PathTime, ProfileLaw, TimeLaw};
+
+use crate::numeric::tensor::{hessian_form, third_form};
 use crate::{Kinematics, TaskDerivatives};
 
 /// Joint positions and their first three time derivatives at one instant.

@@ -12,7 +12,7 @@
 
 /// The root of `s³ + p·s = q` accurate to a few ulps (`p ≥ 0`, `q > 0`; 0 if the data
 /// overflow).
-pub(super) fn depressed_cubic_root(p: f64, q: f64) -> f64 {
+pub(crate) fn depressed_cubic_root(p: f64, q: f64) -> f64 {
     let r = cbrt_positive(cardano_radicand(p, q));
     let k = p / (3.0 * r);
     finite_or_zero(q / (r * r + p / 3.0 + k * k))
@@ -24,7 +24,7 @@ pub(super) fn depressed_cubic_root(p: f64, q: f64) -> f64 {
 /// root `s` satisfies `s = q/(s² + p)` and `s ≤ q^(1/3)`), exact for `p = 0` and for
 /// `p ≫ q^(2/3)`, and at worst 27 % low (at `p ≈ q^(2/3)`). `None` when `q` is subnormal,
 /// huge or not finite.
-pub(super) fn depressed_cubic_guess(p: f64, q: f64) -> Option<f64> {
+pub(crate) fn depressed_cubic_guess(p: f64, q: f64) -> Option<f64> {
     if !(f64::MIN_POSITIVE..=1e300).contains(&q) {
         return None;
     }
