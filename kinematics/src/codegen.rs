@@ -101,6 +101,38 @@ pub fn robot_tokens(desc: &RobotDescription, options: &CodegenOptions) -> TokenS
         let (v, a, jk) = (opt(l.velocity), opt(l.acceleration), opt(l.jerk));
         quote!(#krate::kinematics::description::JointLimits { position: #position, velocity: #v, acceleration: #a, jerk: #jk })
     });
+    let home = match &desc.home {
+        Some(h) => {
+            let values = h.iter().map(|&v| signed_lit(v));
+            quote!(::core::option::Option::Some([#(#values),*]))
+        }
+        None => quote!(::core::option::Option::None),
+    };
+    let cartesian = match &desc.cartesian_limits {
+        Some(c) => {
+            let list = |v: &Option<Vec<f64>>| match v {
+                Some(v) => {
+                    let values = v.iter().map(|&x| signed_lit(x));
+                    quote!(::core::option::Option::Some(::std::vec![#(#values),*]))
+                }
+                None => quote!(::core::option::Option::None),
+            };
+            let (v, a, jk, norm) = (
+                list(&c.velocity),
+                list(&c.acceleration),
+                list(&c.jerk),
+                c.norm,
+            );
+            quote! {
+                static LIMITS: ::std::sync::LazyLock<#krate::kinematics::description::CartesianLimits> =
+                    ::std::sync::LazyLock::new(|| #krate::kinematics::description::CartesianLimits {
+                        velocity: #v, acceleration: #a, jerk: #jk, norm: #norm,
+                    });
+                ::core::option::Option::Some(&*LIMITS)
+            }
+        }
+        None => quote!(::core::option::Option::None),
+    };
     let joint_list: String = desc
         .joints
         .iter()
@@ -153,6 +185,8 @@ pub fn robot_tokens(desc: &RobotDescription, options: &CodegenOptions) -> TokenS
             pub const OUTPUT_LEN: [usize; 4] = [#(#length_lits),*];
             /// Joint limits from the description.
             pub const JOINT_LIMITS: [#krate::kinematics::description::JointLimits; #n] = [#(#limits),*];
+            /// Home configuration from the description (`home = [...]`), if it gives one.
+            pub const HOME: ::core::option::Option<[f64; #n]> = #home;
 
             /// The task vector at `q`.
             #[inline]
@@ -182,6 +216,17 @@ pub fn robot_tokens(desc: &RobotDescription, options: &CodegenOptions) -> TokenS
 
             fn joint_limits(&self) -> &[#krate::kinematics::description::JointLimits] {
                 &Self::JOINT_LIMITS
+            }
+
+            fn cartesian_limits(&self) -> ::core::option::Option<&#krate::kinematics::description::CartesianLimits> {
+                #cartesian
+            }
+
+            fn home(&self) -> ::core::option::Option<&[f64]> {
+                match &Self::HOME {
+                    ::core::option::Option::Some(h) => ::core::option::Option::Some(h),
+                    ::core::option::Option::None => ::core::option::Option::None,
+                }
             }
 
             fn evaluate(&self, q: &[f64], out: &mut #krate::TaskDerivatives) {

@@ -8,7 +8,7 @@
 //!   entries of the symmetric tensors (see [`sym2_index`], [`sym3_index`]);
 //! * pose: `[position (3) | rotation (9, row-major) | geometric jacobian (6×n, row-major)]`.
 
-use crate::description::{JointLimits, TaskKind};
+use crate::description::{CartesianLimits, JointLimits, TaskKind};
 
 /// Number of unique entries of a symmetric n×n tensor: n(n+1)/2.
 pub const fn sym2_len(n: usize) -> usize {
@@ -217,6 +217,16 @@ pub trait Kinematics {
 
     /// Joint limits from the robot file, one entry per joint.
     fn joint_limits(&self) -> &[JointLimits];
+
+    /// Default Cartesian (process) limits from the robot file, if it gives them.
+    fn cartesian_limits(&self) -> Option<&CartesianLimits> {
+        None
+    }
+
+    /// The robot file's home configuration (`home = [...]`), if it gives one.
+    fn home(&self) -> Option<&[f64]> {
+        None
+    }
 
     /// Evaluate the task vector and its derivatives up to `out.order()` at `q`.
     ///

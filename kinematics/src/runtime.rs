@@ -3,7 +3,9 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
-use crate::description::{DescriptionError, JointLimits, LoadOptions, RobotDescription, TaskKind};
+use crate::description::{
+    CartesianLimits, DescriptionError, JointLimits, LoadOptions, RobotDescription, TaskKind,
+};
 use crate::kinematics::{Kinematics, PoseData, TaskDerivatives};
 use crate::model::{MAX_ORDER, SymbolicModel};
 use crate::schedule::Program;
@@ -91,6 +93,14 @@ impl Kinematics for RuntimeRobot {
 
     fn joint_limits(&self) -> &[JointLimits] {
         &self.limits
+    }
+
+    fn cartesian_limits(&self) -> Option<&CartesianLimits> {
+        self.description.cartesian_limits.as_ref()
+    }
+
+    fn home(&self) -> Option<&[f64]> {
+        self.description.home.as_deref()
     }
 
     fn evaluate(&self, q: &[f64], out: &mut TaskDerivatives) {

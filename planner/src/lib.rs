@@ -5,7 +5,8 @@
 //!
 //! The modules follow the pipeline, in the order data flows through it:
 //!
-//! 1. [`io`]: job files and CSV, the formats that feed the algorithms;
+//! 1. [`io`]: job files and CSV, the formats that feed the algorithms, and [`limits`]: what a
+//!    motion is planned with and checked against;
 //! 2. [`ik`]: inverse kinematics and joint-space path derivatives;
 //! 3. [`path`]: Cartesian paths `P(s)` with exact derivatives;
 //! 4. the planners: [`ptp`] (time-optimal point-to-point, joint and Cartesian), [`lswb`]
@@ -25,6 +26,7 @@
 pub mod check;
 pub mod ik;
 pub mod io;
+pub mod limits;
 pub mod lswb;
 pub mod path;
 pub mod plan;

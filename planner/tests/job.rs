@@ -6,8 +6,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use trajgen::io::job::{
-    EventAt, Job, JobError, JobErrorKind, LimitValue, PathShape, PlannerKind, Space, Target,
-    Transition,
+    EventAt, Job, JobError, JobErrorKind, PathShape, PlannerKind, Space, Target, Transition,
 };
 use trajgen::{Kinematics, LoadOptions, RuntimeRobot};
 
@@ -149,9 +148,9 @@ fn straight_line_example_loads() -> TestResult {
     assert_eq!(job.space, Space::Cartesian);
     let c = job.cartesian.as_ref().ok_or("no cartesian limits")?;
     assert!(c.norm);
-    assert_eq!(c.velocity, Some(LimitValue::Scalar(0.37)));
-    assert_eq!(c.acceleration, Some(LimitValue::Scalar(0.89)));
-    assert_eq!(c.jerk, Some(LimitValue::Scalar(4.45)));
+    assert_eq!(c.velocity, Some(vec![0.37]));
+    assert_eq!(c.acceleration, Some(vec![0.89]));
+    assert_eq!(c.jerk, Some(vec![4.45]));
     let ends: Vec<_> = job.waypoints.iter().map(|w| w.target.cartesian()).collect();
     assert_eq!(ends, [Some([0.4, -0.1, 0.3]), Some([0.4, 0.2, 0.5])]);
     assert!(
@@ -193,9 +192,9 @@ cylindrical = [0.5, 1.5707963267948966, 0.2]
     assert_eq!(job.sample_rate, 1000.0);
     assert_eq!(job.seed, 7);
     let c = job.cartesian.as_ref().ok_or("no cartesian limits")?;
-    assert_eq!(c.velocity, Some(LimitValue::PerAxis(vec![0.3, 0.3, 0.2])));
-    assert_eq!(c.acceleration, Some(LimitValue::Scalar(1.0)));
-    assert_eq!(job.joint.velocity, Some(LimitValue::Scalar(1.0)));
+    assert_eq!(c.velocity, Some(vec![0.3, 0.3, 0.2]));
+    assert_eq!(c.acceleration, Some(vec![1.0]));
+    assert_eq!(job.joint.velocity, Some(vec![1.0]));
     assert_eq!(job.joint.jerk, None);
     let w = &job.waypoints[0];
     assert_eq!(

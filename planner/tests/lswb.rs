@@ -468,7 +468,7 @@ fn thesis_paths_stay_in_their_spheres_are_c2_and_hold_every_limit() -> TestResul
 #[test]
 fn smaller_acceleration_compensation_brings_pick_and_place_under_five_seconds() -> TestResult {
     let (job, robot) = Job::load(&robots().join("jobs/pick-and-place.toml"))?;
-    let limits = trajgen::plan::cartesian_limits(&job, 3).ok_or("no Cartesian limits")?;
+    let limits = trajgen::plan::cartesian_limits(&job, &robot).ok_or("no Cartesian limits")?;
     let joint = job.effective_joint_limits(trajgen::Kinematics::joint_limits(&robot));
     let start = job.start_configuration(trajgen::Kinematics::joint_limits(&robot));
     let options = LswbOptions {
@@ -1001,7 +1001,10 @@ fn pose_robot_lswb_through_ik_is_feasible() -> TestResult {
     let samples = sample(&traj, &robot, 2000.0)?;
     let report = check(
         &SampleTable::from_samples(&samples),
-        &trajgen::check::CheckLimits::from_robot(&robot, Some(&limits)),
+        &trajgen::limits::Limits {
+            cartesian: Some(limits.clone()),
+            ..trajgen::limits::Limits::from_robot(&robot)
+        },
         &CheckOptions::default(),
     );
     eprintln!(

@@ -4,11 +4,9 @@ use std::path::{Path, PathBuf};
 
 type TestResult = Result<(), Box<dyn std::error::Error>>;
 
-use trajgen::check::{
-    AxisCheckLimits, CartesianCheckLimits, CheckLimits, CheckOptions, JointCheckLimits,
-    ViolationKind, check,
-};
+use trajgen::check::{CheckOptions, ViolationKind, check};
 use trajgen::io::csv::{CsvError, SampleTable, format_f64, read_csv, write_atomic, write_csv_file};
+use trajgen::limits::{CartesianLimits, JointLimits, Limits};
 use trajgen::trajectory::{DEFAULT_SAMPLE_RATE, SampleError, Samples, sample, sample_times};
 use trajgen::trajectory::{JointState, TaskState, Trajectory, task_state};
 use trajgen::{Kinematics, LoadOptions, RuntimeRobot, TaskDerivatives};
@@ -491,27 +489,30 @@ fn read_csv_errors_name_file_line_and_column() -> TestResult {
 ///
 /// The true task maxima can lie between samples, slightly above the sampled ones: the Cartesian
 /// limits get another 0.1 %.
-fn limits_above(s: &Samples, factor: f64) -> CheckLimits {
+fn limits_above(s: &Samples, factor: f64) -> Limits {
     let colmax =
         |f: &dyn Fn(usize) -> f64| (0..s.len()).map(f).fold(0.0_f64, |a, v| a.max(v.abs()));
     let joint = (0..s.dof())
-        .map(|j| JointCheckLimits {
+        .map(|j| JointLimits {
             position: Some([-3.0, 3.0]),
             velocity: Some(factor * colmax(&|k| s.qd(k)[j])),
             acceleration: Some(factor * colmax(&|k| s.qdd(k)[j])),
             jerk: Some(factor * colmax(&|k| s.qddd(k)[j])),
         })
         .collect();
-    let axes = (0..s.task_dim())
-        .map(|i| AxisCheckLimits {
-            velocity: Some(1.001 * factor * colmax(&|k| s.xd(k)[i])),
-            acceleration: Some(1.001 * factor * colmax(&|k| s.xdd(k)[i])),
-            jerk: Some(1.001 * factor * colmax(&|k| s.xddd(k)[i])),
-        })
-        .collect();
-    CheckLimits {
+    let axis = |f: &dyn Fn(usize, usize) -> f64| {
+        (0..s.task_dim())
+            .map(|i| 1.001 * factor * colmax(&|k| f(k, i)))
+            .collect::<Vec<f64>>()
+    };
+    Limits {
         joint,
-        cartesian: Some(CartesianCheckLimits { axes, norm: false }),
+        cartesian: Some(CartesianLimits {
+            velocity: Some(axis(&|k, i| s.xd(k)[i])),
+            acceleration: Some(axis(&|k, i| s.xdd(k)[i])),
+            jerk: Some(axis(&|k, i| s.xddd(k)[i])),
+            norm: false,
+        }),
     }
 }
 
@@ -547,11 +548,15 @@ fn checker_accepts_a_smooth_trajectory_within_limits() -> TestResult {
     let mut norm = limits.clone();
     let c = norm.cartesian.as_mut().ok_or("missing value")?;
     c.norm = true;
-    c.axes[0] = AxisCheckLimits {
-        velocity: Some(10.0),
-        acceleration: Some(100.0),
-        jerk: Some(1e4),
-    };
+    for (v, value) in [
+        (&mut c.velocity, 10.0),
+        (&mut c.acceleration, 100.0),
+        (&mut c.jerk, 1e4),
+    ] {
+        if let Some(v) = v {
+            v[0] = value;
+        }
+    }
     let report = check(&table, &norm, &CheckOptions::default());
     assert!(report.feasible, "{report}");
     assert_eq!(report.axes.len(), 1);
@@ -577,8 +582,8 @@ fn checker_accepts_a_smooth_trajectory_within_limits() -> TestResult {
     assert_eq!(json["feasible"], true);
 
     // No limits at all: ratios are null.
-    let bare = CheckLimits {
-        joint: vec![JointCheckLimits::default(); 3],
+    let bare = Limits {
+        joint: vec![JointLimits::default(); 3],
         cartesian: None,
     };
     let report = check(&table, &bare, &CheckOptions::default());

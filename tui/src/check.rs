@@ -2,9 +2,10 @@
 
 use std::io::Write;
 
-use trajgen::check::{CheckLimits, CheckOptions, check};
+use trajgen::check::{CheckOptions, check};
 use trajgen::io::csv::read_csv;
 use trajgen::io::job::Job;
+use trajgen::limits::Limits;
 
 use crate::cli::CheckArgs;
 use crate::error::{Failure, written};
@@ -20,7 +21,7 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<(), Failure> {
                 .map_err(|e| Failure::File(e.to_string()))?;
             trajgen::plan::check_limits(&job, &robot)
         }
-        None => CheckLimits::from_robot(&robot, robot.description().cartesian_limits.as_ref()),
+        None => Limits::from_robot(&robot),
     };
     let table = read_csv(&args.csv).map_err(|e| Failure::File(e.to_string()))?;
     let report = check(&table, &limits, &CheckOptions::default());

@@ -11,6 +11,7 @@
 //! convention = "standard"        # "standard" (default) | "modified"
 //! task = "position"              # "position" (default) | "pose"
 //! default_job = "jobs/pick-and-place.toml"
+//! home = [0.0, -0.6, 1.2]        # optional: one value per joint, inside its position limits
 //! [base]                         # optional fixed transform before joint 1
 //! xyz = [0.0, 0.0, 0.0]
 //! rpy = [0.0, 0.0, 0.0]
@@ -55,6 +56,7 @@ struct RawRobot {
     convention: Option<Spanned<String>>,
     task: Option<Spanned<String>>,
     default_job: Option<String>,
+    home: Option<Spanned<Vec<f64>>>,
     base: Option<RawFrame>,
     tool: Option<RawFrame>,
     limits: Option<RawLimits>,
@@ -534,6 +536,44 @@ pub fn parse(
         }),
     };
 
+    let home = match &raw.home {
+        None => None,
+        Some(h) => {
+            let span = Some(h.span());
+            let q = h.get_ref();
+            if q.len() != joints.len() {
+                return Err(ctx.err(
+                    span,
+                    ErrorKind::Value,
+                    format!(
+                        "`home` holds {} values, but the robot has {} joints",
+                        q.len(),
+                        joints.len()
+                    ),
+                ));
+            }
+            for (j, (&v, joint)) in q.iter().zip(&joints).enumerate() {
+                let outside = joint
+                    .limits
+                    .position
+                    .is_some_and(|[lo, hi]| !(lo..=hi).contains(&v));
+                if !v.is_finite() || outside {
+                    return Err(ctx.err(
+                        span,
+                        ErrorKind::Value,
+                        format!(
+                            "`home[{j}]` = {v} for joint {} ({}) is not a finite value inside its \
+                             position limits",
+                            j + 1,
+                            joint.name
+                        ),
+                    ));
+                }
+            }
+            Some(q.clone())
+        }
+    };
+
     let name = match &raw.name {
         Some(n) => n.get_ref().clone(),
         None => path
@@ -549,6 +589,7 @@ pub fn parse(
         task,
         cartesian_limits,
         default_job: raw.default_job,
+        home,
         inertials: Vec::new(),
     })
 }

@@ -243,6 +243,9 @@ pub struct RobotDescription {
     pub cartesian_limits: Option<CartesianLimits>,
     /// Default job for the interactive session (a path relative to the robot file).
     pub default_job: Option<String>,
+    /// Home configuration, one value per joint inside its position limits: where Cartesian
+    /// jobs start inverse kinematics when they give no `start_joints`.
+    pub home: Option<Vec<f64>>,
     /// Link inertials (URDF), in chain order.
     pub inertials: Vec<Inertial>,
 }

@@ -551,6 +551,7 @@ pub fn parse(
         task,
         cartesian_limits: None,
         default_job: None,
+        home: None,
         inertials,
     })
 }

@@ -2,7 +2,7 @@
 //! sample table alone.
 //!
 //! The checker knows nothing of the planner or of the robot's kinematics; it sees only a
-//! [`SampleTable`] (the CSV of SPEC.md §4) and [`CheckLimits`]. What it checks:
+//! [`SampleTable`] (the CSV of SPEC.md §4) and [`Limits`]. What it checks:
 //!
 //! * **Finite numbers** and **strictly increasing time**.
 //! * **Joint limits**: `max |qd|`, `|qdd|`, `|qddd|` over the samples divided by the joint's
@@ -43,99 +43,7 @@ use std::fmt;
 use serde::Serialize;
 
 use crate::io::csv::SampleTable;
-use crate::kinematics::description::CartesianLimits;
-use crate::{JointLimits, Kinematics};
-
-/// Limits of one joint for the checker.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct JointCheckLimits {
-    /// Position range `[lower, upper]`.
-    pub position: Option<[f64; 2]>,
-    /// Maximum |velocity|.
-    pub velocity: Option<f64>,
-    /// Maximum |acceleration|.
-    pub acceleration: Option<f64>,
-    /// Maximum |jerk|.
-    pub jerk: Option<f64>,
-}
-
-impl From<&JointLimits> for JointCheckLimits {
-    fn from(l: &JointLimits) -> JointCheckLimits {
-        JointCheckLimits {
-            position: l.position,
-            velocity: l.velocity,
-            acceleration: l.acceleration,
-            jerk: l.jerk,
-        }
-    }
-}
-
-/// Limits of one task axis for the checker.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct AxisCheckLimits {
-    /// Maximum |velocity|.
-    pub velocity: Option<f64>,
-    /// Maximum |acceleration|.
-    pub acceleration: Option<f64>,
-    /// Maximum |jerk|.
-    pub jerk: Option<f64>,
-}
-
-/// Cartesian (process) limits for the checker.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct CartesianCheckLimits {
-    /// One entry per task axis (missing trailing axes are unlimited).
-    pub axes: Vec<AxisCheckLimits>,
-    /// `true`: `axes[0]` bounds the norm of the translational (x, y, z) derivatives.
-    pub norm: bool,
-}
-
-impl CartesianCheckLimits {
-    /// From the limits of a robot or job file for `task_dim` axes; a single value applies to
-    /// every axis.
-    pub fn from_limits(limits: &CartesianLimits, task_dim: usize) -> CartesianCheckLimits {
-        let pick = |v: &Option<Vec<f64>>, i: usize| -> Option<f64> {
-            let v = v.as_ref()?;
-            if v.len() == 1 {
-                v.first().copied()
-            } else {
-                v.get(i).copied()
-            }
-        };
-        CartesianCheckLimits {
-            axes: (0..task_dim)
-                .map(|i| AxisCheckLimits {
-                    velocity: pick(&limits.velocity, i),
-                    acceleration: pick(&limits.acceleration, i),
-                    jerk: pick(&limits.jerk, i),
-                })
-                .collect(),
-            norm: limits.norm,
-        }
-    }
-}
-
-/// Everything the checker compares against.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct CheckLimits {
-    /// One entry per joint; must match the table's number of joints.
-    pub joint: Vec<JointCheckLimits>,
-    /// Cartesian limits, if any.
-    pub cartesian: Option<CartesianCheckLimits>,
-}
-
-impl CheckLimits {
-    /// The joint limits of `kin`'s robot file, and the given Cartesian limits.
-    pub fn from_robot<K: Kinematics + ?Sized>(
-        kin: &K,
-        cartesian: Option<&CartesianLimits>,
-    ) -> CheckLimits {
-        CheckLimits {
-            joint: kin.joint_limits().iter().map(Into::into).collect(),
-            cartesian: cartesian.map(|c| CartesianCheckLimits::from_limits(c, kin.task().dim())),
-        }
-    }
-}
+use crate::limits::{AxisLimits, Limits};
 
 /// Tolerances of the checker.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -498,7 +406,7 @@ fn norm_of(parts: &[&[f64]]) -> Vec<f64> {
 }
 
 /// Check `table` against `limits` (see the module documentation for what and how).
-pub fn check(table: &SampleTable, limits: &CheckLimits, options: &CheckOptions) -> CheckReport {
+pub fn check(table: &SampleTable, limits: &Limits, options: &CheckOptions) -> CheckReport {
     let rows = table.len();
     let n = table.dof();
     let m = table.task_dim();
@@ -732,23 +640,28 @@ pub fn check(table: &SampleTable, limits: &CheckLimits, options: &CheckOptions) 
 
     // Task axes.
     if let Some(cart) = &limits.cartesian {
-        if cart.axes.len() > m {
+        let given = [&cart.velocity, &cart.acceleration, &cart.jerk]
+            .iter()
+            .filter_map(|v| v.as_ref().map(Vec::len))
+            .max()
+            .unwrap_or(0);
+        if given > 1 && given != m {
             viol.add(
                 ViolationKind::Layout,
                 "x",
                 0,
                 0.0,
-                cart.axes.len() as f64,
+                given as f64,
                 m as f64,
                 f64::INFINITY,
                 || {
                     format!(
-                        "Cartesian limits are given for {} axes, the table has {m} task columns",
-                        cart.axes.len()
+                        "Cartesian limits are given for {given} axes, the table has {m} task columns"
                     )
                 },
             );
         }
+        let axis = |i: usize| -> AxisLimits { crate::limits::cartesian_axis(cart, i) };
         if time_ok && rows >= 2 {
             let columns: Vec<Vec<f64>> = (0..m)
                 .map(|i| {
@@ -774,7 +687,7 @@ pub fn check(table: &SampleTable, limits: &CheckLimits, options: &CheckOptions) 
             };
             let mut axis_reports = Vec::new();
             let first_component = if cart.norm && m >= 3 {
-                let lim = cart.axes.first().copied().unwrap_or_default();
+                let lim = axis(0);
                 let d = &derived[..3];
                 let v = norm_of(&[&d[0].vel, &d[1].vel, &d[2].vel]);
                 let a = norm_of(&[&d[0].acc, &d[1].acc, &d[2].acc]);
@@ -808,7 +721,7 @@ pub fn check(table: &SampleTable, limits: &CheckLimits, options: &CheckOptions) 
                 0
             };
             for (i, d) in derived.iter().enumerate().skip(first_component) {
-                let lim = cart.axes.get(i).copied().unwrap_or_default();
+                let lim = axis(i);
                 let name = table.header()[table.task_col(i)].clone();
                 axis_reports.push(AxisReport {
                     velocity: peak(

@@ -6,11 +6,11 @@
 use std::fmt;
 use std::time::Instant;
 
-use crate::check::{CheckLimits, CheckOptions, CheckReport, check};
+use crate::check::{CheckOptions, CheckReport, check};
 use crate::ik::IkSettings;
 use crate::io::csv::SampleTable;
 use crate::io::job::{EventAt, Job, PlannerKind, Space, Target};
-use crate::kinematics::description::CartesianLimits;
+use crate::limits::{CartesianLimits, Limits, expand_cartesian};
 use crate::lswb::{
     CartesianLswb, JointFit, JointLswb, LswbError, LswbOptions, LswbWaypoint, PieceKind,
     plan_cartesian,
@@ -98,25 +98,18 @@ impl fmt::Display for PlanError {
 
 impl std::error::Error for PlanError {}
 
-/// The job's Cartesian limits in the form the checker takes.
-pub fn cartesian_limits(job: &Job, task_dim: usize) -> Option<CartesianLimits> {
-    job.cartesian.as_ref().map(|c| CartesianLimits {
-        velocity: c.velocity.as_ref().map(|v| v.expand(task_dim)),
-        acceleration: c.acceleration.as_ref().map(|v| v.expand(task_dim)),
-        jerk: c.jerk.as_ref().map(|v| v.expand(task_dim)),
-        norm: c.norm,
-    })
+/// The job's Cartesian limits expanded to one value per task axis (the job's own, or for a
+/// Cartesian job the robot file's defaults; see [`Job::limits`]).
+pub fn cartesian_limits<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Option<CartesianLimits> {
+    let dim = robot.task().dim();
+    job.limits(robot)
+        .cartesian
+        .map(|c| expand_cartesian(&c, dim))
 }
 
-/// The limits a job's trajectory is checked against: its effective joint limits and its
-/// Cartesian limits.
-pub fn check_limits<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> CheckLimits {
-    let cartesian = cartesian_limits(job, robot.task().dim());
-    let joint: Vec<JointLimits> = job.effective_joint_limits(robot.joint_limits());
-    CheckLimits {
-        joint: joint.iter().map(Into::into).collect(),
-        ..CheckLimits::from_robot(robot, cartesian.as_ref())
-    }
+/// The limits a job's trajectory is checked against ([`Job::limits`]).
+pub fn check_limits<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Limits {
+    job.limits(robot)
 }
 
 /// The joint-space point-to-point trajectory of a `ptp` job in joint space: synchronised moves
@@ -155,7 +148,7 @@ pub fn cartesian_path<'k, K: Kinematics + ?Sized>(
             )),
         })
         .collect::<Result<_, _>>()?;
-    let limits = cartesian_limits(job, robot.task().dim()).ok_or_else(|| {
+    let limits = cartesian_limits(job, robot).ok_or_else(|| {
         PlanError::Cartesian(Box::new(CartesianPtpError::MissingLimit {
             what: "velocity",
         }))
@@ -206,8 +199,7 @@ pub fn cartesian_lswb<'k, K: Kinematics + ?Sized>(
     robot: &'k K,
 ) -> Result<(IkTrajectory<'k, K, CartesianLswb>, JointFit), PlanError> {
     let waypoints = cartesian_lswb_waypoints(job, robot)?;
-    let task = robot.task();
-    let limits = cartesian_limits(job, task.dim()).ok_or_else(|| {
+    let limits = cartesian_limits(job, robot).ok_or_else(|| {
         PlanError::Lswb(Box::new(LswbError::InvalidLimit {
             axis: 0,
             what: "velocity",

@@ -63,6 +63,7 @@ pub use error::{JobError, JobErrorKind};
 
 use trajgen_kinematics::description::{JointLimits, LoadOptions};
 
+pub use crate::limits::CartesianLimits;
 pub use crate::lswb::Transition;
 
 /// Which planner a job asks for.
@@ -115,53 +116,16 @@ pub const TRANSITIONS: [(&str, Transition); 2] = [
     ("special", Transition::Special),
 ];
 
-/// A limit given as one number for every axis or joint, or one number per axis or joint.
-#[derive(Debug, Clone, PartialEq)]
-pub enum LimitValue {
-    /// The same value for every axis.
-    Scalar(f64),
-    /// One value per axis (task axis or joint).
-    PerAxis(Vec<f64>),
-}
-
-impl LimitValue {
-    /// The value for axis `i` (`None` past the end of a per-axis list).
-    pub fn get(&self, i: usize) -> Option<f64> {
-        match self {
-            LimitValue::Scalar(v) => Some(*v),
-            LimitValue::PerAxis(v) => v.get(i).copied(),
-        }
-    }
-
-    /// One value for each of `n` axes (NaN past the end of a shorter per-axis list; a job that
-    /// passed [`Job::validate`] has none).
-    pub fn expand(&self, n: usize) -> Vec<f64> {
-        (0..n).map(|i| self.get(i).unwrap_or(f64::NAN)).collect()
-    }
-}
-
-/// `[limits.cartesian]`: process limits.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CartesianLimits {
-    /// Velocity limit (m/s, rad/s for orientation axes).
-    pub velocity: Option<LimitValue>,
-    /// Acceleration limit.
-    pub acceleration: Option<LimitValue>,
-    /// Jerk limit.
-    pub jerk: Option<LimitValue>,
-    /// `true`: limits on the magnitude; `false`: per-axis limits.
-    pub norm: bool,
-}
-
-/// `[limits.joint]`: actuator limits overriding the robot file's.
+/// `[limits.joint]`: actuator limits overriding the robot file's. Each is one value for every
+/// joint (a one-element list) or one value per joint.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct JointLimitOverrides {
     /// Velocity limit (rad/s or m/s).
-    pub velocity: Option<LimitValue>,
+    pub velocity: Option<Vec<f64>>,
     /// Acceleration limit.
-    pub acceleration: Option<LimitValue>,
+    pub acceleration: Option<Vec<f64>>,
     /// Jerk limit.
-    pub jerk: Option<LimitValue>,
+    pub jerk: Option<Vec<f64>>,
 }
 
 /// What a waypoint asks the robot to reach.
@@ -289,7 +253,8 @@ pub struct Job {
     pub seed: u64,
     /// `start_joints`: where inverse kinematics starts in a Cartesian job.
     pub start_joints: Option<Vec<f64>>,
-    /// Process limits, if the job gives them.
+    /// Process limits, if the job gives them (a one-element list applies to every task axis);
+    /// without them the robot file's apply.
     pub cartesian: Option<CartesianLimits>,
     /// Actuator limit overrides.
     pub joint: JointLimitOverrides,

@@ -9,8 +9,8 @@ use toml::Spanned;
 use super::error::{JobError, JobErrorKind, line_of};
 use super::raw::{self, RawCartesian, RawJob, RawJointLimits, RawWaypoint};
 use super::{
-    CartesianLimits, Event, EventAt, Job, JointLimitOverrides, LimitValue, PathShape, PathSpec,
-    PlannerKind, Space, Target, Transition, Waypoint,
+    CartesianLimits, Event, EventAt, Job, JointLimitOverrides, PathShape, PathSpec, PlannerKind,
+    Space, Target, Transition, Waypoint,
 };
 
 /// Builds errors for one file and records the line of every key read.
@@ -118,12 +118,13 @@ impl Ctx<'_> {
         }
     }
 
-    /// A scalar-or-array limit: finite positive numbers (the length is checked against the robot).
+    /// A scalar-or-array limit: finite positive numbers, a scalar kept as a one-element list (the
+    /// length is checked against the robot).
     fn limit(
         &mut self,
         value: &Option<Spanned<toml::Value>>,
         key: &str,
-    ) -> Result<Option<LimitValue>, JobError> {
+    ) -> Result<Option<Vec<f64>>, JobError> {
         let Some(value) = value else { return Ok(None) };
         let span = value.span();
         self.note(key, &span);
@@ -167,10 +168,10 @@ impl Ctx<'_> {
                     };
                     values.push(check(v, &k)?);
                 }
-                Ok(Some(LimitValue::PerAxis(values)))
+                Ok(Some(values))
             }
             other => match number(other) {
-                Some(v) => Ok(Some(LimitValue::Scalar(check(v, key)?))),
+                Some(v) => Ok(Some(vec![check(v, key)?])),
                 None => Err(self.err(
                     Some(&span),
                     key,

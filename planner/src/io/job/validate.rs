@@ -3,7 +3,8 @@
 use trajgen_kinematics::description::{JointLimits, TaskKind};
 use trajgen_kinematics::{Kinematics, RuntimeRobot};
 
-use super::{Job, JobError, JobErrorKind, LimitValue, Space, Target};
+use super::{Job, JobError, JobErrorKind, Space, Target};
+use crate::limits::{Limits, cartesian_value};
 
 impl Job {
     fn error(&self, key: &str, kind: JobErrorKind, message: impl Into<String>) -> JobError {
@@ -46,7 +47,8 @@ impl Job {
             ("acceleration", &self.joint.acceleration),
             ("jerk", &self.joint.jerk),
         ] {
-            if let Some(LimitValue::PerAxis(v)) = value
+            if let Some(v) = value
+                && v.len() != 1
                 && v.len() != dof
             {
                 return Err(self.error(
@@ -66,7 +68,8 @@ impl Job {
                 ("acceleration", &c.acceleration),
                 ("jerk", &c.jerk),
             ] {
-                if let Some(LimitValue::PerAxis(v)) = value
+                if let Some(v) = value
+                    && v.len() != 1
                     && v.len() != task.dim()
                 {
                     return Err(self.error(
@@ -150,9 +153,8 @@ impl Job {
 
     /// The joint limits to plan with: the job's `[limits.joint]` where given, else the robot's.
     pub fn effective_joint_limits(&self, robot: &[JointLimits]) -> Vec<JointLimits> {
-        let pick = |over: &Option<LimitValue>, j: usize, own: Option<f64>| {
-            over.as_ref().and_then(|v| v.get(j)).or(own)
-        };
+        let pick =
+            |over: &Option<Vec<f64>>, j: usize, own: Option<f64>| cartesian_value(over, j).or(own);
         robot
             .iter()
             .enumerate()
@@ -163,6 +165,21 @@ impl Job {
                 jerk: pick(&self.joint.jerk, j, l.jerk),
             })
             .collect()
+    }
+
+    /// Every limit the job plans with and is checked against: the effective joint limits, and
+    /// the job's Cartesian limits — or, for a Cartesian job that gives none, the robot file's
+    /// default process limits (a joint-space job is checked against Cartesian limits only when
+    /// it states them).
+    pub fn limits<K: Kinematics + ?Sized>(&self, robot: &K) -> Limits {
+        let defaults = match self.space {
+            Space::Cartesian => robot.cartesian_limits().cloned(),
+            Space::Joint => None,
+        };
+        Limits {
+            joint: self.effective_joint_limits(robot.joint_limits()),
+            cartesian: self.cartesian.clone().or(defaults),
+        }
     }
 
     /// One value per joint, each inside its position limits.
