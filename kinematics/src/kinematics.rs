@@ -204,8 +204,9 @@ impl PoseData {
 
 /// Forward kinematics and its derivatives: what every planner needs from a robot.
 ///
-/// Implemented by the types `robot!` generates and by [`crate::RuntimeRobot`].
-pub trait Kinematics {
+/// Implemented by the types `robot!` generates and by [`crate::RuntimeRobot`]. A model is
+/// immutable after construction, so it is `Sync`: trajectories share it between threads.
+pub trait Kinematics: Sync {
     /// Robot name.
     fn name(&self) -> &str;
 

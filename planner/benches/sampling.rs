@@ -6,8 +6,8 @@
 //!   (samples × joints).
 //! * `joint_states_batch`: the same values by `Trajectory::joint_states` over the whole
 //!   grid, which walks moves and phases once (what `sampling::sample` uses).
-//! * `with_task`: the full `sampling::sample`, which adds the task position, velocity,
-//!   acceleration and jerk through the generated-tape kinematics (order 3) at every sample.
+//! * `with_task`: the full `trajectory::sample`, which adds the task position through the
+//!   runtime tape (forward kinematics) at every sample, on every core.
 
 use std::path::Path;
 
@@ -45,7 +45,9 @@ fn sampling(c: &mut Criterion) {
         b.iter(|| {
             let n = traj.dof();
             for (k, &t) in times.iter().enumerate() {
-                traj.joint_state(std::hint::black_box(t), &mut js);
+                if let Err(e) = traj.joint_state(std::hint::black_box(t), &mut (), &mut js) {
+                    panic!("{e}");
+                }
                 let row = &mut out[k * 4 * n..(k + 1) * 4 * n];
                 row[..n].copy_from_slice(&js.q);
                 row[n..2 * n].copy_from_slice(&js.qd);
@@ -64,8 +66,9 @@ fn sampling(c: &mut Criterion) {
             vec![0.0; len],
         );
         b.iter(|| {
-            traj.joint_states(
+            let rows = traj.joint_states(
                 std::hint::black_box(&times),
+                &mut (),
                 &mut JointRows {
                     q: &mut q,
                     qd: &mut qd,
@@ -73,11 +76,14 @@ fn sampling(c: &mut Criterion) {
                     qddd: &mut qddd,
                 },
             );
+            if let Err(e) = rows {
+                panic!("{e}");
+            }
             std::hint::black_box((&q, &qd, &qdd, &qddd));
         });
     });
     group.sample_size(10);
-    group.bench_function("with_task", |b| {
+    group.bench_function("with_task_position", |b| {
         b.iter(|| match sample(&traj, &robot, rate) {
             Ok(s) => std::hint::black_box(s.len()),
             Err(e) => panic!("{e}"),

@@ -35,6 +35,7 @@ pub mod trajectory;
 
 mod numeric;
 
+pub use plan::plan;
 pub use trajgen_kinematics as kinematics;
 pub use trajgen_kinematics::description::{JointLimits, LoadOptions, RobotDescription, TaskKind};
 pub use trajgen_kinematics::{Kinematics, PoseData, RuntimeRobot, TaskDerivatives};

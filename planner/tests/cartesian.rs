@@ -9,8 +9,8 @@ use trajgen::ik::{IkSettings, IkSolver, IkTarget};
 use trajgen::ik::{JointPathPoint, solve_along};
 use trajgen::io::job::Job;
 use trajgen::path::{Helix, Line, TaskPath};
-use trajgen::plan::{PlanError, plan};
-use trajgen::ptp::{CartesianPtp, CartesianPtpError, CartesianWaypoint};
+use trajgen::plan::{PlanError, PlanErrorKind, PlanOptions, plan};
+use trajgen::ptp::{CartesianPtp, CartesianWaypoint};
 use trajgen::ptp::{PtpLimits, PtpProblem, time_optimal};
 use trajgen::trajectory::MotionError;
 use trajgen::trajectory::{JointState, Trajectory};
@@ -108,7 +108,7 @@ fn helix_joint_derivatives_match_finite_differences_of_ik() -> TestResult {
 fn straight_line_is_the_one_dimensional_optimum_and_stays_on_the_line() -> TestResult {
     let job_file = robots().join("jobs/straight-line.toml");
     let (job, robot) = Job::load(&job_file)?;
-    let planned = plan(&job, &robot)?;
+    let planned = plan(&job, &robot, &PlanOptions::default())?;
     let (a, b) = ([0.4, -0.1, 0.3], [0.4, 0.2, 0.5]);
     let length = (0.3f64 * 0.3 + 0.2 * 0.2).sqrt();
     let optimum = time_optimal(&PtpProblem::new(
@@ -126,7 +126,7 @@ fn straight_line_is_the_one_dimensional_optimum_and_stays_on_the_line() -> TestR
     assert!((planned.duration - 1.590).abs() < 5e-4);
     assert!(planned.report.feasible, "{}", planned.report);
     // Distance of every sampled tool position from the line through a and b.
-    let s = &planned.samples;
+    let s = planned.samples().ok_or("no samples kept")?;
     let dir = [0.0, 0.3 / length, 0.2 / length];
     let mut worst = 0.0f64;
     for k in 0..s.len() {
@@ -185,9 +185,9 @@ fn line_motion_derivatives_are_consistent() -> TestResult {
     for k in 1..100 {
         // Inside phases, away from the jerk switches.
         let t = motion.duration() * (f64::from(k) + 0.37) / 100.0;
-        motion.joint_state(t, &mut js);
-        motion.joint_state(t - h, &mut lo);
-        motion.joint_state(t + h, &mut hi);
+        motion.state(t, &mut js)?;
+        motion.state(t - h, &mut lo)?;
+        motion.state(t + h, &mut hi)?;
         for j in 0..n {
             let d1 = (hi.q[j] - lo.q[j]) / (2.0 * h) - js.qd[j];
             let d2 = (hi.qd[j] - lo.qd[j]) / (2.0 * h) - js.qdd[j];
@@ -202,14 +202,14 @@ fn line_motion_derivatives_are_consistent() -> TestResult {
         worst[0] < 1e-7 && worst[1] < 1e-6 && worst[2] < 1e-3,
         "{worst:?}"
     );
-    motion.joint_state(0.0, &mut js);
+    motion.state(0.0, &mut js)?;
     assert!(js.qd.iter().chain(&js.qdd).all(|v| v.abs() < 1e-12));
-    motion.joint_state(motion.duration(), &mut js);
+    motion.state(motion.duration(), &mut js)?;
     assert!(js.qd.iter().chain(&js.qdd).all(|v| v.abs() < 1e-12));
     // Evaluation depends on t alone: the same t gives the same bits after other evaluations.
-    motion.joint_state(0.8, &mut lo);
-    motion.joint_state(0.1, &mut js);
-    motion.joint_state(0.8, &mut hi);
+    motion.state(0.8, &mut lo)?;
+    motion.state(0.1, &mut js)?;
+    motion.state(0.8, &mut hi)?;
     assert!(
         lo.q.iter()
             .zip(&hi.q)
@@ -234,13 +234,19 @@ fn waypoint_job(dir: &FsPath, name: &str, points: &[[f64; 3]]) -> Result<PathBuf
     Ok(path)
 }
 
-/// The Cartesian planning error of a plan that must fail with one.
-fn cartesian_error<T: std::fmt::Debug>(
+/// The planning error of a plan that must fail, with the motion error it was caused by.
+fn motion_failure<T: std::fmt::Debug>(
     r: Result<T, PlanError>,
-) -> Result<CartesianPtpError, Box<dyn std::error::Error>> {
+) -> Result<(PlanError, MotionError), Box<dyn std::error::Error>> {
     match r {
-        Err(PlanError::Cartesian(e)) => Ok(*e),
-        other => Err(format!("expected a Cartesian planning error, got {other:?}").into()),
+        Err(e) => {
+            let cause = std::error::Error::source(&e)
+                .and_then(|s| s.downcast_ref::<MotionError>())
+                .cloned()
+                .ok_or_else(|| format!("expected a motion error as the cause of {e}"))?;
+            Ok((e, cause))
+        }
+        other => Err(format!("expected a planning error, got {other:?}").into()),
     }
 }
 
@@ -250,31 +256,29 @@ fn temp_dir(name: &str) -> Result<PathBuf, std::io::Error> {
     Ok(dir)
 }
 
-/// A target outside the workspace, a line through an unreachable region and a zero-length
-/// line: each a clear error naming the segment and where it fails.
+/// A target outside the workspace and a line through an unreachable region are clear errors at
+/// the job key of the waypoint the failing line runs to; a zero-length line (a repeated
+/// waypoint) is merged with a note, as every planner does.
 #[test]
-fn unreachable_targets_and_zero_length_lines_are_clear_errors() -> TestResult {
+fn unreachable_targets_are_clear_errors_and_repeated_waypoints_merge() -> TestResult {
     let dir = temp_dir("errors")?;
     // Outside the workspace (reach ≈ 0.6 m from the shoulder).
     let far = waypoint_job(&dir, "far.toml", &[[0.4, -0.1, 0.3], [1.5, 0.0, 0.3]])?;
     let (job, robot) = Job::load(&far)?;
-    let e = cartesian_error(plan(&job, &robot))?;
+    let (e, cause) = motion_failure(plan(&job, &robot, &PlanOptions::default()))?;
     eprintln!("outside the workspace: {e}");
-    match &e {
-        CartesianPtpError::Ik { segment, error } => {
-            assert_eq!(*segment, 0);
-            let msg = error.to_string();
-            assert!(
-                msg.contains("at t =") && msg.contains("tool target"),
-                "{msg}"
-            );
-            assert!(
-                matches!(**error, MotionError::Ik { t, .. } if t > 0.0),
-                "{error:?}"
-            );
-        }
-        other => panic!("expected an IK error, got {other:?}"),
-    }
+    assert_eq!(e.kind, PlanErrorKind::Unreachable);
+    assert_eq!(e.key, "waypoints[1].position");
+    assert!(e.line.is_some(), "{e}");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("at t =") && msg.contains("tool target"),
+        "{msg}"
+    );
+    assert!(
+        matches!(cause, MotionError::Ik { t, .. } if t > 0.0),
+        "{cause:?}"
+    );
     // Through the hole around the shoulder (the elbow cannot fold closer than 0.13 m): both
     // ends reachable, the middle of the line not.
     let through = waypoint_job(
@@ -283,31 +287,31 @@ fn unreachable_targets_and_zero_length_lines_are_clear_errors() -> TestResult {
         &[[0.45, 0.0, 0.3], [0.45, 0.0, 0.3585], [-0.45, 0.0, 0.3585]],
     )?;
     let (job, robot) = Job::load(&through)?;
-    let e = cartesian_error(plan(&job, &robot))?;
+    let (e, cause) = motion_failure(plan(&job, &robot, &PlanOptions::default()))?;
     eprintln!("unreachable region: {e}");
-    assert!(e.to_string().contains("segment 2"), "{e}");
-    match &e {
-        CartesianPtpError::Ik { segment: 1, error } => {
-            assert!(
-                matches!(**error, MotionError::Ik { t, .. } if t > 0.0),
-                "{error:?}"
-            );
-        }
-        other => panic!("expected an IK error, got {other:?}"),
-    }
-    // Zero length.
+    assert_eq!(e.key, "waypoints[2].position", "{e}");
+    assert!(e.to_string().contains("waypoints[1]"), "{e}");
+    assert!(
+        matches!(cause, MotionError::Ik { t, .. } if t > 0.0),
+        "{cause:?}"
+    );
+    // Zero length: merged, with a note.
     let zero = waypoint_job(
         &dir,
         "zero.toml",
         &[[0.4, -0.1, 0.3], [0.4, 0.1, 0.3], [0.4, 0.1, 0.3]],
     )?;
     let (job, robot) = Job::load(&zero)?;
-    let e = cartesian_error(plan(&job, &robot))?;
+    let planned = plan(&job, &robot, &PlanOptions::default())?;
+    assert!(planned.report.feasible, "{}", planned.report);
     assert!(
-        matches!(e, CartesianPtpError::ZeroLength { segment: 1 }),
-        "{e:?}"
+        planned
+            .notes
+            .iter()
+            .any(|n| n == "waypoints[2] is the same target as waypoints[1] and was merged into it"),
+        "{:?}",
+        planned.notes
     );
-    assert!(e.to_string().contains("waypoints 2 and 3"), "{e}");
     std::fs::remove_dir_all(&dir)?;
     Ok(())
 }
@@ -350,7 +354,7 @@ fn pose_robot_line_follows_position_and_orientation() -> TestResult {
     let mut worst = 0.0f64;
     for k in 0..=200 {
         let t = motion.duration() * f64::from(k) / 200.0;
-        motion.joint_state(t, &mut js);
+        motion.state(t, &mut js)?;
         robot.evaluate(&js.q, &mut td);
         let x = td.value();
         // Fraction along the line from the x coordinate, then every coordinate must agree.

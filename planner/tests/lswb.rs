@@ -23,7 +23,7 @@ use trajgen::lswb::{
     speed_bound_acceleration, speed_bound_jerk, speed_bounds,
 };
 use trajgen::path::TaskPathPoint;
-use trajgen::plan::{cartesian_lswb, check_limits, plan};
+use trajgen::plan::{PlanOptions, cartesian_lswb, check_limits, plan};
 use trajgen::trajectory::TaskMotion;
 use trajgen::trajectory::sample;
 
@@ -315,7 +315,7 @@ fn assert_geometry(m: &Lswb, input: &[LswbWaypoint], tol: f64) -> Result<(), Lsw
 #[test]
 fn pick_and_place_beats_the_thesis_with_every_limit_held() -> TestResult {
     let (job, robot) = Job::load(&robots().join("jobs/pick-and-place.toml"))?;
-    let planned = plan(&job, &robot)?;
+    let planned = plan(&job, &robot, &PlanOptions::default())?;
     let r = &planned.report;
     eprintln!(
         "pick and place (Table 6.4): LSwB {:.4} s (thesis LSwB {THESIS_PICK_AND_PLACE_LSWB} s, \
@@ -386,7 +386,7 @@ fn pick_and_place_beats_the_thesis_with_every_limit_held() -> TestResult {
 #[test]
 fn multi_waypoint_beats_the_thesis_with_every_limit_held() -> TestResult {
     let (job, robot) = Job::load(&robots().join("jobs/multi-waypoint.toml"))?;
-    let planned = plan(&job, &robot)?;
+    let planned = plan(&job, &robot, &PlanOptions::default())?;
     let r = &planned.report;
     eprintln!(
         "multi waypoint (Table 6.17): LSwB {:.4} s (thesis LSwB {THESIS_MULTI_WAYPOINT_LSWB} s); {r}",
@@ -727,7 +727,7 @@ fn waypoint_checks_adjust_and_report() -> TestResult {
         }
     )));
     let message = c.adjustments[0].to_string();
-    assert!(message.contains("waypoint 1"), "{message}");
+    assert!(message.contains("waypoints[0]"), "{message}");
     // The motion through them is planned and passes the deleted waypoint with the kept one.
     let limits = table_6_13()?;
     let m = Lswb::plan(&input, &limits, 3)?;
@@ -803,7 +803,7 @@ fn bad_input_is_a_typed_error() -> TestResult {
                 wp(&[0.0, 0.0, 0.0], 0.0, n),
                 wp(&[0.0, f64::NAN, 0.0], 0.0, n),
             ],
-            "waypoint 2",
+            "waypoints[1]",
         ),
         (
             vec![
@@ -811,11 +811,11 @@ fn bad_input_is_a_typed_error() -> TestResult {
                 wp(&[1.0, 0.0, 0.0], -0.1, n),
                 wp(&[1.0, 1.0, 0.0], 0.0, n),
             ],
-            "waypoint 2: blend radius",
+            "waypoints[1]: blend radius",
         ),
         (
             vec![wp(&[0.0, 0.0], 0.0, n), wp(&[1.0, 0.0, 0.0], 0.0, n)],
-            "waypoint 1: 2 coordinates",
+            "waypoints[0]: 2 coordinates",
         ),
         (
             vec![wp(&[0.5, 0.5, 0.5], 0.0, n), wp(&[0.5, 0.5, 0.5], 0.2, n)],
@@ -867,7 +867,7 @@ joints = [-0.4, -0.8, 0.9]
     let job = Job::parse_str(text, &path)?;
     let robot = job.open_robot()?;
     job.validate(&robot)?;
-    let planned = plan(&job, &robot)?;
+    let planned = plan(&job, &robot, &PlanOptions::default())?;
     eprintln!(
         "joint-space LSwB: {:.4} s; {}",
         planned.duration, planned.report

@@ -7,7 +7,7 @@ use trajgen::Kinematics;
 use trajgen::check::{CheckOptions, check};
 use trajgen::io::csv::{read_csv, write_csv_file};
 use trajgen::io::job::Job;
-use trajgen::plan::{check_limits, plan};
+use trajgen::plan::{PlanOptions, check_limits, plan};
 use trajgen::ptp::{JointMove, PtpLimits, PtpProblem, time_optimal};
 use trajgen::trajectory::{JointState, Trajectory};
 
@@ -46,7 +46,7 @@ fn slowest_joint_sets_the_duration_and_others_stay_within_their_limits()
     let n = 4000;
     for k in 0..=n {
         let t = path.duration() * k as f64 / n as f64;
-        path.joint_state(t, &mut s);
+        path.state(t, &mut s)?;
         for (j, l) in limits.iter().enumerate() {
             assert!(
                 s.qd[j].abs() <= l.vmax * (1.0 + 1e-9),
@@ -62,7 +62,7 @@ fn slowest_joint_sets_the_duration_and_others_stay_within_their_limits()
             );
         }
     }
-    path.joint_state(path.duration(), &mut s);
+    path.state(path.duration(), &mut s)?;
     assert_eq!(s.q, goal.to_vec());
     assert!(s.qd.iter().chain(&s.qdd).all(|&x| x.abs() < 1e-12));
     Ok(())
@@ -73,7 +73,7 @@ fn ur5_joint_job_is_feasible_and_its_csv_passes_the_check() -> Result<(), Box<dy
 {
     let (job, robot) = Job::load(&job_path("ur5-joint-ptp.toml"))?;
     job.validate(&robot)?;
-    let plan = plan(&job, &robot)?;
+    let plan = plan(&job, &robot, &PlanOptions::default())?;
     assert!(plan.report.feasible, "{}", plan.report);
     let r = &plan.report.max_ratio;
     for ratio in [r.joint_velocity, r.joint_acceleration, r.joint_jerk]
@@ -87,7 +87,7 @@ fn ur5_joint_job_is_feasible_and_its_csv_passes_the_check() -> Result<(), Box<dy
     let dir = std::env::temp_dir().join(format!("trajgen-plan-{}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
     let file = dir.join("ur5.csv");
-    write_csv_file(&plan.samples, &file)?;
+    write_csv_file(plan.samples().ok_or("no samples kept")?, &file)?;
     let table = read_csv(&file)?;
     let again = check(
         &table,
@@ -99,7 +99,7 @@ fn ur5_joint_job_is_feasible_and_its_csv_passes_the_check() -> Result<(), Box<dy
     assert_eq!(again.max_ratio, plan.report.max_ratio);
     // Events: arrival at waypoint 3, and half-way through segment 1 (by time).
     assert_eq!(plan.events.len(), 2);
-    let times = plan.samples.times();
+    let times = plan.samples().ok_or("no samples kept")?.times();
     for e in &plan.events {
         assert!(
             times[e.sample] >= e.time - 1e-12 && (e.sample == 0 || times[e.sample - 1] < e.time)
@@ -138,16 +138,17 @@ fn batch_joint_states_equal_per_time_evaluation() -> Result<(), Box<dyn std::err
         );
         traj.joint_states(
             &times,
+            &mut (),
             &mut JointRows {
                 q: &mut q,
                 qd: &mut qd,
                 qdd: &mut qdd,
                 qddd: &mut qddd,
             },
-        );
+        )?;
         let mut js = JointState::new(n);
         for (k, &t) in times.iter().enumerate() {
-            traj.joint_state(t, &mut js);
+            traj.state(t, &mut js)?;
             let r = k * n..(k + 1) * n;
             for (batch, single) in [
                 (&q, &js.q),

@@ -7,8 +7,10 @@ type TestResult = Result<(), Box<dyn std::error::Error>>;
 use trajgen::check::{CheckOptions, ViolationKind, check};
 use trajgen::io::csv::{CsvError, SampleTable, format_f64, read_csv, write_atomic, write_csv_file};
 use trajgen::limits::{CartesianLimits, JointLimits, Limits};
-use trajgen::trajectory::{DEFAULT_SAMPLE_RATE, SampleError, Samples, sample, sample_times};
-use trajgen::trajectory::{JointState, TaskState, Trajectory, task_state};
+use trajgen::trajectory::{
+    DEFAULT_SAMPLE_RATE, SampleError, Samples, sample, sample_times, task_derivatives,
+};
+use trajgen::trajectory::{JointState, MotionError, TaskState, Trajectory, task_state};
 use trajgen::{Kinematics, LoadOptions, RuntimeRobot, TaskDerivatives};
 
 fn robot(file: &str) -> RuntimeRobot {
@@ -28,13 +30,18 @@ struct Poly {
 }
 
 impl Trajectory for Poly {
+    type Scratch = ();
+    fn scratch(&self) {}
+    fn phase_times(&self, out: &mut Vec<f64>) {
+        out.extend([0.0, self.duration]);
+    }
     fn duration(&self) -> f64 {
         self.duration
     }
     fn dof(&self) -> usize {
         self.coeffs.len()
     }
-    fn joint_state(&self, t: f64, out: &mut JointState) {
+    fn joint_state(&self, t: f64, _: &mut (), out: &mut JointState) -> Result<(), MotionError> {
         let t = t.clamp(0.0, self.duration);
         for (j, c) in self.coeffs.iter().enumerate() {
             out.q[j] = c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * c[4])));
@@ -42,6 +49,7 @@ impl Trajectory for Poly {
             out.qdd[j] = 2.0 * c[2] + t * (6.0 * c[3] + t * 12.0 * c[4]);
             out.qddd[j] = 6.0 * c[3] + t * 24.0 * c[4];
         }
+        Ok(())
     }
 }
 
@@ -54,13 +62,18 @@ struct Smooth {
 }
 
 impl Trajectory for Smooth {
+    type Scratch = ();
+    fn scratch(&self) {}
+    fn phase_times(&self, out: &mut Vec<f64>) {
+        out.extend([0.0, self.duration]);
+    }
     fn duration(&self) -> f64 {
         self.duration
     }
     fn dof(&self) -> usize {
         self.start.len()
     }
-    fn joint_state(&self, t: f64, out: &mut JointState) {
+    fn joint_state(&self, t: f64, _: &mut (), out: &mut JointState) -> Result<(), MotionError> {
         let big_t = self.duration;
         let u = (t / big_t).clamp(0.0, 1.0);
         let u = if u.is_nan() { 0.0 } else { u };
@@ -74,6 +87,7 @@ impl Trajectory for Smooth {
             out.qdd[j] = self.delta[j] * s2 / big_t.powi(2);
             out.qddd[j] = self.delta[j] * s3 / big_t.powi(3);
         }
+        Ok(())
     }
 }
 
@@ -115,7 +129,9 @@ fn check_task_derivatives(kin: &RuntimeRobot, traj: &Poly) {
     let mut scratch = TaskDerivatives::for_robot(kin, 3);
     let h = 1e-4;
     let state_at = |t: f64, js: &mut JointState, ts: &mut TaskState, s: &mut TaskDerivatives| {
-        traj.joint_state(t, js);
+        if let Err(e) = traj.state(t, js) {
+            panic!("{e}");
+        }
         task_state(kin, js, s, ts);
         ts.clone()
     };
@@ -188,11 +204,11 @@ fn joint_state_is_held_outside_the_interval() -> TestResult {
         duration: 1.0,
     };
     let (mut a, mut b) = (JointState::new(1), JointState::new(1));
-    traj.joint_state(-3.0, &mut a);
-    traj.joint_state(0.0, &mut b);
+    traj.state(-3.0, &mut a)?;
+    traj.state(0.0, &mut b)?;
     assert_eq!(a, b);
-    traj.joint_state(7.0, &mut a);
-    traj.joint_state(1.0, &mut b);
+    traj.state(7.0, &mut a)?;
+    traj.state(1.0, &mut b)?;
     assert_eq!(a, b);
     Ok(())
 }
@@ -250,7 +266,7 @@ fn sampling_count_and_exact_last_sample() -> TestResult {
     assert_eq!(s.len(), 1601);
     assert_eq!(s.t(s.len() - 1), traj.duration);
     let mut js = JointState::new(3);
-    traj.joint_state(traj.duration, &mut js);
+    traj.state(traj.duration, &mut js)?;
     assert_eq!(s.q(s.len() - 1), js.q.as_slice());
     let mut scratch = TaskDerivatives::for_robot(&kin, 0);
     kin.evaluate(&js.q, &mut scratch);
@@ -489,7 +505,8 @@ fn read_csv_errors_name_file_line_and_column() -> TestResult {
 ///
 /// The true task maxima can lie between samples, slightly above the sampled ones: the Cartesian
 /// limits get another 0.1 %.
-fn limits_above(s: &Samples, factor: f64) -> Limits {
+fn limits_above(s: &Samples, kin: &RuntimeRobot, factor: f64) -> Limits {
+    let task = task_derivatives(s, kin);
     let colmax =
         |f: &dyn Fn(usize) -> f64| (0..s.len()).map(f).fold(0.0_f64, |a, v| a.max(v.abs()));
     let joint = (0..s.dof())
@@ -508,9 +525,9 @@ fn limits_above(s: &Samples, factor: f64) -> Limits {
     Limits {
         joint,
         cartesian: Some(CartesianLimits {
-            velocity: Some(axis(&|k, i| s.xd(k)[i])),
-            acceleration: Some(axis(&|k, i| s.xdd(k)[i])),
-            jerk: Some(axis(&|k, i| s.xddd(k)[i])),
+            velocity: Some(axis(&|k, i| task.xd(k)[i])),
+            acceleration: Some(axis(&|k, i| task.xdd(k)[i])),
+            jerk: Some(axis(&|k, i| task.xddd(k)[i])),
             norm: false,
         }),
     }
@@ -526,7 +543,7 @@ fn smooth_table() -> Result<(Samples, SampleTable), Box<dyn std::error::Error>> 
 #[test]
 fn checker_accepts_a_smooth_trajectory_within_limits() -> TestResult {
     let (samples, table) = smooth_table()?;
-    let limits = limits_above(&samples, 1.0);
+    let limits = limits_above(&samples, &robot("scorbot.toml"), 1.0);
     let report = check(&table, &limits, &CheckOptions::default());
     assert!(report.feasible, "{report}\n{:#?}", report.violations);
     let r = report.max_ratio;
@@ -595,7 +612,7 @@ fn checker_accepts_a_smooth_trajectory_within_limits() -> TestResult {
 #[test]
 fn checker_rejects_a_velocity_one_percent_over() -> TestResult {
     let (samples, table) = smooth_table()?;
-    let mut limits = limits_above(&samples, 1.0);
+    let mut limits = limits_above(&samples, &robot("scorbot.toml"), 1.0);
     let j = 1;
     let col = table.qd_col(j);
     let (k_max, v_max) = (0..table.len())
@@ -627,7 +644,7 @@ fn checker_rejects_a_velocity_one_percent_over() -> TestResult {
 #[test]
 fn checker_rejects_a_jump_in_acceleration() -> TestResult {
     let (samples, mut table) = smooth_table()?;
-    let limits = limits_above(&samples, 1.0);
+    let limits = limits_above(&samples, &robot("scorbot.toml"), 1.0);
     let col = table.qdd_col(0);
     let k0 = 700;
     let jump = 0.05 * limits.joint[0].acceleration.ok_or("missing value")?;
@@ -653,7 +670,7 @@ fn checker_rejects_a_jump_in_acceleration() -> TestResult {
 #[test]
 fn checker_rejects_an_inconsistent_velocity_column() -> TestResult {
     let (samples, mut table) = smooth_table()?;
-    let limits = limits_above(&samples, 1.2);
+    let limits = limits_above(&samples, &robot("scorbot.toml"), 1.2);
     let col = table.qd_col(2);
     // 1 % too large on every sample (still within the limit): q no longer integrates qd.
     for k in 0..table.len() {
@@ -690,7 +707,7 @@ fn checker_rejects_an_inconsistent_velocity_column() -> TestResult {
 #[test]
 fn checker_flags_time_nonfinite_and_layout_problems() -> TestResult {
     let (samples, table) = smooth_table()?;
-    let limits = limits_above(&samples, 1.1);
+    let limits = limits_above(&samples, &robot("scorbot.toml"), 1.1);
     let mut t = table.clone();
     *t.get_mut(10, 0) = t.get(9, 0);
     let r = check(&t, &limits, &CheckOptions::default());
@@ -735,13 +752,23 @@ struct JerkPhases {
 }
 
 impl Trajectory for JerkPhases {
+    type Scratch = ();
+    fn scratch(&self) {}
+    fn phase_times(&self, out: &mut Vec<f64>) {
+        let mut t = 0.0;
+        out.push(t);
+        for &(d, _) in &self.phases {
+            t += d;
+            out.push(t);
+        }
+    }
     fn duration(&self) -> f64 {
         self.phases.iter().map(|p| p.0).sum()
     }
     fn dof(&self) -> usize {
         self.scale.len()
     }
-    fn joint_state(&self, t: f64, out: &mut JointState) {
+    fn joint_state(&self, t: f64, _: &mut (), out: &mut JointState) -> Result<(), MotionError> {
         let (mut p, mut v, mut a) = (0.0, 0.0, 0.0);
         let mut left = t.max(0.0);
         let mut jerk = 0.0;
@@ -765,6 +792,7 @@ impl Trajectory for JerkPhases {
             out.qdd[i] = s * a;
             out.qddd[i] = s * jerk;
         }
+        Ok(())
     }
 }
 
@@ -787,7 +815,7 @@ fn checker_accepts_a_piecewise_constant_jerk_profile_at_its_limits() -> TestResu
     let kin = robot("scorbot.toml");
     let samples = sample(&traj, &kin, DEFAULT_SAMPLE_RATE)?;
     let table = SampleTable::from_samples(&samples);
-    let mut limits = limits_above(&samples, 1.0);
+    let mut limits = limits_above(&samples, &robot("scorbot.toml"), 1.0);
     // The jerk limit is reached exactly on every joint.
     for (l, s) in limits.joint.iter_mut().zip(&traj.scale) {
         l.jerk = Some(j * s.abs());

@@ -4,10 +4,11 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
+use trajgen::Kinematics;
 use trajgen::check::MaxRatio;
-use trajgen::io::csv::{write_atomic, write_csv_file};
+use trajgen::io::csv::{write_atomic, write_csv_header, write_csv_rows};
 use trajgen::io::job::Job;
-use trajgen::plan::{EventTime, plan};
+use trajgen::plan::{EventTime, PlanOptions, plan};
 
 use crate::cli::PlanArgs;
 use crate::error::{Failure, written};
@@ -26,6 +27,18 @@ struct Summary<'a> {
     notes: &'a [String],
 }
 
+/// A failure while streaming the samples into the CSV.
+enum Export {
+    Io(std::io::Error),
+    Plan(trajgen::plan::PlanError),
+}
+
+impl From<trajgen::plan::PlanError> for Export {
+    fn from(e: trajgen::plan::PlanError) -> Export {
+        Export::Plan(e)
+    }
+}
+
 /// Where the events of `output` go: `traj.csv` → `traj.events.csv`.
 fn events_path(output: &Path) -> PathBuf {
     let stem = output
@@ -40,12 +53,12 @@ fn events_path(output: &Path) -> PathBuf {
 pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
     let (job, robot) = Job::load(&args.job).map_err(|e| Failure::File(e.to_string()))?;
     let result =
-        plan(&job, &robot).map_err(|e| Failure::Usage(format!("{}: {e}", args.job.display())))?;
+        plan(&job, &robot, &PlanOptions::default()).map_err(|e| Failure::File(e.to_string()))?;
     let summary = Summary {
         planner: result.planner.as_str(),
         duration: result.duration,
         compute_ms: result.compute_ms,
-        samples: result.samples.len(),
+        samples: result.sample_count,
         max_ratio: &result.report.max_ratio,
         feasible: result.report.feasible,
         events: &result.events,
@@ -86,7 +99,16 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
         )));
     }
     if let Some(output) = &args.output {
-        write_csv_file(&result.samples, output).map_err(|e| Failure::File(e.to_string()))?;
+        write_atomic(output, |w| {
+            write_csv_header(robot.dof(), robot.task(), w)?;
+            result
+                .for_each_block(|block| write_csv_rows(block, w).map_err(Export::Io))
+                .map_err(|e| match e {
+                    Export::Io(e) => e,
+                    Export::Plan(e) => std::io::Error::other(e.to_string()),
+                })
+        })
+        .map_err(|e| Failure::File(e.to_string()))?;
         if !result.events.is_empty() {
             let path = events_path(output);
             write_atomic(&path, |w| {

@@ -103,6 +103,10 @@ pub struct DerivativeScratch {
     derivatives: TaskDerivatives,
     pinv: PseudoInverse,
     rhs: Vec<f64>,
+    /// Joints held at their value ([`DerivativeScratch::fix_joints`]) and the Jacobian with
+    /// their columns zeroed.
+    fixed: Vec<bool>,
+    jac: Vec<f64>,
 }
 
 impl DerivativeScratch {
@@ -112,7 +116,30 @@ impl DerivativeScratch {
             derivatives: TaskDerivatives::for_robot(kin, 3),
             pinv: PseudoInverse::new(kin.dof()),
             rhs: vec![0.0; kin.task().dim()],
+            fixed: vec![false; kin.dof()],
+            jac: vec![0.0; kin.task().dim() * kin.dof()],
         }
+    }
+
+    /// Hold the joints whose entry of `fixed` is `true`: their derivatives are zero and the
+    /// other joints follow the path alone (the extended task of a redundant arm with n − m
+    /// joints held, which makes every system square and its solution unique).
+    ///
+    /// # Panics
+    /// If `fixed` does not have one entry per joint.
+    pub fn fix_joints(&mut self, fixed: &[bool]) {
+        assert_eq!(fixed.len(), self.fixed.len(), "one entry per joint");
+        self.fixed.copy_from_slice(fixed);
+    }
+}
+
+/// The Jacobian the systems are solved with: the task Jacobian, or with held joints the copy
+/// whose columns of those joints are zeroed.
+fn jacobian<'a>(fixed: &[bool], jac: &'a [f64], derivatives: &'a TaskDerivatives) -> &'a [f64] {
+    if fixed.iter().any(|&f| f) {
+        jac
+    } else {
+        derivatives.jacobian_rows()
     }
 }
 
@@ -123,7 +150,7 @@ fn solve_checked(
     order: usize,
     x: &mut [f64],
 ) -> Result<(), PathIkError> {
-    let jac = scratch.derivatives.jacobian_rows();
+    let jac = jacobian(&scratch.fixed, &scratch.jac, &scratch.derivatives);
     scratch.pinv.apply(jac, &scratch.rhs, x);
     let n = x.len();
     let (mut res2, mut rhs2) = (0.0, 0.0);
@@ -173,9 +200,18 @@ pub fn path_derivatives<K: Kinematics + ?Sized>(
         lambda2: 0.0,
         always_svd: false,
     };
-    scratch
-        .pinv
-        .factor(scratch.derivatives.jacobian_rows(), m, n, exact);
+    if scratch.fixed.iter().any(|&f| f) {
+        scratch
+            .jac
+            .copy_from_slice(scratch.derivatives.jacobian_rows());
+        for (c, _) in scratch.fixed.iter().enumerate().filter(|(_, f)| **f) {
+            for r in 0..m {
+                scratch.jac[r * n + c] = 0.0;
+            }
+        }
+    }
+    let jac = jacobian(&scratch.fixed, &scratch.jac, &scratch.derivatives);
+    scratch.pinv.factor(jac, m, n, exact);
     let s = out.s;
     // J q_s = P_s, (5.8).
     scratch.rhs.copy_from_slice(point.d1());

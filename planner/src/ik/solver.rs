@@ -92,6 +92,8 @@ struct Workspace {
     pull: Vec<f64>,
     null: Vec<f64>,
     held: Vec<bool>,
+    /// Joints fixed at their seed value for every solve ([`IkSolver::fix_joints`]).
+    fixed: Vec<bool>,
     /// The constrained iterate, kept while the limits are diagnosed.
     saved: Vec<f64>,
     pinv: PseudoInverse,
@@ -145,14 +147,24 @@ impl<'k, K: Kinematics + ?Sized> IkSolver<'k, K> {
                 IkFailure::InvalidSettings { name, requirement },
             ));
         }
+        for (joint, limits) in kin.joint_limits().iter().enumerate().take(kin.dof()) {
+            if let Some([lo, hi]) = limits.position
+                && (lo.is_nan() || hi.is_nan() || lo > hi)
+            {
+                return Err(IkError::invalid(0, IkFailure::InvalidLimits { joint }));
+            }
+        }
+        Ok(IkSolver::with_checked_settings(kin, settings))
+    }
+
+    /// [`IkSolver::new`] for settings and joint limits that [`IkSolver::new`] has accepted
+    /// before (a trajectory's per-thread solvers): nothing left to fail.
+    pub(crate) fn with_checked_settings(kin: &'k K, settings: IkSettings) -> IkSolver<'k, K> {
         let n = kin.dof();
         let mut lower = vec![f64::NEG_INFINITY; n];
         let mut upper = vec![f64::INFINITY; n];
         for (joint, limits) in kin.joint_limits().iter().enumerate().take(n) {
             if let Some([lo, hi]) = limits.position {
-                if lo.is_nan() || hi.is_nan() || lo > hi {
-                    return Err(IkError::invalid(0, IkFailure::InvalidLimits { joint }));
-                }
                 lower[joint] = lo;
                 upper[joint] = hi;
             }
@@ -173,15 +185,34 @@ impl<'k, K: Kinematics + ?Sized> IkSolver<'k, K> {
             pull: vec![0.0; n],
             null: vec![0.0; n],
             held: vec![false; n],
+            fixed: vec![false; n],
             saved: vec![0.0; n],
             pinv: PseudoInverse::new(n).warm_start(),
             directions: RightSingular::new(n),
         };
-        Ok(IkSolver {
+        IkSolver {
             kin,
             settings,
             work,
-        })
+        }
+    }
+
+    /// Fix the joints whose entry of `fixed` is `true` at their seed value in every later solve
+    /// (the other joints solve the task alone). A redundant arm (n > m) with n − m joints fixed
+    /// is solved as a square system: its solution is then locally unique, so it depends on the
+    /// target alone, not on the seed's null-space component (the extended task of a
+    /// redundancy resolution, thesis App. B).
+    ///
+    /// # Panics
+    /// If `fixed` does not have one entry per joint.
+    pub fn fix_joints(&mut self, fixed: &[bool]) {
+        assert_eq!(fixed.len(), self.work.n, "one entry per joint");
+        self.work.fixed.copy_from_slice(fixed);
+    }
+
+    /// Which joints are fixed at their seed value ([`IkSolver::fix_joints`]).
+    pub fn fixed_joints(&self) -> &[bool] {
+        &self.work.fixed
     }
 
     /// The kinematics solved for.
@@ -550,8 +581,14 @@ impl Workspace {
             return None;
         }
         let (m, n) = (target.task_dim(), self.n);
-        self.directions
-            .compute(&self.pose.as_slice()[12..12 + m * n], m);
+        // Fixed joints do not move: their columns are left out of the directions.
+        self.jac[..m * n].copy_from_slice(&self.pose.as_slice()[12..12 + m * n]);
+        for (c, _) in self.fixed.iter().enumerate().filter(|(_, f)| **f) {
+            for r in 0..m {
+                self.jac[r * n + c] = 0.0;
+            }
+        }
+        self.directions.compute(&self.jac[..m * n], m);
         let mut best: Option<(usize, f64, f64)> = None;
         for rank in 0..n {
             let (sigma, _) = self.directions.smallest(rank);
@@ -584,7 +621,11 @@ impl Workspace {
     fn escape_point(&mut self, rank: usize, delta: f64, limits: bool) {
         let (_, v) = self.directions.smallest(rank);
         for (i, &vi) in v.iter().enumerate() {
-            let x = self.q[i] + delta * vi;
+            let x = if self.fixed[i] {
+                self.q[i]
+            } else {
+                self.q[i] + delta * vi
+            };
             self.trial_q[i] = if limits {
                 x.max(self.lower[i]).min(self.upper[i])
             } else {
@@ -604,7 +645,7 @@ impl Workspace {
         pull_share: f64,
     ) -> Method {
         let n = self.n;
-        self.held.fill(false);
+        self.held.copy_from_slice(&self.fixed);
         let mut method = Method::Cholesky;
         // Each pass holds at least one more joint; at most n + 1 passes.
         for _pass in 0..=n {
@@ -625,7 +666,8 @@ impl Workspace {
             self.pinv.apply(jac, &self.e[..m], &mut self.step);
             // Redundant arms: null-space pull toward the seed, no longer than `pull_share` of the
             // task step.
-            if settings.null_space_gain > 0.0 && pull_share > 0.0 && n > m {
+            let free = self.fixed.iter().filter(|f| !**f).count();
+            if settings.null_space_gain > 0.0 && pull_share > 0.0 && free > m {
                 for i in 0..n {
                     self.pull[i] = if self.held[i] {
                         0.0
@@ -660,11 +702,9 @@ impl Workspace {
                 break;
             }
         }
-        if limits {
-            for i in 0..n {
-                if self.held[i] {
-                    self.step[i] = 0.0;
-                }
+        for i in 0..n {
+            if self.held[i] {
+                self.step[i] = 0.0;
             }
         }
         method

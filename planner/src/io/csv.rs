@@ -129,10 +129,25 @@ pub fn format_f64(out: &mut String, x: f64) {
 
 /// Write `samples` as CSV to `w` (header and one row per sample).
 pub fn write_csv<W: Write + ?Sized>(samples: &Samples, w: &mut W) -> io::Result<()> {
-    let header = column_names(samples.dof(), task_column_names(samples.task()));
+    write_csv_header(samples.dof(), samples.task(), w)?;
+    write_csv_rows(samples, w)
+}
+
+/// Write the header row for `dof` joints and a `task` robot.
+pub fn write_csv_header<W: Write + ?Sized>(
+    dof: usize,
+    task: TaskKind,
+    w: &mut W,
+) -> io::Result<()> {
+    let header = column_names(dof, task_column_names(task));
     let mut line = header.join(",");
     line.push('\n');
-    w.write_all(line.as_bytes())?;
+    w.write_all(line.as_bytes())
+}
+
+/// Write one row per sample (no header), to stream a long trajectory block by block.
+pub fn write_csv_rows<W: Write + ?Sized>(samples: &Samples, w: &mut W) -> io::Result<()> {
+    let mut line = String::new();
     for k in 0..samples.len() {
         line.clear();
         format_f64(&mut line, samples.t(k));

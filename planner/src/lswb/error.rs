@@ -1,6 +1,6 @@
-//! Typed errors of the LSwB planner. Waypoints are numbered from 1 in messages (the fields hold
-//! 0-based indices into the caller's waypoint list); segment `k` runs from waypoint `k` to the
-//! next one kept.
+//! Typed errors of the LSwB planner. Waypoints are named by their 0-based index into the
+//! caller's list, as `waypoints[2]` (the key of a job file); segment `k` runs from waypoint `k`
+//! to the next one kept. Axes and joints count from 1 in messages.
 
 use thiserror::Error;
 
@@ -9,6 +9,7 @@ use crate::trajectory::MotionError;
 
 /// Why a linear-segments-with-blends motion could not be planned (thesis Sec. 4.3).
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum LswbError {
     /// Fewer than two waypoints were given.
     #[error("linear segments with blends need at least 2 waypoints, got {0}")]
@@ -17,7 +18,7 @@ pub enum LswbError {
     #[error("all {0} waypoints coincide: there is no segment to travel")]
     AllCoincident(usize),
     /// A waypoint has the wrong number of coordinates.
-    #[error("waypoint {}: {got} coordinates, expected {expected}", .waypoint + 1)]
+    #[error("waypoints[{waypoint}]: {got} coordinates, expected {expected}")]
     Dimension {
         /// Waypoint, 0-based.
         waypoint: usize,
@@ -27,7 +28,7 @@ pub enum LswbError {
         got: usize,
     },
     /// A waypoint coordinate is NaN or infinite.
-    #[error("waypoint {}: coordinate {} is {value}, not a finite number", .waypoint + 1, .axis + 1)]
+    #[error("waypoints[{waypoint}]: coordinate {} is {value}, not a finite number", .axis + 1)]
     NonFinite {
         /// Waypoint, 0-based.
         waypoint: usize,
@@ -37,7 +38,7 @@ pub enum LswbError {
         value: f64,
     },
     /// A blend radius is negative, NaN or infinite.
-    #[error("waypoint {}: blend radius {radius} must be finite and >= 0", .waypoint + 1)]
+    #[error("waypoints[{waypoint}]: blend radius {radius} must be finite and >= 0")]
     InvalidRadius {
         /// Waypoint, 0-based.
         waypoint: usize,
@@ -65,7 +66,7 @@ pub enum LswbError {
         got: usize,
     },
     /// The one-dimensional profile of a linear segment failed.
-    #[error("segment from waypoint {} to {}: {error}", .from + 1, .to + 1)]
+    #[error("the segment from waypoints[{from}] to waypoints[{to}]: {error}")]
     Segment {
         /// Waypoint the segment starts at, 0-based.
         from: usize,
@@ -76,7 +77,7 @@ pub enum LswbError {
     },
     /// A blend came out with no positive speed (never expected: the waypoint checks keep a
     /// line of positive length between every blend and a stop).
-    #[error("waypoint {}: the blend speed came out as {speed}, not positive", .waypoint + 1)]
+    #[error("waypoints[{waypoint}]: the blend speed came out as {speed}, not positive")]
     BlendSpeed {
         /// Waypoint, 0-based.
         waypoint: usize,
@@ -93,4 +94,57 @@ pub enum LswbError {
     /// looping).
     #[error("the segment speeds did not settle after {0} recalculations")]
     NoConvergence(usize),
+}
+
+impl LswbError {
+    /// The waypoint the error concerns, if one (0-based, in the list planned through).
+    pub fn waypoint(&self) -> Option<usize> {
+        match self {
+            LswbError::Dimension { waypoint, .. }
+            | LswbError::NonFinite { waypoint, .. }
+            | LswbError::InvalidRadius { waypoint, .. }
+            | LswbError::BlendSpeed { waypoint, .. } => Some(*waypoint),
+            LswbError::Segment { to, .. } => Some(*to),
+            _ => None,
+        }
+    }
+
+    /// The same error with every waypoint index `i` replaced by `map(i)` (the indices of a
+    /// longer list the waypoints were taken from).
+    pub fn remapped(self, map: impl Fn(usize) -> usize) -> LswbError {
+        match self {
+            LswbError::Dimension {
+                waypoint,
+                expected,
+                got,
+            } => LswbError::Dimension {
+                waypoint: map(waypoint),
+                expected,
+                got,
+            },
+            LswbError::NonFinite {
+                waypoint,
+                axis,
+                value,
+            } => LswbError::NonFinite {
+                waypoint: map(waypoint),
+                axis,
+                value,
+            },
+            LswbError::InvalidRadius { waypoint, radius } => LswbError::InvalidRadius {
+                waypoint: map(waypoint),
+                radius,
+            },
+            LswbError::Segment { from, to, error } => LswbError::Segment {
+                from: map(from),
+                to: map(to),
+                error,
+            },
+            LswbError::BlendSpeed { waypoint, speed } => LswbError::BlendSpeed {
+                waypoint: map(waypoint),
+                speed,
+            },
+            other => other,
+        }
+    }
 }

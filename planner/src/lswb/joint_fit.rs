@@ -72,13 +72,17 @@ fn piece_ratios<T: Trajectory>(
     start: f64,
     duration: f64,
     limits: &[JointLimits],
+    scratch: &mut T::Scratch,
     js: &mut JointState,
 ) -> [f64; 3] {
     let steps = ((duration * FIT_RATE).ceil() as usize).max(2);
     let mut worst = [0.0f64; 3];
     for i in 0..=steps {
         let t = start + duration * (i as f64 / steps as f64);
-        traj.joint_state(t, js);
+        if traj.joint_state(t, scratch, js).is_err() {
+            // A failed evaluation is left to the verification of the samples.
+            continue;
+        }
         let joints = js.qd.len().min(js.qdd.len()).min(js.qddd.len());
         for (j, l) in limits.iter().enumerate().take(joints) {
             let values = [js.qd[j], js.qdd[j], js.qddd[j]];
@@ -141,8 +145,16 @@ pub fn plan_cartesian<'k, K: Kinematics + ?Sized>(
             .map_err(|e| LswbError::Ik(Box::new(e)))?;
         let mut max_ratio = 0.0f64;
         let mut changed = false;
+        let mut scratch = traj.scratch();
         for span in &spans {
-            let [rv, ra, rj] = piece_ratios(&traj, span.start, span.duration, joint, &mut js);
+            let [rv, ra, rj] = piece_ratios(
+                &traj,
+                span.start,
+                span.duration,
+                joint,
+                &mut scratch,
+                &mut js,
+            );
             max_ratio = max_ratio.max(rv).max(ra).max(rj);
             if rv.max(ra).max(rj) <= FIT_TRIGGER {
                 continue;

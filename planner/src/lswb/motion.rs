@@ -11,7 +11,7 @@ use crate::kinematics::description::CartesianLimits;
 use crate::path::{MAX_TASK_DIM, TaskPathPoint};
 use crate::ptp::{Profile, PtpLimits};
 use crate::trajectory::TaskMotion;
-use crate::trajectory::{JointState, Trajectory};
+use crate::trajectory::{JointState, MotionError, Trajectory, sort_phase_times};
 use crate::{JointLimits, TaskKind};
 
 /// What a piece of the motion is.
@@ -471,6 +471,22 @@ impl Lswb {
         &self.spans
     }
 
+    /// Appends the times where the motion changes phase: every piece's start and end and the
+    /// phase switches of every segment's profile (see [`Trajectory::phase_times`]).
+    pub fn phase_times(&self, out: &mut Vec<f64>) {
+        let first = out.len();
+        for (piece, &t0) in self.pieces.iter().zip(&self.starts) {
+            out.push(t0);
+            if let Piece::Line(i) = *piece
+                && let Some(line) = self.lines.get(i)
+            {
+                out.extend(line.profile.phase_start_times().iter().map(|&t| t0 + t));
+            }
+        }
+        out.push(self.duration);
+        sort_phase_times(out, first);
+    }
+
     /// How many segment profiles the speed planning computed (recalculations of Fig. 4.3
     /// included).
     pub fn profile_computations(&self) -> usize {
@@ -601,6 +617,10 @@ impl TaskMotion for CartesianLswb {
         self.task
     }
 
+    fn phase_times(&self, out: &mut Vec<f64>) {
+        self.lswb.phase_times(out);
+    }
+
     fn duration(&self) -> f64 {
         self.lswb.duration()
     }
@@ -661,6 +681,8 @@ impl JointLswb {
 }
 
 impl Trajectory for JointLswb {
+    type Scratch = ();
+
     fn duration(&self) -> f64 {
         self.lswb.duration()
     }
@@ -669,8 +691,15 @@ impl Trajectory for JointLswb {
         self.lswb.dim()
     }
 
-    fn joint_state(&self, t: f64, out: &mut JointState) {
+    fn scratch(&self) {}
+
+    fn joint_state(&self, t: f64, _: &mut (), out: &mut JointState) -> Result<(), MotionError> {
         self.lswb
             .eval(t, &mut out.q, &mut out.qd, &mut out.qdd, &mut out.qddd);
+        Ok(())
+    }
+
+    fn phase_times(&self, out: &mut Vec<f64>) {
+        self.lswb.phase_times(out);
     }
 }

@@ -131,18 +131,64 @@ pub enum Adjustment {
     },
 }
 
+impl Adjustment {
+    /// The same adjustment with every waypoint index `i` replaced by `map(i)` (the indices of a
+    /// longer list the waypoints were taken from).
+    pub fn remapped(self, map: impl Fn(usize) -> usize) -> Adjustment {
+        match self {
+            Adjustment::EndpointStop { waypoint, radius } => Adjustment::EndpointStop {
+                waypoint: map(waypoint),
+                radius,
+            },
+            Adjustment::NegligibleRadius { waypoint, radius } => Adjustment::NegligibleRadius {
+                waypoint: map(waypoint),
+                radius,
+            },
+            Adjustment::Coincident {
+                dropped,
+                kept,
+                radius,
+            } => Adjustment::Coincident {
+                dropped: map(dropped),
+                kept: map(kept),
+                radius,
+            },
+            Adjustment::Intersecting {
+                waypoint,
+                neighbour,
+                from,
+                to,
+            } => Adjustment::Intersecting {
+                waypoint: map(waypoint),
+                neighbour: map(neighbour),
+                from,
+                to,
+            },
+            Adjustment::BeforeStop {
+                waypoint,
+                stop,
+                from,
+                to,
+            } => Adjustment::BeforeStop {
+                waypoint: map(waypoint),
+                stop: map(stop),
+                from,
+                to,
+            },
+        }
+    }
+}
+
 impl fmt::Display for Adjustment {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Adjustment::EndpointStop { waypoint, radius } => write!(
                 f,
-                "waypoint {}: blend radius {radius} ignored, the first and last waypoints are stops",
-                waypoint + 1
+                "waypoints[{waypoint}]: blend radius {radius} ignored, the first and last waypoints are stops"
             ),
             Adjustment::NegligibleRadius { waypoint, radius } => write!(
                 f,
-                "waypoint {}: blend radius {radius:e} is negligible, the waypoint is a stop",
-                waypoint + 1
+                "waypoints[{waypoint}]: blend radius {radius:e} is negligible, the waypoint is a stop"
             ),
             Adjustment::Coincident {
                 dropped,
@@ -150,9 +196,7 @@ impl fmt::Display for Adjustment {
                 radius,
             } => write!(
                 f,
-                "waypoint {} (blend radius {radius}) lies on waypoint {} and was deleted",
-                dropped + 1,
-                kept + 1
+                "waypoints[{dropped}] (blend radius {radius}) lies on waypoints[{kept}] and was merged into it"
             ),
             Adjustment::Intersecting {
                 waypoint,
@@ -161,9 +205,7 @@ impl fmt::Display for Adjustment {
                 to,
             } => write!(
                 f,
-                "waypoint {}: blend sphere intersects the one of waypoint {}, radius {from} -> {to} (4.40)-(4.43)",
-                waypoint + 1,
-                neighbour + 1
+                "waypoints[{waypoint}]: blend sphere intersects the one of waypoints[{neighbour}], radius {from} -> {to} (4.40)-(4.43)"
             ),
             Adjustment::BeforeStop {
                 waypoint,
@@ -172,9 +214,7 @@ impl fmt::Display for Adjustment {
                 to,
             } => write!(
                 f,
-                "waypoint {}: blend sphere reaches towards the stop at waypoint {}, radius {from} -> {to}",
-                waypoint + 1,
-                stop + 1
+                "waypoints[{waypoint}]: blend sphere reaches towards the stop at waypoints[{stop}], radius {from} -> {to}"
             ),
         }
     }

@@ -1,102 +1,248 @@
-//! Planning a job end to end: job → trajectory → samples → independent check → events.
+//! Planning a job end to end: what `trajtui plan` runs, and the entry of a Rust program.
 //!
-//! This is what `trajtui plan` runs. Planners that have not landed yet are reported as such,
-//! never silently replaced by another.
+//! [`plan`]`(&job, &robot, &options)`, in steps:
+//!
+//! 1. **Prepare** the job (module `task`): consecutive waypoints that are the same target are
+//!    merged, the same way for every planner, with a note; keys that do nothing for the chosen
+//!    planner get a note; a job whose waypoints all coincide is refused.
+//! 2. **Plan** with the job's planner in its space: joint-space point-to-point
+//!    ([`crate::ptp::JointPath`]), Cartesian point-to-point ([`crate::ptp::CartesianPtp`]),
+//!    linear segments with blends in joint ([`crate::lswb::JointLswb`]) or Cartesian space
+//!    ([`crate::lswb::plan_cartesian`], kept within the joint limits). The result is one
+//!    [`Motion`].
+//! 3. **Verify** (module `verify`): evaluate the motion on the job's sample grid, densified where
+//!    that grid is too coarse to judge it (at least 1000 rows, four per phase), and check every
+//!    row with the independent checker ([`crate::check`]) against the job's [`Limits`]. A motion
+//!    over a limit is reported infeasible with its worst sample, never exported as feasible.
+//! 4. **Events**: the time and sample of every I/O event.
+//!
+//! [`PlanOptions`] carry a cancel flag and a progress callback (for a UI planning on a worker
+//! thread). Errors are [`PlanError`]s at the job's key and line.
+//!
+//! ```
+//! use std::path::Path;
+//! use trajgen::io::job::Job;
+//! use trajgen::plan::{PlanOptions, plan};
+//!
+//! let (job, robot) = Job::load(Path::new("../robots/jobs/scorbot-joint-ptp.toml"))?;
+//! let planned = plan(&job, &robot, &PlanOptions::default())?;
+//! assert!(planned.report.feasible);
+//! assert!(planned.samples().is_some_and(|s| s.len() > 1000));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
-use std::fmt;
+mod error;
+mod events;
+mod motion;
+mod options;
+mod task;
+mod verify;
+
 use std::time::Instant;
 
-use crate::check::{CheckOptions, CheckReport, check};
+pub use error::{PlanError, PlanErrorKind};
+pub use events::EventTime;
+pub use motion::{Motion, MotionScratch};
+pub use options::{PlanOptions, Progress, ProgressFn, Stage};
+pub use verify::{MIN_ROWS, SHORTEST_PHASE};
+
+use crate::check::CheckReport;
 use crate::ik::IkSettings;
-use crate::io::csv::SampleTable;
-use crate::io::job::{EventAt, Job, PlannerKind, Space, Target};
-use crate::limits::{CartesianLimits, Limits, expand_cartesian};
+use crate::io::job::{Job, PlannerKind, Space, Target};
+use crate::limits::{CartesianLimits, JointLimits, Limits, expand_cartesian};
 use crate::lswb::{
     CartesianLswb, JointFit, JointLswb, LswbError, LswbOptions, LswbWaypoint, PieceKind,
     plan_cartesian,
 };
-use crate::ptp::{CartesianPtp, CartesianPtpError, CartesianWaypoint};
-use crate::ptp::{JointMoveError, JointPath, PtpLimits};
-use crate::trajectory::IkTrajectory;
-use crate::trajectory::Trajectory;
-use crate::trajectory::{SampleError, Samples, sample};
-use crate::{JointLimits, Kinematics};
+use crate::ptp::{CartesianPtp, CartesianPtpError, CartesianWaypoint, JointPath, PtpLimits};
+use crate::trajectory::{IkTrajectory, MotionError, SampleGrid, Samples, Trajectory};
+use crate::{Kinematics, TaskKind};
 
-/// A planned, sampled and checked job.
-#[derive(Debug, Clone)]
-pub struct Plan {
+use task::{Prepared, locate, prepare, waypoint_key};
+
+/// Wall-clock time of each step of [`plan`], ms.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct Timings {
+    /// Building the trajectory (step 2).
+    pub planning_ms: f64,
+    /// Evaluating and checking it (step 3).
+    pub verifying_ms: f64,
+}
+
+/// A planned and verified job.
+#[derive(Debug)]
+pub struct Plan<'k, K: Kinematics + ?Sized> {
     /// Which planner ran.
     pub planner: PlannerKind,
+    /// The trajectory.
+    pub motion: Motion<'k, K>,
+    /// The robot it moves.
+    pub robot: &'k K,
+    /// Sample rate of the job, Hz.
+    pub sample_rate: f64,
     /// Duration of the trajectory, s.
     pub duration: f64,
-    /// Planning time (trajectory, sampling and check), ms.
+    /// Total planning time (trajectory, evaluation and check), ms.
     pub compute_ms: f64,
-    /// The samples.
-    pub samples: Samples,
-    /// The independent check of the samples against the job's limits.
+    /// The steps' times.
+    pub timings: Timings,
+    /// The independent check of every verification row against the job's limits.
     pub report: CheckReport,
+    /// Number of samples on the job's grid (what an export writes).
+    pub sample_count: usize,
+    /// Number of rows the verdict rests on (the grid, densified; see the module docs).
+    pub verified_rows: usize,
     /// The job's I/O events with their times and sample indices.
     pub events: Vec<EventTime>,
-    /// What the planner changed in the task to make it plannable, one sentence each (LSwB:
-    /// waypoint adjustments of Sec. 4.3, pieces slowed to keep the joint limits).
+    /// What the planner changed in the task to make it plannable, or what has no effect, one
+    /// sentence each (merged waypoints, LSwB's waypoint adjustments of Sec. 4.3, pieces slowed
+    /// to keep the joint limits, keys the planner does not use).
     pub notes: Vec<String>,
+    samples: Option<Samples>,
 }
 
-/// When an I/O event fires in the planned trajectory.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct EventTime {
-    /// Event name.
-    pub name: String,
-    /// Its waypoint (1-based).
-    pub waypoint: usize,
-    /// Time, s.
-    pub time: f64,
-    /// Index of the sample at or just after that time.
-    pub sample: usize,
-}
+impl<K: Kinematics + ?Sized> Plan<'_, K> {
+    /// The samples on the job's grid, when there are at most [`PlanOptions::keep_samples`] of
+    /// them (else `None`: use [`Plan::for_each_block`]).
+    pub fn samples(&self) -> Option<&Samples> {
+        self.samples.as_ref()
+    }
 
-/// Why a job could not be planned.
-#[derive(Debug)]
-pub enum PlanError {
-    /// The job asks for a planner (or space) that is not available yet.
-    Unsupported(String),
-    /// A joint has no velocity, acceleration or jerk limit.
-    MissingLimit {
-        /// Joint, 0-based.
-        joint: usize,
-        /// Which limit.
-        what: &'static str,
-    },
-    /// A point-to-point move failed.
-    Move(JointMoveError),
-    /// A Cartesian point-to-point motion failed.
-    Cartesian(Box<CartesianPtpError>),
-    /// A linear-segments-with-blends motion could not be planned.
-    Lswb(Box<LswbError>),
-    /// Sampling failed.
-    Sample(SampleError),
-}
-
-impl fmt::Display for PlanError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            PlanError::Unsupported(what) => write!(f, "{what} is not available yet"),
-            PlanError::MissingLimit { joint, what } => {
-                write!(
-                    f,
-                    "joint {} has no {what} limit (give it in [limits.joint] or the robot file)",
-                    joint + 1
-                )
-            }
-            PlanError::Move(e) => write!(f, "{e}"),
-            PlanError::Cartesian(e) => write!(f, "{e}"),
-            PlanError::Lswb(e) => write!(f, "{e}"),
-            PlanError::Sample(e) => write!(f, "{e}"),
+    /// The samples on the job's grid, block by block in time order (the kept samples as one
+    /// block, or the trajectory evaluated again in blocks), so a long motion is never held in
+    /// memory whole.
+    ///
+    /// # Errors
+    /// A [`PlanError`] of the evaluation (not expected after a successful verification), or
+    /// the first error `each` returns.
+    pub fn for_each_block<E>(
+        &self,
+        mut each: impl FnMut(&Samples) -> Result<(), E>,
+    ) -> Result<(), E>
+    where
+        E: From<PlanError>,
+    {
+        if let Some(samples) = &self.samples {
+            return each(samples);
         }
+        let grid = SampleGrid::new(self.duration, self.sample_rate)
+            .map_err(|e| PlanError::new(PlanErrorKind::Sampling, e.to_string()))?;
+        let block = 1 << 15;
+        let mut start = 0;
+        while start < grid.len() {
+            let end = (start + block).min(grid.len());
+            let times = (start..end).map(|k| grid.time(k)).collect();
+            let samples = crate::trajectory::sample_at(&self.motion, self.robot, times)
+                .map_err(|e| PlanError::new(PlanErrorKind::Sampling, e.to_string()))?;
+            each(&samples)?;
+            start = end;
+        }
+        Ok(())
     }
 }
 
-impl std::error::Error for PlanError {}
+/// Plan a job that [`Job::validate`] accepted for `robot` (see the module docs).
+///
+/// # Errors
+/// [`PlanError`] naming the job key (and line) concerned.
+pub fn plan<'k, K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &'k K,
+    options: &PlanOptions,
+) -> Result<Plan<'k, K>, PlanError> {
+    plan_inner(job, robot, options).map_err(|e| locate(job, e))
+}
+
+fn plan_inner<'k, K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &'k K,
+    options: &PlanOptions,
+) -> Result<Plan<'k, K>, PlanError> {
+    let started = Instant::now();
+    let cancelled = || PlanError::new(PlanErrorKind::Cancelled, "planning was cancelled");
+    if options.cancelled() {
+        return Err(cancelled());
+    }
+    options.report(Stage::Planning, 0.0);
+    let limits = job.limits(robot);
+    let prepared = prepare(job)?;
+    let mut notes = prepared.notes.clone();
+    let motion = match (job.planner, job.space) {
+        (PlannerKind::Ptp, Space::Joint) => Motion::JointPtp(joint_ptp(job, &prepared, &limits)?),
+        (PlannerKind::Ptp, Space::Cartesian) => {
+            Motion::CartesianPtp(Box::new(cartesian_ptp(job, robot, &prepared, &limits)?))
+        }
+        (PlannerKind::Lswb, Space::Joint) => {
+            let motion = joint_lswb_motion(job, &prepared, &limits)?;
+            notes.extend(
+                motion
+                    .lswb()
+                    .adjustments()
+                    .iter()
+                    .map(|a| a.remapped(|i| prepared.kept[i]).to_string()),
+            );
+            Motion::JointLswb(Box::new(motion))
+        }
+        (PlannerKind::Lswb, Space::Cartesian) => {
+            let (traj, fit) = cartesian_lswb_motion(job, robot, &prepared, &limits)?;
+            let lswb = traj.motion().lswb();
+            notes.extend(
+                lswb.adjustments()
+                    .iter()
+                    .map(|a| a.remapped(|i| prepared.kept[i]).to_string()),
+            );
+            notes.extend(fit.slowed.iter().map(|p| {
+                let w = prepared.kept[p.waypoint];
+                let piece = match p.kind {
+                    PieceKind::Segment => format!("the segment from waypoints[{w}]"),
+                    PieceKind::Blend => format!("the blend at waypoints[{w}]"),
+                };
+                format!(
+                    "{piece} is slowed to keep the joint limits (time factor {:.4}, velocity \
+                     limit factor {:.4})",
+                    p.time, p.velocity
+                )
+            }));
+            Motion::CartesianLswb(Box::new(traj))
+        }
+        (planner, _) => {
+            return Err(PlanError::new(
+                PlanErrorKind::Unsupported,
+                format!("planner \"{}\" is not available yet", planner.as_str()),
+            )
+            .at_key("planner"));
+        }
+    };
+    let planning_ms = started.elapsed().as_secs_f64() * 1e3;
+    if options.cancelled() {
+        return Err(cancelled());
+    }
+    options.report(Stage::Planning, 1.0);
+    let verifying = Instant::now();
+    let verified = verify::verify(&motion, robot, job.sample_rate, &limits, options)?;
+    let verifying_ms = verifying.elapsed().as_secs_f64() * 1e3;
+    let grid = SampleGrid::new(motion.duration(), job.sample_rate)
+        .map_err(|e| PlanError::new(PlanErrorKind::Sampling, e.to_string()))?;
+    let events = events::event_times(job, &prepared.arrivals(&motion.arrival_times()), &grid);
+    Ok(Plan {
+        planner: job.planner,
+        duration: motion.duration(),
+        motion,
+        robot,
+        sample_rate: job.sample_rate,
+        compute_ms: started.elapsed().as_secs_f64() * 1e3,
+        timings: Timings {
+            planning_ms,
+            verifying_ms,
+        },
+        report: verified.report,
+        sample_count: verified.grid_len,
+        verified_rows: verified.rows,
+        events,
+        notes,
+        samples: verified.samples,
+    })
+}
 
 /// The job's Cartesian limits expanded to one value per task axis (the job's own, or for a
 /// Cartesian job the robot file's defaults; see [`Job::limits`]).
@@ -112,206 +258,25 @@ pub fn check_limits<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Limits {
     job.limits(robot)
 }
 
-/// The joint-space point-to-point trajectory of a `ptp` job in joint space: synchronised moves
-/// through its joint waypoints with its effective joint limits.
-pub fn joint_path<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<JointPath, PlanError> {
-    let limits = ptp_limits(&job.effective_joint_limits(robot.joint_limits()))?;
-    let waypoints: Vec<Vec<f64>> = job
-        .waypoints
-        .iter()
-        .map(|w| match &w.target {
-            Target::Joints(q) => Ok(q.clone()),
-            _ => Err(PlanError::Unsupported(
-                "a Cartesian waypoint in a joint-space job".into(),
-            )),
-        })
-        .collect::<Result<_, _>>()?;
-    JointPath::through(&waypoints, &limits).map_err(PlanError::Move)
-}
-
-/// The Cartesian point-to-point motion of a `ptp` job in Cartesian space: straight lines
-/// through its waypoints with its Cartesian limits, IK from its start configuration.
-pub fn cartesian_path<'k, K: Kinematics + ?Sized>(
-    job: &Job,
-    robot: &'k K,
-) -> Result<CartesianPtp<'k, K>, PlanError> {
-    let waypoints: Vec<CartesianWaypoint> = job
-        .waypoints
-        .iter()
-        .map(|w| match w.target.cartesian() {
-            Some(position) => Ok(CartesianWaypoint {
-                position,
-                rpy: w.rpy,
-            }),
-            None => Err(PlanError::Unsupported(
-                "a joint waypoint in a Cartesian job".into(),
-            )),
-        })
-        .collect::<Result<_, _>>()?;
-    let limits = cartesian_limits(job, robot).ok_or_else(|| {
-        PlanError::Cartesian(Box::new(CartesianPtpError::MissingLimit {
-            what: "velocity",
-        }))
-    })?;
-    let start = job.start_configuration(robot.joint_limits());
-    CartesianPtp::through(robot, &waypoints, &limits, &start, IkSettings::default())
-        .map_err(|e| PlanError::Cartesian(Box::new(e)))
-}
-
-/// The LSwB waypoints of a Cartesian job: position (and roll-pitch-yaw for pose robots), blend
-/// radius and transition of each.
-fn cartesian_lswb_waypoints<K: Kinematics + ?Sized>(
-    job: &Job,
-    robot: &K,
-) -> Result<Vec<LswbWaypoint>, PlanError> {
-    let pose = robot.task() == crate::TaskKind::Pose;
-    job.waypoints
-        .iter()
-        .map(|w| {
-            let Some(position) = w.target.cartesian() else {
-                return Err(PlanError::Unsupported(
-                    "a joint waypoint in a Cartesian job".into(),
-                ));
-            };
-            let mut point = position.to_vec();
-            if pose {
-                // Job::validate requires rpy on pose robots; a missing one is reported here
-                // rather than planned with a made-up orientation.
-                let Some(rpy) = w.rpy else {
-                    return Err(PlanError::Unsupported(
-                        "a pose robot's waypoint without rpy".into(),
-                    ));
-                };
-                point.extend_from_slice(&rpy);
-            }
-            Ok(LswbWaypoint::new(point, w.blend, w.transition))
-        })
-        .collect()
-}
-
-/// The Cartesian LSwB motion of an `lswb` job in Cartesian space (thesis Sec. 4.3): segments
-/// and blends through its waypoints with its Cartesian limits, mapped to the joints by IK from
-/// its start configuration, with pieces slowed where the joint limits require it
-/// ([`crate::lswb::plan_cartesian`]). Also returns how it was fitted into the joint limits; the
-/// times it passes the waypoints are `traj.motion().lswb().arrival_times()`.
-pub fn cartesian_lswb<'k, K: Kinematics + ?Sized>(
-    job: &Job,
-    robot: &'k K,
-) -> Result<(IkTrajectory<'k, K, CartesianLswb>, JointFit), PlanError> {
-    let waypoints = cartesian_lswb_waypoints(job, robot)?;
-    let limits = cartesian_limits(job, robot).ok_or_else(|| {
-        PlanError::Lswb(Box::new(LswbError::InvalidLimit {
-            axis: 0,
-            what: "velocity",
-            value: f64::NAN,
-        }))
-    })?;
-    let joint = job.effective_joint_limits(robot.joint_limits());
-    let start = job.start_configuration(robot.joint_limits());
-    plan_cartesian(
-        robot,
-        &waypoints,
-        &limits,
-        &joint,
-        &start,
-        IkSettings::default(),
-        &LswbOptions::default(),
-    )
-    .map_err(|e| PlanError::Lswb(Box::new(e)))
-}
-
-/// The joint-space LSwB motion of an `lswb` job in joint space (Sec. 4.4): segments and blends
-/// through its joint waypoints with its effective joint limits.
-pub fn joint_lswb<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<JointLswb, PlanError> {
-    let limits = job.effective_joint_limits(robot.joint_limits());
-    // Every joint needs all three limits (reported by joint as for ptp).
-    ptp_limits(&limits)?;
-    let waypoints: Vec<LswbWaypoint> = job
-        .waypoints
-        .iter()
-        .map(|w| match &w.target {
-            Target::Joints(q) => Ok(LswbWaypoint::new(q.clone(), w.blend, w.transition)),
-            _ => Err(PlanError::Unsupported(
-                "a Cartesian waypoint in a joint-space job".into(),
-            )),
-        })
-        .collect::<Result<_, _>>()?;
-    JointLswb::plan(&waypoints, &limits).map_err(|e| PlanError::Lswb(Box::new(e)))
-}
-
-/// Plan a job that [`Job::validate`] accepted for `robot`.
-pub fn plan<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<Plan, PlanError> {
-    let started = Instant::now();
-    let count = job.waypoints.len();
-    let mut notes = Vec::new();
-    let (traj, arrivals): (Box<dyn Trajectory + '_>, Vec<f64>) = match (job.planner, job.space) {
-        (PlannerKind::Ptp, Space::Joint) => {
-            let path = joint_path(job, robot)?;
-            let arrivals = (0..count).map(|k| path.arrival_time(k)).collect();
-            (Box::new(path), arrivals)
-        }
-        (PlannerKind::Ptp, Space::Cartesian) => {
-            let path = cartesian_path(job, robot)?;
-            let arrivals = (0..count).map(|k| path.arrival_time(k)).collect();
-            (Box::new(path), arrivals)
-        }
-        (PlannerKind::Lswb, Space::Cartesian) => {
-            let (traj, fit) = cartesian_lswb(job, robot)?;
-            let lswb = traj.motion().lswb();
-            notes.extend(lswb.adjustments().iter().map(ToString::to_string));
-            notes.extend(fit.slowed.iter().map(|p| {
-                let piece = match p.kind {
-                    PieceKind::Segment => format!("the segment from waypoint {}", p.waypoint + 1),
-                    PieceKind::Blend => format!("the blend at waypoint {}", p.waypoint + 1),
-                };
-                format!(
-                    "{piece} is slowed to keep the joint limits (time factor {:.4}, velocity \
-                     limit factor {:.4})",
-                    p.time, p.velocity
-                )
-            }));
-            let arrivals = lswb.arrival_times().to_vec();
-            (Box::new(traj), arrivals)
-        }
-        (PlannerKind::Lswb, Space::Joint) => {
-            let motion = joint_lswb(job, robot)?;
-            notes.extend(motion.lswb().adjustments().iter().map(ToString::to_string));
-            let arrivals = motion.lswb().arrival_times().to_vec();
-            (Box::new(motion), arrivals)
-        }
-        (planner, space) => {
-            let space = Space::ALL
-                .iter()
-                .find(|(_, s)| *s == space)
-                .map_or("?", |(name, _)| *name);
-            return Err(PlanError::Unsupported(format!(
-                "planner \"{}\" in {space} space",
-                planner.as_str()
-            )));
-        }
-    };
-    let samples = sample(&traj, robot, job.sample_rate).map_err(PlanError::Sample)?;
-    let table = SampleTable::from_samples(&samples);
-    let report = check(&table, &check_limits(job, robot), &CheckOptions::default());
-    let events = event_times(job, &arrivals, &samples);
-    Ok(Plan {
-        planner: job.planner,
-        duration: traj.duration(),
-        compute_ms: started.elapsed().as_secs_f64() * 1e3,
-        samples,
-        report,
-        events,
-        notes,
-    })
-}
-
 /// Point-to-point limits per joint; every joint needs all three.
 fn ptp_limits(limits: &[JointLimits]) -> Result<Vec<PtpLimits>, PlanError> {
     limits
         .iter()
         .enumerate()
         .map(|(joint, l)| {
-            let get = |v: Option<f64>, what| v.ok_or(PlanError::MissingLimit { joint, what });
+            let get = |v: Option<f64>, what: &str| {
+                v.ok_or_else(|| {
+                    PlanError::new(
+                        PlanErrorKind::MissingLimit,
+                        format!(
+                            "joint {} has no {what} limit (give it in [limits.joint] or the robot \
+                             file)",
+                            joint + 1
+                        ),
+                    )
+                    .at_key(format!("limits.joint.{what}"))
+                })
+            };
             Ok(PtpLimits::new(
                 get(l.velocity, "velocity")?,
                 get(l.acceleration, "acceleration")?,
@@ -321,32 +286,255 @@ fn ptp_limits(limits: &[JointLimits]) -> Result<Vec<PtpLimits>, PlanError> {
         .collect()
 }
 
-/// Times of the job's events: on arrival at a waypoint (`arrivals[k]`), or at a fraction of
-/// the duration of the segment leaving it.
-fn event_times(job: &Job, arrivals: &[f64], samples: &Samples) -> Vec<EventTime> {
-    let waypoints = job.waypoints.len();
-    let times = samples.times();
-    let mut out = Vec::new();
-    for (k, w) in job.waypoints.iter().enumerate() {
-        for e in &w.events {
-            let time = match e.at {
-                EventAt::Arrival => arrivals[k],
-                EventAt::Fraction(f) if k + 1 < waypoints => {
-                    arrivals[k] + f * (arrivals[k + 1] - arrivals[k])
-                }
-                EventAt::Fraction(_) => arrivals[k],
+/// The joint targets of the kept waypoints of a joint-space job.
+fn joint_targets(job: &Job, prepared: &Prepared) -> Result<Vec<Vec<f64>>, PlanError> {
+    prepared
+        .kept
+        .iter()
+        .map(|&i| match &job.waypoints[i].target {
+            Target::Joints(q) => Ok(q.clone()),
+            _ => Err(PlanError::new(
+                PlanErrorKind::Unsupported,
+                "a Cartesian target in a joint-space job",
+            )
+            .at_key(waypoint_key(job, i))),
+        })
+        .collect()
+}
+
+/// The Cartesian targets (position, and rpy for pose robots) of the kept waypoints.
+fn cartesian_targets<K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &K,
+    prepared: &Prepared,
+) -> Result<Vec<CartesianWaypoint>, PlanError> {
+    let pose = robot.task() == TaskKind::Pose;
+    prepared
+        .kept
+        .iter()
+        .map(|&i| {
+            let w = &job.waypoints[i];
+            let Some(position) = w.target.cartesian() else {
+                return Err(PlanError::new(
+                    PlanErrorKind::Unsupported,
+                    "a joint target in a Cartesian job",
+                )
+                .at_key(waypoint_key(job, i)));
             };
-            let sample = times
-                .partition_point(|&t| t < time)
-                .min(times.len().saturating_sub(1));
-            out.push(EventTime {
-                name: e.name.clone(),
-                waypoint: k + 1,
-                time,
-                sample,
-            });
-        }
+            if pose && w.rpy.is_none() {
+                return Err(PlanError::new(
+                    PlanErrorKind::Invalid,
+                    "the robot's task is a pose: give rpy = [roll, pitch, yaw]",
+                )
+                .at_key(format!("waypoints[{i}]")));
+            }
+            Ok(CartesianWaypoint {
+                position,
+                rpy: w.rpy,
+            })
+        })
+        .collect()
+}
+
+/// The Cartesian limits a Cartesian planner needs.
+fn required_cartesian(limits: &Limits, dim: usize) -> Result<CartesianLimits, PlanError> {
+    limits
+        .cartesian
+        .as_ref()
+        .map(|c| expand_cartesian(c, dim))
+        .ok_or_else(|| {
+            PlanError::new(
+                PlanErrorKind::MissingLimit,
+                "a Cartesian planner needs Cartesian velocity, acceleration and jerk limits: \
+                 give [limits.cartesian] in the job or the robot file",
+            )
+            .at_key("limits.cartesian")
+        })
+}
+
+/// The configuration inverse kinematics starts from: `start_joints`, else the robot's `home`,
+/// else every joint at 0 moved into its position limits.
+fn start_configuration<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Vec<f64> {
+    match (&job.start_joints, robot.home()) {
+        (Some(q), _) => q.clone(),
+        (None, Some(home)) => home.to_vec(),
+        (None, None) => job.start_configuration(robot.joint_limits()),
     }
-    out.sort_by(|a, b| a.time.total_cmp(&b.time));
-    out
+}
+
+/// A [`MotionError`] of the motion through the kept waypoints as a [`PlanError`] at the job
+/// key of the waypoint the failing piece runs to; `piece` says which piece, for the message.
+fn motion_error(
+    job: &Job,
+    prepared: &Prepared,
+    to: usize,
+    piece: &str,
+    e: &MotionError,
+) -> PlanError {
+    let kind = match e {
+        MotionError::Ik { .. } => PlanErrorKind::Unreachable,
+        MotionError::Singular { .. } => PlanErrorKind::Singular,
+        MotionError::BranchFlip { .. } => PlanErrorKind::BranchFlip,
+        _ => PlanErrorKind::Invalid,
+    };
+    let w = prepared.kept[to.min(prepared.kept.len() - 1)];
+    PlanError::new(kind, format!("{piece}{e}"))
+        .caused_by(e.clone())
+        .at_key(waypoint_key(job, w))
+}
+
+fn joint_ptp(job: &Job, prepared: &Prepared, limits: &Limits) -> Result<JointPath, PlanError> {
+    let ptp = ptp_limits(&limits.joint)?;
+    let targets = joint_targets(job, prepared)?;
+    JointPath::through(&targets, &ptp).map_err(|e| {
+        let w = prepared.kept[e.segment + 1];
+        PlanError::new(
+            PlanErrorKind::Invalid,
+            format!(
+                "the move from waypoints[{}], joint {}: {}",
+                prepared.kept[e.segment],
+                e.joint + 1,
+                e.error
+            ),
+        )
+        .at_key(waypoint_key(job, w))
+    })
+}
+
+fn cartesian_ptp<'k, K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &'k K,
+    prepared: &Prepared,
+    limits: &Limits,
+) -> Result<CartesianPtp<'k, K>, PlanError> {
+    let waypoints = cartesian_targets(job, robot, prepared)?;
+    let cartesian = required_cartesian(limits, robot.task().dim())?;
+    let start = start_configuration(job, robot);
+    CartesianPtp::through(robot, &waypoints, &cartesian, &start, IkSettings::default()).map_err(
+        |e| {
+            let segment = match &e {
+                CartesianPtpError::ZeroLength { segment }
+                | CartesianPtpError::Path { segment, .. }
+                | CartesianPtpError::Ptp { segment, .. }
+                | CartesianPtpError::Ik { segment, .. } => *segment,
+                _ => 0,
+            };
+            if let CartesianPtpError::Ik { error, .. } = &e {
+                let piece = format!(
+                    "the line from waypoints[{}] (times from its start): ",
+                    prepared.kept[segment]
+                );
+                return motion_error(job, prepared, segment + 1, &piece, error);
+            }
+            let (from, to) = (
+                prepared.kept[segment],
+                prepared.kept[(segment + 1).min(prepared.kept.len() - 1)],
+            );
+            PlanError::new(
+                PlanErrorKind::Invalid,
+                format!("the line from waypoints[{from}]: {e}"),
+            )
+            .caused_by(e)
+            .at_key(waypoint_key(job, to))
+        },
+    )
+}
+
+/// The LSwB waypoints of the kept job waypoints: coordinates, blend radius (the largest of a
+/// merged group, as LSwB's own check keeps) and transition.
+fn lswb_waypoints(job: &Job, prepared: &Prepared, points: Vec<Vec<f64>>) -> Vec<LswbWaypoint> {
+    let mut radius = vec![0.0f64; prepared.kept.len()];
+    for (i, &k) in prepared.merged_into.iter().enumerate() {
+        radius[k] = radius[k].max(job.waypoints[i].blend);
+    }
+    points
+        .into_iter()
+        .zip(&prepared.kept)
+        .enumerate()
+        .map(|(k, (p, &i))| LswbWaypoint::new(p, radius[k], job.waypoints[i].transition))
+        .collect()
+}
+
+fn lswb_error(job: &Job, prepared: &Prepared, e: LswbError) -> PlanError {
+    if let LswbError::Ik(m) = &e {
+        // The time of the failure is not a waypoint; the last waypoint names the motion.
+        return motion_error(job, prepared, prepared.kept.len() - 1, "", m);
+    }
+    let e = e.remapped(|i| prepared.kept.get(i).copied().unwrap_or(i));
+    let key = e
+        .waypoint()
+        .map_or_else(|| "waypoints".to_string(), |w| waypoint_key(job, w));
+    let kind = match e {
+        LswbError::InvalidLimit { .. } | LswbError::LimitCount { .. } => {
+            PlanErrorKind::MissingLimit
+        }
+        LswbError::AllCoincident(_) => PlanErrorKind::Coincident,
+        _ => PlanErrorKind::Invalid,
+    };
+    PlanError::new(kind, e.to_string()).caused_by(e).at_key(key)
+}
+
+fn joint_lswb_motion(
+    job: &Job,
+    prepared: &Prepared,
+    limits: &Limits,
+) -> Result<JointLswb, PlanError> {
+    // Every joint needs all three limits (reported by joint as for ptp).
+    ptp_limits(&limits.joint)?;
+    let waypoints = lswb_waypoints(job, prepared, joint_targets(job, prepared)?);
+    JointLswb::plan(&waypoints, &limits.joint).map_err(|e| lswb_error(job, prepared, e))
+}
+
+fn cartesian_lswb_motion<'k, K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &'k K,
+    prepared: &Prepared,
+    limits: &Limits,
+) -> Result<(IkTrajectory<'k, K, CartesianLswb>, JointFit), PlanError> {
+    let targets = cartesian_targets(job, robot, prepared)?;
+    let points = targets
+        .iter()
+        .map(|w| {
+            let mut p = w.position.to_vec();
+            if let Some(rpy) = w.rpy {
+                p.extend_from_slice(&rpy);
+            }
+            p
+        })
+        .collect();
+    let waypoints = lswb_waypoints(job, prepared, points);
+    let cartesian = required_cartesian(limits, robot.task().dim())?;
+    let start = start_configuration(job, robot);
+    plan_cartesian(
+        robot,
+        &waypoints,
+        &cartesian,
+        &limits.joint,
+        &start,
+        IkSettings::default(),
+        &LswbOptions::default(),
+    )
+    .map_err(|e| lswb_error(job, prepared, e))
+}
+
+/// The joint-space point-to-point trajectory of a `ptp` job in joint space.
+///
+/// # Errors
+/// As [`plan`].
+pub fn joint_path<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<JointPath, PlanError> {
+    let prepared = prepare(job).map_err(|e| locate(job, e))?;
+    joint_ptp(job, &prepared, &job.limits(robot)).map_err(|e| locate(job, e))
+}
+
+/// The Cartesian LSwB motion of an `lswb` job in Cartesian space, with how it was fitted into
+/// the joint limits.
+///
+/// # Errors
+/// As [`plan`].
+pub fn cartesian_lswb<'k, K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &'k K,
+) -> Result<(IkTrajectory<'k, K, CartesianLswb>, JointFit), PlanError> {
+    let prepared = prepare(job).map_err(|e| locate(job, e))?;
+    cartesian_lswb_motion(job, robot, &prepared, &job.limits(robot)).map_err(|e| locate(job, e))
 }

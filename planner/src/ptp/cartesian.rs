@@ -17,8 +17,8 @@ use crate::kinematics::description::CartesianLimits;
 use crate::path::{Line, Orientation, PathError, TaskPath};
 use crate::ptp::{PtpError, PtpLimits, PtpProblem, time_optimal};
 use crate::trajectory::ProfileLaw;
+use crate::trajectory::{IkScratch, JointState, Trajectory, sort_phase_times};
 use crate::trajectory::{IkTrajectory, MotionError, PathAlong};
-use crate::trajectory::{JointState, Trajectory};
 
 /// A Cartesian waypoint: a position, and roll-pitch-yaw for pose robots.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,8 +30,10 @@ pub struct CartesianWaypoint {
 }
 
 /// Why a Cartesian point-to-point motion could not be planned. Segments and waypoints are
-/// 1-based in messages (segment `k` runs from waypoint `k` to `k + 1`).
+/// named by their 0-based index, `waypoints[k]`, in messages (segment `k` runs from waypoint `k`
+/// to `k + 1`).
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum CartesianPtpError {
     /// A Cartesian limit the line needs is not given.
     #[error("Cartesian point-to-point needs a Cartesian {what} limit ([limits.cartesian] {what})")]
@@ -41,16 +43,16 @@ pub enum CartesianPtpError {
     },
     /// Two consecutive waypoints have the same position.
     #[error(
-        "waypoints {} and {} have the same position: a zero-length line (remove one of them)",
-        .segment + 1,
-        .segment + 2
+        "waypoints[{}] and waypoints[{}] have the same position: a zero-length line (remove one of them)",
+        .segment,
+        .segment + 1
     )]
     ZeroLength {
         /// Segment index, 0-based.
         segment: usize,
     },
     /// A pose robot's waypoint has no roll-pitch-yaw.
-    #[error("waypoint {} has no rpy, but the robot's task is a pose", .waypoint + 1)]
+    #[error("waypoints[{waypoint}] has no rpy, but the robot's task is a pose")]
     MissingOrientation {
         /// Waypoint index, 0-based.
         waypoint: usize,
@@ -59,7 +61,7 @@ pub enum CartesianPtpError {
     #[error("a point-to-point motion needs at least 2 waypoints, got {0}")]
     TooFewWaypoints(usize),
     /// The line could not be built.
-    #[error("segment {}: {error}", .segment + 1)]
+    #[error("the line from waypoints[{}] to waypoints[{}]: {error}", .segment, .segment + 1)]
     Path {
         /// Segment index, 0-based.
         segment: usize,
@@ -67,7 +69,7 @@ pub enum CartesianPtpError {
         error: PathError,
     },
     /// The 1-D profile failed.
-    #[error("segment {}: {error}", .segment + 1)]
+    #[error("the line from waypoints[{}] to waypoints[{}]: {error}", .segment, .segment + 1)]
     Ptp {
         /// Segment index, 0-based.
         segment: usize,
@@ -75,7 +77,7 @@ pub enum CartesianPtpError {
         error: PtpError,
     },
     /// Inverse kinematics along the line failed.
-    #[error("segment {} (waypoint {} → {}): {error}", .segment + 1, .segment + 1, .segment + 2)]
+    #[error("the line from waypoints[{}] to waypoints[{}]: {error}", .segment, .segment + 1)]
     Ik {
         /// Segment index, 0-based.
         segment: usize,
@@ -236,7 +238,10 @@ impl<'k, K: Kinematics + ?Sized> CartesianPtp<'k, K> {
     }
 }
 
-impl<K: Kinematics + ?Sized> Trajectory for CartesianPtp<'_, K> {
+impl<'k, K: Kinematics + ?Sized> Trajectory for CartesianPtp<'k, K> {
+    /// One scratch serves every line: they share the robot and the IK settings.
+    type Scratch = IkScratch<'k, K>;
+
     fn duration(&self) -> f64 {
         self.duration
     }
@@ -245,9 +250,32 @@ impl<K: Kinematics + ?Sized> Trajectory for CartesianPtp<'_, K> {
         self.segments[0].dof()
     }
 
-    fn joint_state(&self, t: f64, out: &mut JointState) {
+    fn scratch(&self) -> IkScratch<'k, K> {
+        self.segments[0].scratch()
+    }
+
+    fn joint_state(
+        &self,
+        t: f64,
+        scratch: &mut IkScratch<'k, K>,
+        out: &mut JointState,
+    ) -> Result<(), MotionError> {
         let t = if t.is_nan() { f64::NEG_INFINITY } else { t };
         let k = self.starts.partition_point(|&s| s <= t).saturating_sub(1);
-        self.segments[k].joint_state(t - self.starts[k], out);
+        self.segments[k]
+            .joint_state(t - self.starts[k], scratch, out)
+            .map_err(|e| e.shifted(self.starts[k]))
+    }
+
+    fn phase_times(&self, out: &mut Vec<f64>) {
+        let base = out.len();
+        for (segment, &t0) in self.segments.iter().zip(&self.starts) {
+            let first = out.len();
+            segment.phase_times(out);
+            for t in &mut out[first..] {
+                *t += t0;
+            }
+        }
+        sort_phase_times(out, base);
     }
 }

@@ -8,7 +8,9 @@
 use std::fmt;
 
 use super::{PtpError, PtpLimits, PtpProblem, Stretched, time_optimal};
-use crate::trajectory::{JointRows, JointState, Trajectory, joint_states_per_time};
+use crate::trajectory::{
+    JointRows, JointState, MotionError, Trajectory, joint_states_per_time, sort_phase_times,
+};
 
 /// Why a joint-space move could not be planned.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,10 +27,9 @@ impl fmt::Display for JointMoveError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "segment {} (waypoint {} → {}), joint {}: {}",
+            "the move from waypoints[{}] to waypoints[{}], joint {}: {}",
+            self.segment,
             self.segment + 1,
-            self.segment + 1,
-            self.segment + 2,
             self.joint + 1,
             self.error
         )
@@ -232,6 +233,8 @@ impl JointPath {
 }
 
 impl Trajectory for JointPath {
+    type Scratch = ();
+
     fn duration(&self) -> f64 {
         self.duration
     }
@@ -240,20 +243,28 @@ impl Trajectory for JointPath {
         self.moves[0].start.len()
     }
 
-    fn joint_state(&self, t: f64, out: &mut JointState) {
+    fn scratch(&self) {}
+
+    fn joint_state(&self, t: f64, _: &mut (), out: &mut JointState) -> Result<(), MotionError> {
         let t = if t.is_nan() { f64::NEG_INFINITY } else { t };
         // The last move whose start is at or before t (the first for t < 0 or NaN).
         let k = self.starts.partition_point(|&s| s <= t).saturating_sub(1);
         self.moves[k].state(t - self.starts[k], out);
+        Ok(())
     }
 
     /// One pass over moves and phases for non-decreasing `times` (any other order, or a
     /// NaN, takes the per-time default), identical to [`JointPath::joint_state`] per time.
-    fn joint_states(&self, times: &[f64], out: &mut JointRows<'_>) {
+    fn joint_states(
+        &self,
+        times: &[f64],
+        scratch: &mut (),
+        out: &mut JointRows<'_>,
+    ) -> Result<(), MotionError> {
         out.check(times.len(), self.dof());
         // `w[0] <= w[1]` is false for a NaN, so this also sends NaN times to the fallback.
         if !times.windows(2).all(|w| w[0] <= w[1]) || times.first().is_some_and(|t| t.is_nan()) {
-            return joint_states_per_time(self, times, out);
+            return joint_states_per_time(self, times, scratch, out);
         }
         // Move k serves starts[k] ≤ t < starts[k + 1] (the first also t < 0, the last
         // everything after), as the search in `joint_state` decides.
@@ -266,5 +277,19 @@ impl Trajectory for JointPath {
             mv.states(&times[begin..end], self.starts[k], begin, out);
             begin = end;
         }
+        Ok(())
+    }
+
+    /// Every joint's phase switches in every move (the stretched profiles' phase ends).
+    fn phase_times(&self, out: &mut Vec<f64>) {
+        let first = out.len();
+        for (mv, &t0) in self.moves.iter().zip(&self.starts) {
+            out.push(t0);
+            for (_, motion) in mv.axes.iter().flatten() {
+                out.extend(motion.phase_start_times().iter().map(|&t| t0 + t));
+            }
+        }
+        out.push(self.duration);
+        sort_phase_times(out, first);
     }
 }

@@ -61,6 +61,17 @@ impl Stretched {
         self.scale
     }
 
+    /// Start times of the seven phases and the end time, stretched (the profile's
+    /// [`Profile::phase_start_times`] divided by the time scale; the last is the duration).
+    pub fn phase_start_times(&self) -> [f64; 8] {
+        let mut t = self.profile.phase_start_times();
+        for v in &mut t[..7] {
+            *v /= self.scale;
+        }
+        t[7] = self.duration;
+        t
+    }
+
     /// State at time `t`; outside `[0, duration]` the start or end state (at rest).
     pub fn state_at(&self, t: f64) -> State {
         self.state_from(t, &mut 0)

@@ -42,6 +42,10 @@ impl<P: Path, L: TimeLaw> TaskMotion for PathAlong<P, L> {
         self.law.duration()
     }
 
+    fn phase_times(&self, out: &mut Vec<f64>) {
+        self.law.phase_times(out);
+    }
+
     fn eval(&self, t: f64, out: &mut TaskPathPoint) {
         let pt = self.law.at(t);
         self.path.eval(pt.s, out);

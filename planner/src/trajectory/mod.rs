@@ -18,9 +18,14 @@ mod sampling;
 mod time_law;
 
 pub use along::PathAlong;
-pub use ik_trajectory::{DEFAULT_KNOT_INTERVALS, IkTrajectory, MotionError, POLISH_TOLERANCE};
+pub use ik_trajectory::{
+    BRANCH_DEPTH, DEFAULT_KNOT_INTERVALS, IkScratch, IkTrajectory, MotionError, POLISH_TOLERANCE,
+};
 pub use motion::TaskMotion;
-pub use sampling::{DEFAULT_SAMPLE_RATE, MAX_SAMPLES, SampleError, Samples, sample, sample_times};
+pub use sampling::{
+    BLOCK, DEFAULT_SAMPLE_RATE, MAX_SAMPLES, SampleError, SampleGrid, Samples,
+    TaskDerivativeSamples, sample, sample_at, sample_times, task_derivatives,
+};
 pub use time_law::{PathTime, ProfileLaw, TimeLaw};
 
 use crate::numeric::tensor::{hessian_form, third_form};
@@ -95,24 +100,56 @@ impl TaskState {
 
 /// A joint-space motion on `[0, duration]`, as every planner returns it.
 ///
+/// The trajectory itself is immutable (Pinocchio's *model*); what an evaluation writes into is
+/// its [`Scratch`](Trajectory::Scratch) (the *data*), allocated once with
+/// [`scratch`](Trajectory::scratch) — one per thread, so a trajectory can be sampled on
+/// several threads at once. The result of an evaluation depends on `t` alone, never on what
+/// was evaluated before with the same scratch.
+///
 /// Evaluation outside the interval holds the boundary state: for `t < 0` (and NaN)
-/// [`joint_state`](Trajectory::joint_state) gives the start state, for `t > duration` the end state,
-/// including their velocity, acceleration and jerk at the boundary (which are zero for a
+/// [`joint_state`](Trajectory::joint_state) gives the start state, for `t > duration` the end
+/// state, including their velocity, acceleration and jerk at the boundary (which are zero for a
 /// trajectory that starts and ends at rest).
 pub trait Trajectory {
+    /// Scratch memory of an evaluation (`()` for trajectories evaluated in closed form).
+    type Scratch: Send;
+
     /// Duration in seconds (finite, ≥ 0).
     fn duration(&self) -> f64;
 
     /// Number of joints.
     fn dof(&self) -> usize;
 
+    /// A new scratch for [`joint_state`](Trajectory::joint_state) (allocates).
+    fn scratch(&self) -> Self::Scratch;
+
     /// Joint state at time `t` into `out` (sized with [`JointState::new`]`(self.dof())`).
     ///
     /// `t < 0` gives the start state, `t > duration` the end state (held).
     ///
+    /// # Errors
+    /// [`MotionError`] where a trajectory mapped through inverse kinematics cannot be
+    /// evaluated (closed-form trajectories never fail); `out` is then unspecified.
+    ///
     /// # Panics
     /// May panic if `out` was sized for another number of joints.
-    fn joint_state(&self, t: f64, out: &mut JointState);
+    fn joint_state(
+        &self,
+        t: f64,
+        scratch: &mut Self::Scratch,
+        out: &mut JointState,
+    ) -> Result<(), MotionError>;
+
+    /// [`joint_state`](Trajectory::joint_state) with a scratch of its own: a convenience for
+    /// single evaluations (it allocates the scratch on every call; evaluate many times with one
+    /// scratch instead).
+    ///
+    /// # Errors
+    /// As [`joint_state`](Trajectory::joint_state).
+    fn state(&self, t: f64, out: &mut JointState) -> Result<(), MotionError> {
+        let mut scratch = self.scratch();
+        self.joint_state(t, &mut scratch, out)
+    }
 
     /// Joint states at every time of `times` into `out` (row `k` for `times[k]`).
     ///
@@ -121,30 +158,62 @@ pub trait Trajectory {
     /// (a sampler's grid) instead of searching per time. The default calls
     /// `joint_state` per time.
     ///
+    /// # Errors
+    /// The first [`MotionError`] of an evaluation.
+    ///
     /// # Panics
     /// If a buffer of `out` is not `times.len() · dof()` long.
-    fn joint_states(&self, times: &[f64], out: &mut JointRows<'_>) {
-        joint_states_per_time(self, times, out);
+    fn joint_states(
+        &self,
+        times: &[f64],
+        scratch: &mut Self::Scratch,
+        out: &mut JointRows<'_>,
+    ) -> Result<(), MotionError> {
+        joint_states_per_time(self, times, scratch, out)
     }
+
+    /// Appends the times in `[0, duration]` where the motion changes phase (where a jerk may
+    /// switch: the ends of every profile phase and of every piece), ascending. A verifier
+    /// evaluates every phase at several points, however short it is.
+    fn phase_times(&self, out: &mut Vec<f64>);
 }
 
 /// [`Trajectory::joint_states`] by one [`Trajectory::joint_state`] call per time (the
 /// trait's default, also the fallback of overrides for times they cannot walk).
+///
+/// # Errors
+/// The first [`MotionError`] of an evaluation.
 ///
 /// # Panics
 /// If a buffer of `out` is not `times.len() · traj.dof()` long.
 pub fn joint_states_per_time<T: Trajectory + ?Sized>(
     traj: &T,
     times: &[f64],
+    scratch: &mut T::Scratch,
     out: &mut JointRows<'_>,
-) {
+) -> Result<(), MotionError> {
     let n = traj.dof();
     out.check(times.len(), n);
     let mut js = JointState::new(n);
     for (k, &t) in times.iter().enumerate() {
-        traj.joint_state(t, &mut js);
+        traj.joint_state(t, scratch, &mut js)?;
         out.set_row(k, &js);
     }
+    Ok(())
+}
+
+/// Sort the phase times appended to `out` from index `first` on and drop repeated ones (the
+/// finishing step of a [`Trajectory::phase_times`] that gathers them unordered).
+pub fn sort_phase_times(out: &mut Vec<f64>, first: usize) {
+    out[first..].sort_by(f64::total_cmp);
+    let mut kept = first;
+    for i in first..out.len() {
+        if kept == first || out[i] > out[kept - 1] {
+            out[kept] = out[i];
+            kept += 1;
+        }
+    }
+    out.truncate(kept);
 }
 
 /// Row-major output of [`Trajectory::joint_states`]: sample `k`, joint `j` at index
@@ -186,32 +255,37 @@ impl JointRows<'_> {
 }
 
 impl<T: Trajectory + ?Sized> Trajectory for &T {
+    type Scratch = T::Scratch;
     fn duration(&self) -> f64 {
         (**self).duration()
     }
     fn dof(&self) -> usize {
         (**self).dof()
     }
-    fn joint_state(&self, t: f64, out: &mut JointState) {
-        (**self).joint_state(t, out)
+    fn scratch(&self) -> T::Scratch {
+        (**self).scratch()
     }
-    fn joint_states(&self, times: &[f64], out: &mut JointRows<'_>) {
-        (**self).joint_states(times, out)
+    fn joint_state(
+        &self,
+        t: f64,
+        scratch: &mut T::Scratch,
+        out: &mut JointState,
+    ) -> Result<(), MotionError> {
+        (**self).joint_state(t, scratch, out)
     }
-}
-
-impl<T: Trajectory + ?Sized> Trajectory for Box<T> {
-    fn duration(&self) -> f64 {
-        (**self).duration()
+    fn joint_states(
+        &self,
+        times: &[f64],
+        scratch: &mut T::Scratch,
+        out: &mut JointRows<'_>,
+    ) -> Result<(), MotionError> {
+        (**self).joint_states(times, scratch, out)
     }
-    fn dof(&self) -> usize {
-        (**self).dof()
+    fn state(&self, t: f64, out: &mut JointState) -> Result<(), MotionError> {
+        (**self).state(t, out)
     }
-    fn joint_state(&self, t: f64, out: &mut JointState) {
-        (**self).joint_state(t, out)
-    }
-    fn joint_states(&self, times: &[f64], out: &mut JointRows<'_>) {
-        (**self).joint_states(times, out)
+    fn phase_times(&self, out: &mut Vec<f64>) {
+        (**self).phase_times(out)
     }
 }
 

@@ -25,4 +25,8 @@ pub trait TaskMotion {
     /// `x(t)` and its first three time derivatives into `out` (value, `d1` = ẋ, `d2` = ẍ,
     /// `d3` = x⃛), without allocation.
     fn eval(&self, t: f64, out: &mut TaskPathPoint);
+
+    /// Appends the times in `[0, duration]` where the motion changes phase, ascending (see
+    /// [`Trajectory::phase_times`](crate::trajectory::Trajectory::phase_times)).
+    fn phase_times(&self, out: &mut Vec<f64>);
 }

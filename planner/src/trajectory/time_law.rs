@@ -29,6 +29,9 @@ pub trait TimeLaw {
 
     /// `s` and its derivatives at `t`.
     fn at(&self, t: f64) -> PathTime;
+
+    /// Appends the times in `[0, duration]` where the law changes phase, ascending.
+    fn phase_times(&self, out: &mut Vec<f64>);
 }
 
 /// A 1-D point-to-point profile `r(t)` over a path of length `L`: `s = r/L`, so
@@ -59,6 +62,12 @@ impl ProfileLaw {
 impl TimeLaw for ProfileLaw {
     fn duration(&self) -> f64 {
         self.profile.duration()
+    }
+
+    fn phase_times(&self, out: &mut Vec<f64>) {
+        let first = out.len();
+        out.extend(self.profile.phase_start_times());
+        super::sort_phase_times(out, first);
     }
 
     fn at(&self, t: f64) -> PathTime {

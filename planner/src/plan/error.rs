@@ -1,0 +1,99 @@
+//! [`PlanError`]: why a job could not be planned, at the job's key and line.
+
+use std::error::Error;
+use std::fmt;
+use std::path::PathBuf;
+
+/// What kind of problem stopped the planner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum PlanErrorKind {
+    /// [`PlanOptions::cancel`](super::PlanOptions::cancel) was set.
+    Cancelled,
+    /// The job asks for a planner (or a combination) that is not available.
+    Unsupported,
+    /// A limit the planner needs is not given (in the job or the robot file).
+    MissingLimit,
+    /// Every waypoint coincides: there is nothing to travel.
+    Coincident,
+    /// No joint configuration reaches a target (out of reach, or only outside a joint's range).
+    Unreachable,
+    /// The arm is singular where the motion needs it to move (or stop).
+    Singular,
+    /// Inverse kinematics would have to change branch along the motion.
+    BranchFlip,
+    /// The motion cannot be brought within its limits (it would have to slow down without end).
+    Limits,
+    /// The planned motion could not be evaluated or sampled.
+    Sampling,
+    /// Input a planner refused (a value out of its domain).
+    Invalid,
+}
+
+/// Why a job could not be planned.
+///
+/// Displays as `file:line: key: message`, like a [`JobError`](crate::io::job::JobError): the
+/// key names the waypoint or limit concerned in the job's own numbering (`waypoints[1]`,
+/// 0-based), the line is that key's line in the job file (neither for a job built in code).
+#[derive(Debug)]
+pub struct PlanError {
+    /// The kind of problem.
+    pub kind: PlanErrorKind,
+    /// The job file, if the job was read from one.
+    pub file: Option<PathBuf>,
+    /// The 1-based line of [`key`](Self::key) in the job file, where known.
+    pub line: Option<usize>,
+    /// The job key concerned (`waypoints[2].position`, `limits.joint.jerk`); empty if none.
+    pub key: String,
+    /// What is wrong, in words a motion engineer can act on.
+    pub message: String,
+    source: Option<Box<dyn Error + Send + Sync>>,
+}
+
+impl PlanError {
+    /// An error of `kind` with a message and no location.
+    pub fn new(kind: PlanErrorKind, message: impl Into<String>) -> PlanError {
+        PlanError {
+            kind,
+            file: None,
+            line: None,
+            key: String::new(),
+            message: message.into(),
+            source: None,
+        }
+    }
+
+    /// The same error with its cause attached.
+    pub fn caused_by(mut self, source: impl Error + Send + Sync + 'static) -> PlanError {
+        self.source = Some(Box::new(source));
+        self
+    }
+
+    /// The same error at `key` (line and file are filled in by the planner from the job).
+    pub fn at_key(mut self, key: impl Into<String>) -> PlanError {
+        self.key = key.into();
+        self
+    }
+}
+
+impl fmt::Display for PlanError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(file) = &self.file {
+            write!(f, "{}", file.display())?;
+            if let Some(line) = self.line {
+                write!(f, ":{line}")?;
+            }
+            f.write_str(": ")?;
+        }
+        if !self.key.is_empty() {
+            write!(f, "{}: ", self.key)?;
+        }
+        f.write_str(&self.message)
+    }
+}
+
+impl Error for PlanError {
+    fn source(&self) -> Option<&(dyn Error + 'static)> {
+        self.source.as_deref().map(|e| e as &(dyn Error + 'static))
+    }
+}
