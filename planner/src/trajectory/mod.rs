@@ -19,7 +19,7 @@ mod time_law;
 
 pub use along::PathAlong;
 pub use ik_trajectory::{
-    BRANCH_DEPTH, DEFAULT_KNOT_INTERVALS, IkScratch, IkTrajectory, MotionError, POLISH_TOLERANCE,
+    DEFAULT_KNOT_INTERVALS, IkScratch, IkTrajectory, MotionError, POLISH_TOLERANCE,
 };
 pub use motion::TaskMotion;
 pub use sampling::{
