@@ -111,3 +111,60 @@ impl Limits {
         self.cartesian.as_ref().map(|c| cartesian_axis(c, i))
     }
 }
+
+/// The largest velocity, acceleration and jerk ratios (|value| / limit, over every limited
+/// joint and task axis) of a motion along a curve at one instant, by the chain rule (thesis
+/// (5.9)–(5.11), the same for the task): with `[u̇, ü, u⃛]` the time derivatives of the curve
+/// parameter and `[f_u, f_uu, f_uuu]` a coordinate's derivatives along the curve,
+///
+/// * `ḟ = f_u u̇`
+/// * `f̈ = f_u ü + f_uu u̇²`
+/// * `f⃛ = f_u u⃛ + 3 f_uu u̇ ü + f_uuu u̇³`
+///
+/// `joint[j]` and `task[i]` hold those derivatives per joint and task axis; with `norm` the
+/// first axis's limits bound the magnitude of the translational (first three) components. A
+/// NaN derivative gives an infinite ratio.
+pub fn ratios_along(
+    limits: &Limits,
+    joint: &[[f64; 3]],
+    task: &[[f64; 3]],
+    [ud, udd, uddd]: [f64; 3],
+) -> [f64; 3] {
+    let time = |d: &[f64; 3]| {
+        [
+            d[0] * ud,
+            d[0] * udd + d[1] * ud * ud,
+            d[0] * uddd + 3.0 * d[1] * ud * udd + d[2] * ud * ud * ud,
+        ]
+    };
+    let mut worst = [0.0f64; 3];
+    let mut bump = |values: [f64; 3], bounds: [Option<f64>; 3]| {
+        for ((w, v), b) in worst.iter_mut().zip(values).zip(bounds) {
+            if let Some(b) = b.filter(|b| *b > 0.0) {
+                let r = v.abs() / b;
+                *w = if r.is_nan() { f64::INFINITY } else { w.max(r) };
+            }
+        }
+    };
+    for (j, d) in joint.iter().enumerate() {
+        bump(time(d), limits.joint_axis(j).as_array());
+    }
+    if let Some(c) = &limits.cartesian {
+        let first = if c.norm && task.len() >= 3 {
+            let mut sq = [0.0f64; 3];
+            for d in &task[..3] {
+                for (s, v) in sq.iter_mut().zip(time(d)) {
+                    *s += v * v;
+                }
+            }
+            bump(sq.map(f64::sqrt), cartesian_axis(c, 0).as_array());
+            3
+        } else {
+            0
+        };
+        for (i, d) in task.iter().enumerate().skip(first) {
+            bump(time(d), cartesian_axis(c, i).as_array());
+        }
+    }
+    worst
+}

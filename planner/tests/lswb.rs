@@ -23,7 +23,7 @@ use trajgen::lswb::{
     speed_bound_acceleration, speed_bound_jerk, speed_bounds,
 };
 use trajgen::path::TaskPathPoint;
-use trajgen::plan::{PlanOptions, cartesian_lswb, check_limits, plan};
+use trajgen::plan::{Motion, PlanOptions, cartesian_lswb, check_limits, plan};
 use trajgen::trajectory::TaskMotion;
 use trajgen::trajectory::sample;
 
@@ -324,10 +324,13 @@ fn pick_and_place_beats_the_thesis_with_every_limit_held() -> TestResult {
     );
     assert!(r.feasible, "{r}");
     assert!(planned.duration < THESIS_PICK_AND_PLACE_LSWB);
-    // What bounds the time.
-    let (traj, fit) = cartesian_lswb(&job, &robot)?;
+    // What bounds the time: the motion the plan verified.
+    let Motion::CartesianLswb(traj) = &planned.motion else {
+        return Err("a Cartesian LSwB job planned as another motion".into());
+    };
     let m = traj.motion().lswb();
     assert!((m.duration() - planned.duration).abs() < 1e-12);
+    let (_, fit) = cartesian_lswb(&job, &robot)?;
     for b in m.blends() {
         eprintln!(
             "  blend at waypoint {}: speed {:.4} m/s set by {} (bounds: velocity {:.4}, \

@@ -19,6 +19,8 @@ struct Summary<'a> {
     planner: &'static str,
     duration: f64,
     compute_ms: f64,
+    /// Planning and verification times, ms.
+    timings: trajgen::plan::Timings,
     samples: usize,
     max_ratio: &'a MaxRatio,
     feasible: bool,
@@ -58,6 +60,7 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
         planner: result.planner.as_str(),
         duration: result.duration,
         compute_ms: result.compute_ms,
+        timings: result.timings,
         samples: result.sample_count,
         max_ratio: &result.report.max_ratio,
         feasible: result.report.feasible,

@@ -23,6 +23,7 @@ use thiserror::Error;
 
 use super::derivatives::{DerivativeScratch, JointPathPoint, PathIkError, path_derivatives};
 use super::{IkSettings, IkSolver, IkTarget};
+use crate::limits::{Limits, ratios_along};
 use crate::path::{Path, TaskPath, TaskPathPoint};
 use crate::{Kinematics, TaskKind};
 
@@ -362,6 +363,29 @@ impl JointGrid {
             0
         };
         (k, u - self.joints[k].s)
+    }
+
+    /// The largest velocity, acceleration and jerk ratios against `limits` (joints and task
+    /// axes, [`ratios_along`]) of the curve travelled by a time law given at some instants as
+    /// `[u, u̇, ü, u⃛]`, the derivatives interpolated at each `u` ([`JointGrid::derivatives_at`]).
+    pub fn peak_ratios(
+        &self,
+        limits: &Limits,
+        law: impl IntoIterator<Item = [f64; 4]>,
+    ) -> [f64; 3] {
+        let n = self.joints.first().map_or(0, |p| p.q.len());
+        let m = self.task.first().map_or(0, TaskPathPoint::dim);
+        let mut joint = vec![[0.0; 3]; n];
+        let mut task = vec![[0.0; 3]; m];
+        let mut worst = [0.0f64; 3];
+        for [u, ud, udd, uddd] in law {
+            self.derivatives_at(u, &mut joint, &mut task);
+            let r = ratios_along(limits, &joint, &task, [ud, udd, uddd]);
+            for (w, r) in worst.iter_mut().zip(r) {
+                *w = w.max(r);
+            }
+        }
+        worst
     }
 
     /// `q_u`, `q_uu`, `q_uuu` of joint `j` and `x_u`, `x_uu`, `x_uuu` of task axis `i`

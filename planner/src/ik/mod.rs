@@ -61,8 +61,8 @@ pub use derivatives::{
     solve_along,
 };
 pub use error::{IkError, IkFailure};
-pub use grid::{BRANCH_DEPTH, GridError, JointGrid, TaskCurve};
 pub(crate) use grid::GridSolver;
+pub use grid::{BRANCH_DEPTH, GridError, JointGrid, TaskCurve};
 pub use settings::IkSettings;
 pub use solver::{IkSolution, IkSolver, IkStats};
 pub use target::{IkTarget, rotation_to_rpy, rpy_to_rotation};

@@ -4,8 +4,24 @@
 
 use thiserror::Error;
 
+use super::motion::PieceKind;
+use crate::ik::GridError;
 use crate::ptp::PtpError;
 use crate::trajectory::MotionError;
+
+fn piece_name(kind: PieceKind) -> &'static str {
+    match kind {
+        PieceKind::Segment => "segment",
+        PieceKind::Blend => "blend",
+    }
+}
+
+fn piece_place(kind: PieceKind, waypoint: usize) -> String {
+    match kind {
+        PieceKind::Segment => format!("from waypoints[{waypoint}]"),
+        PieceKind::Blend => format!("at waypoints[{waypoint}]"),
+    }
+}
 
 /// Why a linear-segments-with-blends motion could not be planned (thesis Sec. 4.3).
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -90,6 +106,32 @@ pub enum LswbError {
     /// Inverse kinematics along the Cartesian motion failed.
     #[error("{0}")]
     Ik(Box<MotionError>),
+    /// The joint-space geometry of a piece could not be solved (a target out of reach, a
+    /// singular pose, a branch flip).
+    #[error("the {} {}: {error}", piece_name(*.kind), piece_place(*.kind, *.waypoint))]
+    Geometry {
+        /// Segment or blend.
+        kind: PieceKind,
+        /// The blend's waypoint or the segment's first waypoint, 0-based.
+        waypoint: usize,
+        /// Why, at which parameter of the piece.
+        error: Box<GridError>,
+    },
+    /// A piece would have to be slowed below [`MIN_FACTOR`](super::MIN_FACTOR) of its speed to
+    /// keep the joint (or orientation) limits: the arm is at or next to a singular pose there.
+    #[error(
+        "the {} {} cannot keep the joint limits at any reasonable speed (ratio {ratio:.3e} at 1/1000 of its speed): the arm is at or next to a singular pose there; move the waypoint away from it",
+        piece_name(*.kind),
+        piece_place(*.kind, *.waypoint)
+    )]
+    Unfittable {
+        /// Segment or blend.
+        kind: PieceKind,
+        /// The blend's waypoint or the segment's first waypoint, 0-based.
+        waypoint: usize,
+        /// The largest ratio measured.
+        ratio: f64,
+    },
     /// The speed planning of Fig. 4.3 did not settle (never expected; reported rather than
     /// looping).
     #[error("the segment speeds did not settle after {0} recalculations")]
@@ -105,6 +147,9 @@ impl LswbError {
             | LswbError::InvalidRadius { waypoint, .. }
             | LswbError::BlendSpeed { waypoint, .. } => Some(*waypoint),
             LswbError::Segment { to, .. } => Some(*to),
+            LswbError::Geometry { waypoint, .. } | LswbError::Unfittable { waypoint, .. } => {
+                Some(*waypoint)
+            }
             _ => None,
         }
     }
@@ -143,6 +188,24 @@ impl LswbError {
             LswbError::BlendSpeed { waypoint, speed } => LswbError::BlendSpeed {
                 waypoint: map(waypoint),
                 speed,
+            },
+            LswbError::Geometry {
+                kind,
+                waypoint,
+                error,
+            } => LswbError::Geometry {
+                kind,
+                waypoint: map(waypoint),
+                error,
+            },
+            LswbError::Unfittable {
+                kind,
+                waypoint,
+                ratio,
+            } => LswbError::Unfittable {
+                kind,
+                waypoint: map(waypoint),
+                ratio,
             },
             other => other,
         }

@@ -26,7 +26,7 @@
 //! continuous everywhere (pieces meet with equal velocity and zero acceleration), the jerk is
 //! bounded, and evaluation is exact and allocation-free.
 //!
-//! Beyond the thesis: [`plan_cartesian`] keeps a Cartesian LSwB within the robot's joint limits
+//! Beyond the thesis: [`CartesianFit`] keeps a Cartesian LSwB within the robot's joint limits
 //! too (slowing only the pieces that need it), and [`LswbOptions::kappa`] allows an acceleration
 //! compensation below the thesis's `15/2` (any `κ ∈ [5, 15/2]` keeps the shapes' geometry; a
 //! smaller one lowers the blends' end jerk, which bounds most blend speeds at `15/2`).
@@ -51,7 +51,7 @@
 
 mod blend;
 mod error;
-mod joint_fit;
+mod fit;
 mod limits;
 mod motion;
 mod segment;
@@ -64,13 +64,14 @@ pub use blend::{
     speed_bound_acceleration, speed_bound_jerk, speed_bounds,
 };
 pub use error::LswbError;
-pub use joint_fit::{
-    FIT_RATE, FIT_ROUNDS, FIT_TARGET, FIT_TRIGGER, JointFit, SlowedPiece, plan_cartesian,
+pub use fit::{
+    CartesianFit, FIT_ROUNDS, FIT_TARGET, FIT_TRIGGER, GRID_INTERVALS, JointFit, MIN_FACTOR,
+    SlowedPiece, plan_cartesian,
 };
 pub use limits::LswbLimits;
 pub use motion::{
-    BlendReport, CartesianLswb, JointLswb, Lswb, LswbOptions, PieceKind, PieceSpan, SegmentReport,
-    Slowdown,
+    BlendReport, CartesianLswb, CartesianPiece, JointLswb, Lswb, LswbOptions, PieceKind, PieceSpan,
+    SegmentReport, Slowdown,
 };
 pub use segment::{Segment, SpeedPlan, plan_speeds};
 pub use waypoints::{

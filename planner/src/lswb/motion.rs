@@ -7,6 +7,7 @@ use super::error::LswbError;
 use super::limits::LswbLimits;
 use super::segment::{Segment, plan_speeds};
 use super::waypoints::{Adjustment, LswbWaypoint, check_waypoints};
+use crate::ik::TaskCurve;
 use crate::kinematics::description::CartesianLimits;
 use crate::path::{MAX_TASK_DIM, TaskPathPoint};
 use crate::ptp::{Profile, PtpLimits};
@@ -471,6 +472,86 @@ impl Lswb {
         &self.spans
     }
 
+    /// The parameter range of piece `k` (in time order, as [`Lswb::pieces`]) seen as a curve of
+    /// its own: a segment's distance `r ∈ [0, travel]` along its line, a blend's `σ ∈ [0, 1]`
+    /// (its time over its duration). The geometry of a piece does not depend on its timing.
+    pub fn piece_range(&self, k: usize) -> (f64, f64) {
+        match self.pieces.get(k) {
+            Some(Piece::Line(i)) => (0.0, self.lines[*i].profile.distance()),
+            _ => (0.0, 1.0),
+        }
+    }
+
+    /// Coordinates of piece `k` at its parameter `u` and their first three `u`-derivatives
+    /// into the four slices (as [`Lswb::eval`] for time).
+    pub fn piece_eval(
+        &self,
+        k: usize,
+        u: f64,
+        x: &mut [f64],
+        xu: &mut [f64],
+        xuu: &mut [f64],
+        xuuu: &mut [f64],
+    ) {
+        match self.pieces.get(k) {
+            Some(Piece::Line(i)) => {
+                let p = &self.lines[*i];
+                for (i, (s, d)) in p.start.iter().zip(&p.direction).enumerate() {
+                    if let Some(o) = x.get_mut(i) {
+                        *o = s + d * u;
+                    }
+                    if let Some(o) = xu.get_mut(i) {
+                        *o = *d;
+                    }
+                }
+                xuu.fill(0.0);
+                xuuu.fill(0.0);
+            }
+            Some(Piece::Blend(i)) => {
+                let b = &self.blend_pieces[*i];
+                let w = b.shape.weights_at(u.clamp(0.0, 1.0));
+                for (i, (p, (a, c))) in b.start.iter().zip(b.m1.iter().zip(&b.m2)).enumerate() {
+                    for (order, out) in [&mut *x, &mut *xu, &mut *xuu, &mut *xuuu]
+                        .into_iter()
+                        .enumerate()
+                    {
+                        if let Some(o) = out.get_mut(i) {
+                            let v = w[order][0] * a + w[order][1] * c;
+                            *o = if order == 0 { p + v } else { v };
+                        }
+                    }
+                }
+            }
+            None => {}
+        }
+    }
+
+    /// The time law of piece `k` at `tau` seconds into it: `[u, u̇, ü, u⃛]` of its parameter (a
+    /// segment's profile; a blend's `σ = τ/T`).
+    pub fn piece_timing(&self, k: usize, tau: f64) -> [f64; 4] {
+        match self.pieces.get(k) {
+            Some(Piece::Line(i)) => {
+                let st = self.lines[*i].profile.state_at(tau);
+                [st.position, st.velocity, st.acceleration, st.jerk]
+            }
+            Some(Piece::Blend(i)) => {
+                let d = self.blend_pieces[*i].duration;
+                [(tau / d).clamp(0.0, 1.0), 1.0 / d, 0.0, 0.0]
+            }
+            None => [0.0; 4],
+        }
+    }
+
+    /// Times into piece `k` where its time law changes phase (a segment's profile phases; a
+    /// blend has one), from 0 to its duration.
+    pub fn piece_phase_times(&self, k: usize) -> Vec<f64> {
+        match self.pieces.get(k) {
+            Some(Piece::Line(i)) => self.lines[*i].profile.phase_start_times().to_vec(),
+            Some(Piece::Blend(i)) => vec![0.0, self.blend_pieces[*i].duration],
+            None => Vec::new(),
+        }
+    }
+
     /// Appends the times where the motion changes phase: every piece's start and end and the
     /// phase switches of every segment's profile (see [`Trajectory::phase_times`]).
     pub fn phase_times(&self, out: &mut Vec<f64>) {
@@ -612,6 +693,25 @@ impl CartesianLswb {
     }
 }
 
+impl CartesianLswb {
+    /// Piece `k` (in time order, as [`Lswb::pieces`]) as a task curve of its own parameter
+    /// (see [`Lswb::piece_range`]).
+    pub fn piece(&self, k: usize) -> CartesianPiece<'_> {
+        CartesianPiece { motion: self, k }
+    }
+
+    /// The task point of the coordinates `coords` (value and three derivatives, with respect
+    /// to time or to a piece's parameter alike).
+    fn task_point(&self, coords: &[[f64; MAX_TASK_DIM]; 4], out: &mut TaskPathPoint) {
+        out.set_kind(self.task);
+        for (order, row) in coords.iter().enumerate() {
+            let dst = out.derivative_mut(order);
+            let n = dst.len();
+            dst.copy_from_slice(&row[..n]);
+        }
+    }
+}
+
 impl TaskMotion for CartesianLswb {
     fn task(&self) -> TaskKind {
         self.task
@@ -629,12 +729,35 @@ impl TaskMotion for CartesianLswb {
         let mut buf = [[0.0; MAX_TASK_DIM]; 4];
         let [x, xd, xdd, xddd] = &mut buf;
         self.lswb.eval(t, x, xd, xdd, xddd);
-        out.set_kind(self.task);
-        for (order, row) in buf.iter().enumerate() {
-            let dst = out.derivative_mut(order);
-            let n = dst.len();
-            dst.copy_from_slice(&row[..n]);
-        }
+        self.task_point(&buf, out);
+    }
+}
+
+/// One piece of a [`CartesianLswb`] as a task curve of its own parameter: the geometry limit
+/// fitting works on (it does not change when the piece is slowed down).
+#[derive(Debug, Clone, Copy)]
+pub struct CartesianPiece<'a> {
+    motion: &'a CartesianLswb,
+    k: usize,
+}
+
+impl CartesianPiece<'_> {
+    /// The parameter range (see [`Lswb::piece_range`]).
+    pub fn range(&self) -> (f64, f64) {
+        self.motion.lswb.piece_range(self.k)
+    }
+}
+
+impl TaskCurve for CartesianPiece<'_> {
+    fn task(&self) -> TaskKind {
+        self.motion.task
+    }
+
+    fn eval(&self, u: f64, out: &mut TaskPathPoint) {
+        let mut buf = [[0.0; MAX_TASK_DIM]; 4];
+        let [x, xu, xuu, xuuu] = &mut buf;
+        self.motion.lswb.piece_eval(self.k, u, x, xu, xuu, xuuu);
+        self.motion.task_point(&buf, out);
     }
 }
 

@@ -8,7 +8,7 @@
 //! 2. **Plan** with the job's planner in its space: joint-space point-to-point
 //!    ([`crate::ptp::JointPath`]), Cartesian point-to-point ([`crate::ptp::CartesianPtp`]),
 //!    linear segments with blends in joint ([`crate::lswb::JointLswb`]) or Cartesian space
-//!    ([`crate::lswb::plan_cartesian`], kept within the joint limits). The result is one
+//!    ([`crate::lswb::CartesianFit`], kept within the joint limits). The result is one
 //!    [`Motion`].
 //! 3. **Verify** (module `verify`): evaluate the motion on the job's sample grid, densified where
 //!    that grid is too coarse to judge it (at least 1000 rows, four per phase), and check every
@@ -46,13 +46,13 @@ pub use motion::{Motion, MotionScratch};
 pub use options::{PlanOptions, Progress, ProgressFn, Stage};
 pub use verify::{MIN_ROWS, SHORTEST_PHASE};
 
-use crate::check::CheckReport;
+use crate::check::{CheckReport, ViolationKind};
 use crate::ik::IkSettings;
 use crate::io::job::{Job, PlannerKind, Space, Target};
 use crate::limits::{CartesianLimits, JointLimits, Limits, expand_cartesian};
 use crate::lswb::{
-    CartesianLswb, JointFit, JointLswb, LswbError, LswbOptions, LswbWaypoint, PieceKind,
-    plan_cartesian,
+    CartesianFit, CartesianLswb, JointFit, JointLswb, LswbError, LswbOptions, LswbWaypoint,
+    PieceKind,
 };
 use crate::ptp::{CartesianPtp, CartesianPtpError, CartesianWaypoint, JointPath, PtpLimits};
 use crate::trajectory::{IkTrajectory, MotionError, SampleGrid, Samples, Trajectory};
@@ -167,6 +167,7 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
     let limits = job.limits(robot);
     let prepared = prepare(job)?;
     let mut notes = prepared.notes.clone();
+    let mut fit = None;
     let motion = match (job.planner, job.space) {
         (PlannerKind::Ptp, Space::Joint) => Motion::JointPtp(joint_ptp(job, &prepared, &limits)?),
         (PlannerKind::Ptp, Space::Cartesian) => {
@@ -184,25 +185,9 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
             Motion::JointLswb(Box::new(motion))
         }
         (PlannerKind::Lswb, Space::Cartesian) => {
-            let (traj, fit) = cartesian_lswb_motion(job, robot, &prepared, &limits)?;
-            let lswb = traj.motion().lswb();
-            notes.extend(
-                lswb.adjustments()
-                    .iter()
-                    .map(|a| a.remapped(|i| prepared.kept[i]).to_string()),
-            );
-            notes.extend(fit.slowed.iter().map(|p| {
-                let w = prepared.kept[p.waypoint];
-                let piece = match p.kind {
-                    PieceKind::Segment => format!("the segment from waypoints[{w}]"),
-                    PieceKind::Blend => format!("the blend at waypoints[{w}]"),
-                };
-                format!(
-                    "{piece} is slowed to keep the joint limits (time factor {:.4}, velocity \
-                     limit factor {:.4})",
-                    p.time, p.velocity
-                )
-            }));
+            let f = cartesian_fit(job, robot, &prepared, &limits)?;
+            let traj = f.trajectory().map_err(|e| lswb_error(job, &prepared, e))?;
+            fit = Some(f);
             Motion::CartesianLswb(Box::new(traj))
         }
         (planner, _) => {
@@ -213,14 +198,66 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
             .at_key("planner"));
         }
     };
-    let planning_ms = started.elapsed().as_secs_f64() * 1e3;
+    let mut planning_ms = started.elapsed().as_secs_f64() * 1e3;
     if options.cancelled() {
         return Err(cancelled());
     }
     options.report(Stage::Planning, 1.0);
-    let verifying = Instant::now();
-    let verified = verify::verify(&motion, robot, job.sample_rate, &limits, options)?;
-    let verifying_ms = verifying.elapsed().as_secs_f64() * 1e3;
+    let mut motion = motion;
+    let mut verifying_ms = 0.0;
+    let mut verified;
+    let mut refits = 0;
+    loop {
+        let verifying = Instant::now();
+        verified = verify::verify(&motion, robot, job.sample_rate, &limits, options)?;
+        verifying_ms += verifying.elapsed().as_secs_f64() * 1e3;
+        // A fitted Cartesian motion found over a limit by the verification: slow the pieces
+        // concerned further and verify again (module `lswb::fit`, step 5).
+        let Some(f) = fit.as_mut() else { break };
+        if verified.report.feasible || refits >= MAX_REFITS {
+            break;
+        }
+        let replanning = Instant::now();
+        let mut tightened = false;
+        for v in &verified.report.violations {
+            if v.kind != ViolationKind::Limit {
+                continue;
+            }
+            let mut ratios = [0.0; 3];
+            ratios[derivative_order(&v.column).clamp(1, 3) - 1] = v.severity;
+            tightened |= f
+                .tighten(v.time, ratios)
+                .map_err(|e| lswb_error(job, &prepared, e))?;
+        }
+        if !tightened {
+            break;
+        }
+        refits += 1;
+        motion = Motion::CartesianLswb(Box::new(
+            f.trajectory().map_err(|e| lswb_error(job, &prepared, e))?,
+        ));
+        planning_ms += replanning.elapsed().as_secs_f64() * 1e3;
+    }
+    if let Some(f) = &fit {
+        let lswb = f.motion().lswb();
+        notes.extend(
+            lswb.adjustments()
+                .iter()
+                .map(|a| a.remapped(|i| prepared.kept[i]).to_string()),
+        );
+        notes.extend(f.report().slowed.iter().map(|p| {
+            let w = prepared.kept[p.waypoint];
+            let piece = match p.kind {
+                PieceKind::Segment => format!("the segment from waypoints[{w}]"),
+                PieceKind::Blend => format!("the blend at waypoints[{w}]"),
+            };
+            format!(
+                "{piece} is slowed to keep the joint limits (time factor {:.6}, velocity limit \
+                 factor {:.6})",
+                p.time, p.velocity
+            )
+        }));
+    }
     let grid = SampleGrid::new(motion.duration(), job.sample_rate)
         .map_err(|e| PlanError::new(PlanErrorKind::Sampling, e.to_string()))?;
     let events = events::event_times(job, &prepared.arrivals(&motion.arrival_times()), &grid);
@@ -242,6 +279,20 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
         notes,
         samples: verified.samples,
     })
+}
+
+/// Most rounds of slowing a fitted Cartesian motion further after its verification.
+const MAX_REFITS: usize = 4;
+
+/// The derivative order of a checker column: the number of `d`s before its joint number
+/// (`qdd2`: 2) or at its end (`xddd`, `|xyz|d`: 3, 1).
+fn derivative_order(column: &str) -> usize {
+    column
+        .trim_end_matches(|c: char| c.is_ascii_digit())
+        .chars()
+        .rev()
+        .take_while(|&c| c == 'd')
+        .count()
 }
 
 /// The job's Cartesian limits expanded to one value per task axis (the job's own, or for a
@@ -485,12 +536,12 @@ fn joint_lswb_motion(
     JointLswb::plan(&waypoints, &limits.joint).map_err(|e| lswb_error(job, prepared, e))
 }
 
-fn cartesian_lswb_motion<'k, K: Kinematics + ?Sized>(
+fn cartesian_fit<'k, K: Kinematics + ?Sized>(
     job: &Job,
     robot: &'k K,
     prepared: &Prepared,
     limits: &Limits,
-) -> Result<(IkTrajectory<'k, K, CartesianLswb>, JointFit), PlanError> {
+) -> Result<CartesianFit<'k, K>, PlanError> {
     let targets = cartesian_targets(job, robot, prepared)?;
     let points = targets
         .iter()
@@ -505,12 +556,14 @@ fn cartesian_lswb_motion<'k, K: Kinematics + ?Sized>(
     let waypoints = lswb_waypoints(job, prepared, points);
     let cartesian = required_cartesian(limits, robot.task().dim())?;
     let start = start_configuration(job, robot);
-    plan_cartesian(
+    let fixed = vec![false; robot.dof()];
+    CartesianFit::new(
         robot,
         &waypoints,
         &cartesian,
-        &limits.joint,
+        limits,
         &start,
+        &fixed,
         IkSettings::default(),
         &LswbOptions::default(),
     )
@@ -536,5 +589,10 @@ pub fn cartesian_lswb<'k, K: Kinematics + ?Sized>(
     robot: &'k K,
 ) -> Result<(IkTrajectory<'k, K, CartesianLswb>, JointFit), PlanError> {
     let prepared = prepare(job).map_err(|e| locate(job, e))?;
-    cartesian_lswb_motion(job, robot, &prepared, &job.limits(robot)).map_err(|e| locate(job, e))
+    let fit =
+        cartesian_fit(job, robot, &prepared, &job.limits(robot)).map_err(|e| locate(job, e))?;
+    let traj = fit
+        .trajectory()
+        .map_err(|e| locate(job, lswb_error(job, &prepared, e)))?;
+    Ok((traj, fit.report()))
 }

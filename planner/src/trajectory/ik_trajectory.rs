@@ -24,8 +24,7 @@ use thiserror::Error;
 
 use super::TaskMotion;
 use crate::ik::{
-    GridError, GridSolver, IkError, IkSettings, JointGrid, JointPathPoint, PathIkError,
-    TaskCurve,
+    GridError, GridSolver, IkError, IkSettings, JointGrid, JointPathPoint, PathIkError, TaskCurve,
 };
 use crate::path::TaskPathPoint;
 use crate::trajectory::{JointState, Trajectory};
@@ -144,7 +143,9 @@ pub struct IkScratch<'k, K: Kinematics + ?Sized> {
 
 impl<K: Kinematics + ?Sized> std::fmt::Debug for IkScratch<'_, K> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("IkScratch").field("joint", &self.joint).finish()
+        f.debug_struct("IkScratch")
+            .field("joint", &self.joint)
+            .finish()
     }
 }
 
