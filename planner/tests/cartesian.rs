@@ -12,7 +12,6 @@ use trajgen::path::{Helix, Line, TaskPath};
 use trajgen::plan::{PlanError, PlanErrorKind, PlanOptions, plan};
 use trajgen::ptp::{CartesianPtp, CartesianWaypoint};
 use trajgen::ptp::{PtpLimits, PtpProblem, time_optimal};
-use trajgen::trajectory::MotionError;
 use trajgen::trajectory::{JointState, Trajectory};
 use trajgen::{Kinematics, LoadOptions, PoseData, RuntimeRobot};
 
@@ -234,18 +233,12 @@ fn waypoint_job(dir: &FsPath, name: &str, points: &[[f64; 3]]) -> Result<PathBuf
     Ok(path)
 }
 
-/// The planning error of a plan that must fail, with the motion error it was caused by.
-fn motion_failure<T: std::fmt::Debug>(
+/// The planning error of a plan that must fail.
+fn plan_failure<T: std::fmt::Debug>(
     r: Result<T, PlanError>,
-) -> Result<(PlanError, MotionError), Box<dyn std::error::Error>> {
+) -> Result<PlanError, Box<dyn std::error::Error>> {
     match r {
-        Err(e) => {
-            let cause = std::error::Error::source(&e)
-                .and_then(|s| s.downcast_ref::<MotionError>())
-                .cloned()
-                .ok_or_else(|| format!("expected a motion error as the cause of {e}"))?;
-            Ok((e, cause))
-        }
+        Err(e) => Ok(e),
         other => Err(format!("expected a planning error, got {other:?}").into()),
     }
 }
@@ -265,19 +258,18 @@ fn unreachable_targets_are_clear_errors_and_repeated_waypoints_merge() -> TestRe
     // Outside the workspace (reach ≈ 0.6 m from the shoulder).
     let far = waypoint_job(&dir, "far.toml", &[[0.4, -0.1, 0.3], [1.5, 0.0, 0.3]])?;
     let (job, robot) = Job::load(&far)?;
-    let (e, cause) = motion_failure(plan(&job, &robot, &PlanOptions::default()))?;
+    let e = plan_failure(plan(&job, &robot, &PlanOptions::default()))?;
     eprintln!("outside the workspace: {e}");
     assert_eq!(e.kind, PlanErrorKind::Unreachable);
     assert_eq!(e.key, "waypoints[1].position");
     assert!(e.line.is_some(), "{e}");
     let msg = e.to_string();
     assert!(
-        msg.contains("at t =") && msg.contains("tool target"),
+        msg.contains("the line from waypoints[0] to waypoints[1]")
+            && msg.contains("at path parameter s = 0.17")
+            && msg.contains("out of reach")
+            && msg.contains("tool target [0.59"),
         "{msg}"
-    );
-    assert!(
-        matches!(cause, MotionError::Ik { t, .. } if t > 0.0),
-        "{cause:?}"
     );
     // Through the hole around the shoulder (the elbow cannot fold closer than 0.13 m): both
     // ends reachable, the middle of the line not.
@@ -287,14 +279,11 @@ fn unreachable_targets_are_clear_errors_and_repeated_waypoints_merge() -> TestRe
         &[[0.45, 0.0, 0.3], [0.45, 0.0, 0.3585], [-0.45, 0.0, 0.3585]],
     )?;
     let (job, robot) = Job::load(&through)?;
-    let (e, cause) = motion_failure(plan(&job, &robot, &PlanOptions::default()))?;
+    let e = plan_failure(plan(&job, &robot, &PlanOptions::default()))?;
     eprintln!("unreachable region: {e}");
+    assert_eq!(e.kind, PlanErrorKind::Unreachable);
     assert_eq!(e.key, "waypoints[2].position", "{e}");
-    assert!(e.to_string().contains("waypoints[1]"), "{e}");
-    assert!(
-        matches!(cause, MotionError::Ik { t, .. } if t > 0.0),
-        "{cause:?}"
-    );
+    assert!(e.to_string().contains("from waypoints[1]"), "{e}");
     // Zero length: merged, with a note.
     let zero = waypoint_job(
         &dir,

@@ -121,6 +121,12 @@ impl DerivativeScratch {
         }
     }
 
+    /// The Jacobian of the last [`path_derivatives`] call (the columns of held joints zeroed),
+    /// row-major m×n.
+    pub(crate) fn last_jacobian(&self) -> &[f64] {
+        jacobian(&self.fixed, &self.jac, &self.derivatives)
+    }
+
     /// Hold the joints whose entry of `fixed` is `true`: their derivatives are zero and the
     /// other joints follow the path alone (the extended task of a redundant arm with n − m
     /// joints held, which makes every system square and its solution unique).

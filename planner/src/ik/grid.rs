@@ -11,9 +11,12 @@
 //! 3. a **branch guard** on every interval: the new knot must agree with the integral of `q_u`
 //!    over the interval (the corrected trapezoid `q₀ + ½(q_u,0 + q_u,1)h + (q_uu,0 − q_uu,1)h²/12`,
 //!    exact to `O(h⁵)`) within 1 % of the joint step plus 1e-9; an interval that does not is
-//!    solved again in halves, down to [`BRANCH_DEPTH`] halvings, and where it still jumps the
-//!    solve stops with [`GridError::BranchFlip`] naming the parameter. Continuation therefore
-//!    never flips branch silently (a solution a whole turn away, another elbow, a wrist flip).
+//!    solved again in halves, down to [`BRANCH_DEPTH`] halvings. Where at the finest interval a
+//!    joint still lands further from the integral than half of what `q_u` carries it (plus
+//!    1e-6) and moved further than that — a jump, not a derivative growing without end next to
+//!    a singular pose — the solve stops
+//!    with [`GridError::BranchFlip`] naming the parameter. Continuation therefore never flips
+//!    branch silently (a solution a whole turn away, another elbow, a wrist flip).
 //!
 //! Joints may be *fixed* at their start value ([`IkSolver::fix_joints`]): for a redundant arm
 //! with n − m fixed joints every system is square and `q` is a function of the curve
@@ -23,8 +26,9 @@ use thiserror::Error;
 
 use super::derivatives::{DerivativeScratch, JointPathPoint, PathIkError, path_derivatives};
 use super::{IkSettings, IkSolver, IkTarget};
-use crate::limits::{Limits, ratios_along};
+use crate::limits::{JointLimits, Limits, ratios_along};
 use crate::path::{Path, TaskPath, TaskPathPoint};
+use crate::ptp::{PtpLimits, PtpProblem, time_optimal};
 use crate::{Kinematics, TaskKind};
 
 /// Most halvings of an interval whose end disagrees with the integrated `q_u` before the
@@ -37,6 +41,14 @@ const BRANCH_RELATIVE: f64 = 1e-2;
 
 /// Absolute part of the branch guard, rad or m.
 const BRANCH_ABSOLUTE: f64 = 1e-9;
+
+/// A knot whose Jacobian has a smallest singular value below this share of its largest is a
+/// singular pose ([`GridError::Path`] with [`PathIkError::Singular`]): a curve through the
+/// base axis of an arm, say, where the joints would have to move without bound. (Inverse
+/// kinematics to its tolerance leaves an arm that should sit exactly on a singular pose a
+/// little off it, so this catches exact singularities of the curve, not every approach to
+/// one; limit fitting refuses the rest, see [`JointGrid::joint_move_time`].)
+pub const SINGULAR_CONDITION: f64 = 1e-9;
 
 /// A curve in task space: the task vector and its first three derivatives with respect to the
 /// curve's parameter `u`.
@@ -73,14 +85,22 @@ impl<C: TaskCurve + ?Sized> TaskCurve for &C {
 #[non_exhaustive]
 pub enum GridError {
     /// IK or a derivative solve failed (a target out of reach, a singular pose).
-    #[error("{0}")]
-    Path(#[from] PathIkError),
+    #[error("{error} (tool target {})", fmt_target(.target))]
+    Path {
+        /// Why, at which parameter.
+        error: PathIkError,
+        /// The task target there (empty where none was evaluated).
+        target: Vec<f64>,
+    },
     /// Continuation would leave its branch at `u`.
     #[error(
-        "at u = {u}: the inverse kinematics would flip to another branch (joint {} jumps by {jump:.3e} more than q_u carries it over {step:.2e})",
+        "at u = {u} (tool target {}): the inverse kinematics would flip to another branch (joint {} jumps by {jump:.3e} more than q_u carries it over {step:.2e})",
+        fmt_target(.target),
         .joint + 1
     )]
     BranchFlip {
+        /// The task target there.
+        target: Vec<f64>,
         /// The curve parameter.
         u: f64,
         /// The joint that jumps (0-based; 1-based in the message).
@@ -92,13 +112,30 @@ pub enum GridError {
     },
 }
 
+/// `[x, y, z, …]` with four decimals, for messages.
+fn fmt_target(v: &[f64]) -> String {
+    let parts: Vec<String> = v.iter().map(|x| format!("{x:.4}")).collect();
+    format!("[{}]", parts.join(", "))
+}
+
 impl GridError {
     /// The curve parameter the error is at.
     pub fn parameter(&self) -> f64 {
         match self {
-            GridError::Path(PathIkError::Ik { s, .. } | PathIkError::Singular { s, .. }) => *s,
+            GridError::Path {
+                error: PathIkError::Ik { s, .. } | PathIkError::Singular { s, .. },
+                ..
+            } => *s,
             GridError::BranchFlip { u, .. } => *u,
-            GridError::Path(_) => 0.0,
+            GridError::Path { .. } => 0.0,
+        }
+    }
+
+    /// A path error without a target.
+    fn bare(error: PathIkError) -> GridError {
+        GridError::Path {
+            error,
+            target: Vec::new(),
         }
     }
 }
@@ -164,6 +201,45 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
         path_derivatives(self.kin, &self.point, &mut self.derivatives, out)
     }
 
+    /// The smallest over the largest singular value of the Jacobian of the last solve.
+    fn condition(&self) -> f64 {
+        let n = self.kin.dof();
+        let jac = self.derivatives.last_jacobian();
+        let m = jac.len() / n;
+        let mut sv = nalgebra::DMatrix::from_row_slice(m, n, jac).singular_values();
+        sv.as_mut_slice().sort_by(f64::total_cmp);
+        let (lo, hi) = (sv[0], sv[sv.len() - 1]);
+        // Columns of fixed joints are zero: the rank to keep is min(m, free joints).
+        let free = self.ik.fixed_joints().iter().filter(|f| !**f).count();
+        let lo = if free < m.min(n) {
+            sv[m.min(n) - free]
+        } else {
+            lo
+        };
+        if hi > 0.0 { lo / hi } else { 0.0 }
+    }
+
+    /// [`GridSolver::solve`] at a knot of a grid: also refuses a singular pose (see
+    /// [`SINGULAR_CONDITION`]).
+    fn solve_knot<C: TaskCurve + ?Sized>(
+        &mut self,
+        curve: &C,
+        u: f64,
+        seed: &[f64],
+        out: &mut JointPathPoint,
+    ) -> Result<(), PathIkError> {
+        self.solve(curve, u, seed, out)?;
+        let condition = self.condition();
+        if condition.is_nan() || condition < SINGULAR_CONDITION {
+            return Err(PathIkError::Singular {
+                s: u,
+                order: 1,
+                residual: condition,
+            });
+        }
+        Ok(())
+    }
+
     /// The task point of the last solve.
     pub(crate) fn point(&self) -> &TaskPathPoint {
         &self.point
@@ -185,17 +261,27 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
             .map(|j| from.q[j] + h * (from.qs[j] + 0.5 * h * from.qss[j]))
             .collect();
         let mut next = JointPathPoint::new(n);
-        let failure = match self.solve(curve, u, &seed, &mut next) {
+        let failure = match self.solve_knot(curve, u, &seed, &mut next) {
             Ok(()) => match guard(from, &next, h) {
-                Some((joint, jump)) => GridError::BranchFlip {
+                Some(g) if depth == 0 && !g.jumps() => {
+                    // At the finest interval the end still disagrees with the integrated
+                    // `q_u` by a share of the step, not by a jump: derivatives that grow fast
+                    // (next to a singular pose), not another branch.
+                    return Ok(next);
+                }
+                Some(g) => GridError::BranchFlip {
+                    target: self.point.value().to_vec(),
                     u,
-                    joint,
-                    jump,
+                    joint: g.joint,
+                    jump: g.mismatch,
                     step: h,
                 },
                 None => return Ok(next),
             },
-            Err(e) => GridError::Path(e),
+            Err(error) => GridError::Path {
+                error,
+                target: self.point.value().to_vec(),
+            },
         };
         if depth == 0 || h == 0.0 {
             return Err(failure);
@@ -205,10 +291,32 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
     }
 }
 
-/// The joint that breaks the branch guard on the interval from `a` to `b` of length `h`, and
-/// its mismatch; `None` when the interval passes.
-fn guard(a: &JointPathPoint, b: &JointPathPoint, h: f64) -> Option<(usize, f64)> {
-    let mut worst: Option<(usize, f64, f64)> = None;
+/// A joint that fails the branch guard on an interval.
+struct Guard {
+    joint: usize,
+    /// `|q₁ − ∫q_u|`.
+    mismatch: f64,
+    /// `|∫q_u − q₀|`: how far the velocity carries the joint over the interval.
+    carried: f64,
+    /// `|q₁ − q₀|`: how far the joint moved.
+    moved: f64,
+}
+
+impl Guard {
+    /// Whether the mismatch is a jump — the joint lands further from the integral than half of
+    /// what the velocity carries it (plus 1e-6), and moved further than that: the verdict at
+    /// the finest interval. (Next to a singular pose it is the other way round: `q_u` grows
+    /// without end, the joint itself hardly moves.)
+    fn jumps(&self) -> bool {
+        let beyond = |x: f64, bound: f64| x.is_nan() || x > bound;
+        beyond(self.mismatch, 0.5 * self.carried + 1e-6) && beyond(self.moved, self.carried)
+    }
+}
+
+/// The joint that breaks the branch guard on the interval from `a` to `b` of length `h` (the
+/// worst by mismatch over allowance); `None` when the interval passes.
+fn guard(a: &JointPathPoint, b: &JointPathPoint, h: f64) -> Option<Guard> {
+    let mut worst: Option<(Guard, f64)> = None;
     for j in 0..a.q.len() {
         let integrated =
             a.q[j] + 0.5 * h * (a.qs[j] + b.qs[j]) + h * h * (a.qss[j] - b.qss[j]) / 12.0;
@@ -219,11 +327,20 @@ fn guard(a: &JointPathPoint, b: &JointPathPoint, h: f64) -> Option<(usize, f64)>
         } else {
             f64::INFINITY
         };
-        if ratio > 1.0 && worst.is_none_or(|w| ratio > w.2) {
-            worst = Some((j, mismatch, ratio));
+        if ratio > 1.0 && worst.as_ref().is_none_or(|w| ratio > w.1) {
+            let carried = (integrated - a.q[j]).abs();
+            worst = Some((
+                Guard {
+                    joint: j,
+                    mismatch,
+                    carried,
+                    moved: (b.q[j] - a.q[j]).abs(),
+                },
+                ratio,
+            ));
         }
     }
-    worst.map(|(j, mismatch, _)| (j, mismatch))
+    worst.map(|(g, _)| g)
 }
 
 impl JointGrid {
@@ -262,31 +379,35 @@ impl JointGrid {
     ) -> Result<JointGrid, GridError> {
         let n = kin.dof();
         if curve.task() != kin.task() {
-            return Err(PathIkError::Dimension(format!(
+            return Err(GridError::bare(PathIkError::Dimension(format!(
                 "the curve is a {} curve, the robot has a {} task",
                 curve.task().as_str(),
                 kin.task().as_str()
-            ))
-            .into());
+            ))));
         }
         if start.len() != n || fixed.len() != n || start.iter().any(|v| !v.is_finite()) {
-            return Err(PathIkError::Dimension(format!(
+            return Err(GridError::bare(PathIkError::Dimension(format!(
                 "the robot has {n} joints: give one finite start value and one fixed flag per \
                  joint (got {} and {})",
                 start.len(),
                 fixed.len()
-            ))
-            .into());
+            ))));
         }
         if !(u0.is_finite() && u1.is_finite()) {
-            return Err(PathIkError::BadGrid { index: 0, s: u0 }.into());
+            return Err(GridError::bare(PathIkError::BadGrid { index: 0, s: u0 }));
         }
-        IkSolver::new(kin, settings).map_err(|error| PathIkError::Ik { s: u0, error })?;
+        IkSolver::new(kin, settings)
+            .map_err(|error| GridError::bare(PathIkError::Ik { s: u0, error }))?;
         let intervals = intervals.max(1);
         let du = (u1 - u0) / intervals as f64;
         let mut solver = GridSolver::new(kin, settings, accept, fixed);
         let mut first = JointPathPoint::new(n);
-        solver.solve(curve, u0, start, &mut first)?;
+        solver
+            .solve_knot(curve, u0, start, &mut first)
+            .map_err(|error| GridError::Path {
+                error,
+                target: solver.point().value().to_vec(),
+            })?;
         let mut grid = JointGrid {
             u0,
             du,
@@ -347,6 +468,26 @@ impl JointGrid {
             Some(p) => &p.q,
             None => &[],
         }
+    }
+
+    /// The time-optimal duration of a synchronised joint-space move from the first knot's
+    /// configuration to the last's, within `limits` (thesis Sec. 4.2.1): the time scale of
+    /// what the joints do along the curve. `None` when a moving joint lacks a limit. A
+    /// Cartesian motion along the curve that must be slowed far beyond it to keep the joint
+    /// limits is next to a singular pose.
+    pub fn joint_move_time(&self, limits: &[JointLimits]) -> Option<f64> {
+        let (a, b) = (&self.joints.first()?.q, self.end());
+        let mut worst = 0.0f64;
+        for (j, l) in limits.iter().enumerate().take(a.len()) {
+            let d = (b[j] - a[j]).abs();
+            if d == 0.0 {
+                continue;
+            }
+            let lim = PtpLimits::new(l.velocity?, l.acceleration?, l.jerk?);
+            let p = time_optimal(&PtpProblem::new(d, 0.0, 0.0, lim)).ok()?;
+            worst = worst.max(p.duration());
+        }
+        Some(worst)
     }
 
     /// The knot nearest `u`, and `u` minus its parameter.

@@ -62,7 +62,7 @@ pub use derivatives::{
 };
 pub use error::{IkError, IkFailure};
 pub(crate) use grid::GridSolver;
-pub use grid::{BRANCH_DEPTH, GridError, JointGrid, TaskCurve};
+pub use grid::{BRANCH_DEPTH, GridError, JointGrid, SINGULAR_CONDITION, TaskCurve};
 pub use settings::IkSettings;
 pub use solver::{IkSolution, IkSolver, IkStats};
 pub use target::{IkTarget, rotation_to_rpy, rpy_to_rotation};

@@ -117,10 +117,11 @@ pub enum LswbError {
         /// Why, at which parameter of the piece.
         error: Box<GridError>,
     },
-    /// A piece would have to be slowed below [`MIN_FACTOR`](super::MIN_FACTOR) of its speed to
-    /// keep the joint (or orientation) limits: the arm is at or next to a singular pose there.
+    /// A piece cannot be brought within the joint (or orientation) limits by slowing it: a
+    /// ratio that is not finite, or one slowing does not bring down — the arm is at or next to
+    /// a singular pose there.
     #[error(
-        "the {} {} cannot keep the joint limits at any reasonable speed (ratio {ratio:.3e} at 1/1000 of its speed): the arm is at or next to a singular pose there; move the waypoint away from it",
+        "the {} {} cannot keep the joint limits by slowing down (a ratio of {ratio:.3e} remains): the arm is at or next to a singular pose there; move the waypoint away from it",
         piece_name(*.kind),
         piece_place(*.kind, *.waypoint)
     )]
@@ -129,8 +130,26 @@ pub enum LswbError {
         kind: PieceKind,
         /// The blend's waypoint or the segment's first waypoint, 0-based.
         waypoint: usize,
-        /// The largest ratio measured.
+        /// The largest ratio left.
         ratio: f64,
+    },
+    /// A piece would have to be slowed without end to keep the joint limits (beyond
+    /// [`SLOWDOWN_SPAN`](super::SLOWDOWN_SPAN) times the joints' own move between its ends):
+    /// its joint derivatives grow without bound — an arm stopping on a singular pose.
+    #[error(
+        "the {} {} would have to last {duration:.3e} s to keep the joint limits (the joints alone move between its ends in {joint_time:.3} s): its joint accelerations grow without bound, the arm stops on or passes next to a singular pose; move the waypoint away from it",
+        piece_name(*.kind),
+        piece_place(*.kind, *.waypoint)
+    )]
+    Endless {
+        /// Segment or blend.
+        kind: PieceKind,
+        /// The blend's waypoint or the segment's first waypoint, 0-based.
+        waypoint: usize,
+        /// The duration the slowed piece would have, s.
+        duration: f64,
+        /// The joints' own time-optimal move between its ends, s.
+        joint_time: f64,
     },
     /// The speed planning of Fig. 4.3 did not settle (never expected; reported rather than
     /// looping).
@@ -139,7 +158,8 @@ pub enum LswbError {
 }
 
 impl LswbError {
-    /// The waypoint the error concerns, if one (0-based, in the list planned through).
+    /// The waypoint the error concerns, if one (0-based, in the list planned through; a
+    /// segment's problem at the waypoint the segment runs to).
     pub fn waypoint(&self) -> Option<usize> {
         match self {
             LswbError::Dimension { waypoint, .. }
@@ -147,9 +167,13 @@ impl LswbError {
             | LswbError::InvalidRadius { waypoint, .. }
             | LswbError::BlendSpeed { waypoint, .. } => Some(*waypoint),
             LswbError::Segment { to, .. } => Some(*to),
-            LswbError::Geometry { waypoint, .. } | LswbError::Unfittable { waypoint, .. } => {
-                Some(*waypoint)
-            }
+            // A segment's trouble is named at the waypoint it runs to.
+            LswbError::Geometry { kind, waypoint, .. }
+            | LswbError::Unfittable { kind, waypoint, .. }
+            | LswbError::Endless { kind, waypoint, .. } => Some(match kind {
+                PieceKind::Segment => waypoint + 1,
+                PieceKind::Blend => *waypoint,
+            }),
             _ => None,
         }
     }
@@ -206,6 +230,17 @@ impl LswbError {
                 kind,
                 waypoint: map(waypoint),
                 ratio,
+            },
+            LswbError::Endless {
+                kind,
+                waypoint,
+                duration,
+                joint_time,
+            } => LswbError::Endless {
+                kind,
+                waypoint: map(waypoint),
+                duration,
+                joint_time,
             },
             other => other,
         }

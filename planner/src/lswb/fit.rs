@@ -28,9 +28,11 @@
 //!    interpolates between knots) is slowed further by [`CartesianFit::tighten`].
 //!
 //! Pieces within the limits keep their Cartesian-optimal timing, so the Cartesian limits stay
-//! the active ones wherever the joints allow. A piece that would have to be slowed below
-//! [`MIN_FACTOR`] of its speed (an arm at or next to a singular pose) is an error naming its
-//! waypoint, never a motion of endless duration.
+//! the active ones wherever the joints allow. A piece whose ratio is not finite (a singular
+//! pose on it), still above [`UNFITTABLE_RATIO`] after the rounds, or slowed beyond
+//! [`SLOWDOWN_SPAN`] times the joints' own move between its ends (derivatives without bound: a
+//! stop on a singular pose) is an error naming its waypoint, never a motion of endless
+//! duration.
 
 use super::error::LswbError;
 use super::motion::{CartesianLswb, LswbOptions, PieceKind, Slowdown};
@@ -58,9 +60,15 @@ pub const GRID_INTERVALS: usize = 64;
 /// Instants per profile phase at which a segment's ratios are measured.
 const PER_PHASE: usize = 8;
 
-/// The smallest speed factor a piece may be slowed to: below it the joints could keep their
-/// limits only by an (almost) endless motion, which is reported instead.
-pub const MIN_FACTOR: f64 = 1e-3;
+/// A fit that ends with a ratio above this (rounds exhausted, or a ratio that slowing does not
+/// bring down: an arm at or next to a singular pose) is refused rather than handed on.
+pub const UNFITTABLE_RATIO: f64 = 1.0 + 1e-3;
+
+/// A piece slowed to last longer than this many times the joints' own time-optimal move
+/// between its ends ([`JointGrid::joint_move_time`]), plus one second, is refused: its joint
+/// derivatives grow without bound (an arm stopping on, or passing next to, a singular pose),
+/// and no finite slowdown is a motion anyone wants.
+pub const SLOWDOWN_SPAN: f64 = 100.0;
 
 /// A piece slowed for the joint (or orientation) limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -116,7 +124,7 @@ impl<'k, K: Kinematics + ?Sized> CartesianFit<'k, K> {
     /// # Errors
     /// [`LswbError`] from planning; [`LswbError::Geometry`] when a piece's inverse kinematics
     /// fails (out of reach, singular, a branch flip); [`LswbError::Unfittable`] when a piece
-    /// would have to be slowed below [`MIN_FACTOR`].
+    /// cannot be brought within the limits (see the module docs).
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         kin: &'k K,
@@ -229,27 +237,27 @@ impl<'k, K: Kinematics + ?Sized> CartesianFit<'k, K> {
         let w = span.waypoint;
         let slowdown = &mut self.options.slowdown;
         let mut changed = false;
-        let mut scale = |v: &mut Vec<f64>, f: f64| -> Result<(), LswbError> {
+        let unfittable = LswbError::Unfittable {
+            kind: span.kind,
+            waypoint: w,
+            ratio: rv.max(ra).max(rj),
+        };
+        if !(by_velocity.is_finite() && by_time.is_finite()) || by_velocity.min(by_time) <= 0.0 {
+            return Err(unfittable);
+        }
+        let mut scale = |v: &mut Vec<f64>, f: f64| {
             if f < 1.0
                 && let Some(slot) = v.get_mut(w)
             {
                 *slot *= f;
                 changed = true;
-                if slot.is_nan() || *slot < MIN_FACTOR {
-                    return Err(LswbError::Unfittable {
-                        kind: span.kind,
-                        waypoint: w,
-                        ratio: rv.max(ra).max(rj),
-                    });
-                }
             }
-            Ok(())
         };
         match span.kind {
-            PieceKind::Blend => scale(&mut slowdown.blends, by_velocity.min(by_time))?,
+            PieceKind::Blend => scale(&mut slowdown.blends, by_velocity.min(by_time)),
             PieceKind::Segment => {
-                scale(&mut slowdown.speeds, by_velocity)?;
-                scale(&mut slowdown.segments, by_time)?;
+                scale(&mut slowdown.speeds, by_velocity);
+                scale(&mut slowdown.segments, by_time);
             }
         }
         Ok(changed)
@@ -278,11 +286,51 @@ impl<'k, K: Kinematics + ?Sized> CartesianFit<'k, K> {
                     changed |= self.slow(k, *r)?;
                 }
             }
+            self.refuse_endless()?;
             if !changed || self.rounds >= FIT_ROUNDS {
+                if let Some((k, r)) = ratios
+                    .iter()
+                    .enumerate()
+                    .map(|(k, r)| (k, r[0].max(r[1]).max(r[2])))
+                    .find(|(_, r)| r.is_nan() || *r > UNFITTABLE_RATIO)
+                {
+                    let span = self.motion.lswb().pieces()[k];
+                    return Err(LswbError::Unfittable {
+                        kind: span.kind,
+                        waypoint: span.waypoint,
+                        ratio: r,
+                    });
+                }
                 return Ok(());
             }
             self.replan()?;
         }
+    }
+
+    /// Refuse a piece slowed beyond [`SLOWDOWN_SPAN`] (see the module docs).
+    fn refuse_endless(&self) -> Result<(), LswbError> {
+        let lswb = self.motion.lswb();
+        for (k, span) in lswb.pieces().iter().enumerate() {
+            let slowed = match span.kind {
+                PieceKind::Blend => self.options.slowdown.blend(span.waypoint) < 1.0,
+                PieceKind::Segment => {
+                    self.options.slowdown.segment(span.waypoint) < 1.0
+                        || self.options.slowdown.speed(span.waypoint) < 1.0
+                }
+            };
+            let Some(joint_time) = self.grids[k].joint_move_time(&self.limits.joint) else {
+                continue;
+            };
+            if slowed && span.duration > SLOWDOWN_SPAN * joint_time + 1.0 {
+                return Err(LswbError::Endless {
+                    kind: span.kind,
+                    waypoint: span.waypoint,
+                    duration: span.duration,
+                    joint_time,
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Slow the piece that runs at time `t` of the current plan, where the verification found

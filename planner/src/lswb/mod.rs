@@ -65,8 +65,8 @@ pub use blend::{
 };
 pub use error::LswbError;
 pub use fit::{
-    CartesianFit, FIT_ROUNDS, FIT_TARGET, FIT_TRIGGER, GRID_INTERVALS, JointFit, MIN_FACTOR,
-    SlowedPiece, plan_cartesian,
+    CartesianFit, FIT_ROUNDS, FIT_TARGET, FIT_TRIGGER, GRID_INTERVALS, JointFit, SLOWDOWN_SPAN,
+    SlowedPiece, UNFITTABLE_RATIO, plan_cartesian,
 };
 pub use limits::LswbLimits;
 pub use motion::{

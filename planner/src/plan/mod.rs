@@ -47,7 +47,7 @@ pub use options::{PlanOptions, Progress, ProgressFn, Stage};
 pub use verify::{MIN_ROWS, SHORTEST_PHASE};
 
 use crate::check::{CheckReport, ViolationKind};
-use crate::ik::IkSettings;
+use crate::ik::{GridError, IkSettings, PathIkError};
 use crate::io::job::{Job, PlannerKind, Space, Target};
 use crate::limits::{CartesianLimits, JointLimits, Limits, expand_cartesian};
 use crate::lswb::{
@@ -213,8 +213,8 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
         verifying_ms += verifying.elapsed().as_secs_f64() * 1e3;
         // A fitted Cartesian motion found over a limit by the verification: slow the pieces
         // concerned further and verify again (module `lswb::fit`, step 5).
-        let Some(f) = fit.as_mut() else { break };
-        if verified.report.feasible || refits >= MAX_REFITS {
+        let fitted = fit.is_some() || matches!(motion, Motion::CartesianPtp(_));
+        if verified.report.feasible || !fitted || refits >= MAX_REFITS {
             break;
         }
         let replanning = Instant::now();
@@ -225,18 +225,35 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
             }
             let mut ratios = [0.0; 3];
             ratios[derivative_order(&v.column).clamp(1, 3) - 1] = v.severity;
-            tightened |= f
-                .tighten(v.time, ratios)
-                .map_err(|e| lswb_error(job, &prepared, e))?;
+            tightened |= match (&mut motion, fit.as_mut()) {
+                (Motion::CartesianPtp(p), _) => p
+                    .tighten(v.time, ratios)
+                    .map_err(|e| ptp_error(job, &prepared, e))?,
+                (_, Some(f)) => f
+                    .tighten(v.time, ratios)
+                    .map_err(|e| lswb_error(job, &prepared, e))?,
+                _ => false,
+            };
         }
         if !tightened {
             break;
         }
         refits += 1;
-        motion = Motion::CartesianLswb(Box::new(
-            f.trajectory().map_err(|e| lswb_error(job, &prepared, e))?,
-        ));
+        if let Some(f) = &fit {
+            motion = Motion::CartesianLswb(Box::new(
+                f.trajectory().map_err(|e| lswb_error(job, &prepared, e))?,
+            ));
+        }
         planning_ms += replanning.elapsed().as_secs_f64() * 1e3;
+    }
+    if let Motion::CartesianPtp(p) = &motion {
+        notes.extend(p.slowed().iter().map(|l| {
+            format!(
+                "the line from waypoints[{}] is slowed to keep the joint limits (time factor \
+                 {:.6}, velocity limit factor {:.6})",
+                prepared.kept[l.segment], l.time, l.velocity
+            )
+        }));
     }
     if let Some(f) = &fit {
         let lswb = f.motion().lswb();
@@ -461,34 +478,59 @@ fn cartesian_ptp<'k, K: Kinematics + ?Sized>(
     let waypoints = cartesian_targets(job, robot, prepared)?;
     let cartesian = required_cartesian(limits, robot.task().dim())?;
     let start = start_configuration(job, robot);
-    CartesianPtp::through(robot, &waypoints, &cartesian, &start, IkSettings::default()).map_err(
-        |e| {
-            let segment = match &e {
-                CartesianPtpError::ZeroLength { segment }
-                | CartesianPtpError::Path { segment, .. }
-                | CartesianPtpError::Ptp { segment, .. }
-                | CartesianPtpError::Ik { segment, .. } => *segment,
-                _ => 0,
-            };
-            if let CartesianPtpError::Ik { error, .. } = &e {
-                let piece = format!(
-                    "the line from waypoints[{}] (times from its start): ",
-                    prepared.kept[segment]
-                );
-                return motion_error(job, prepared, segment + 1, &piece, error);
-            }
-            let (from, to) = (
-                prepared.kept[segment],
-                prepared.kept[(segment + 1).min(prepared.kept.len() - 1)],
-            );
-            PlanError::new(
-                PlanErrorKind::Invalid,
-                format!("the line from waypoints[{from}]: {e}"),
-            )
-            .caused_by(e)
-            .at_key(waypoint_key(job, to))
-        },
+    let fixed = vec![false; robot.dof()];
+    CartesianPtp::within(
+        robot,
+        &waypoints,
+        &cartesian,
+        limits,
+        &start,
+        &fixed,
+        IkSettings::default(),
     )
+    .map_err(|e| ptp_error(job, prepared, e))
+}
+
+/// A Cartesian point-to-point error as a [`PlanError`] at the job key of the waypoint the
+/// failing line runs to.
+fn ptp_error(job: &Job, prepared: &Prepared, e: CartesianPtpError) -> PlanError {
+    let segment = e.segment().unwrap_or(0);
+    let last = prepared.kept.len() - 1;
+    let (from, to) = (
+        prepared.kept[segment.min(last)],
+        prepared.kept[(segment + 1).min(last)],
+    );
+    if let CartesianPtpError::Ik { error, .. } = &e {
+        let piece = format!("the line from waypoints[{from}] (times from its start): ");
+        return motion_error(job, prepared, segment + 1, &piece, error);
+    }
+    let kind = match &e {
+        CartesianPtpError::Unfittable { .. } | CartesianPtpError::Endless { .. } => {
+            PlanErrorKind::Limits
+        }
+        CartesianPtpError::Geometry { error, .. } => grid_kind(error),
+        CartesianPtpError::MissingLimit { .. } => PlanErrorKind::MissingLimit,
+        _ => PlanErrorKind::Invalid,
+    };
+    PlanError::new(kind, e.describe(from, to))
+        .caused_by(e)
+        .at_key(waypoint_key(job, to))
+}
+
+/// The plan error kind of a joint-grid failure.
+fn grid_kind(e: &GridError) -> PlanErrorKind {
+    match e {
+        GridError::BranchFlip { .. } => PlanErrorKind::BranchFlip,
+        GridError::Path {
+            error: PathIkError::Singular { .. },
+            ..
+        } => PlanErrorKind::Singular,
+        GridError::Path {
+            error: PathIkError::Ik { .. },
+            ..
+        } => PlanErrorKind::Unreachable,
+        _ => PlanErrorKind::Invalid,
+    }
 }
 
 /// The LSwB waypoints of the kept job waypoints: coordinates, blend radius (the largest of a
@@ -511,15 +553,19 @@ fn lswb_error(job: &Job, prepared: &Prepared, e: LswbError) -> PlanError {
         // The time of the failure is not a waypoint; the last waypoint names the motion.
         return motion_error(job, prepared, prepared.kept.len() - 1, "", m);
     }
-    let e = e.remapped(|i| prepared.kept.get(i).copied().unwrap_or(i));
-    let key = e
-        .waypoint()
-        .map_or_else(|| "waypoints".to_string(), |w| waypoint_key(job, w));
-    let kind = match e {
+    let job_index = |i: usize| prepared.kept.get(i).copied().unwrap_or(i);
+    let key = e.waypoint().map_or_else(
+        || "waypoints".to_string(),
+        |w| waypoint_key(job, job_index(w)),
+    );
+    let e = e.remapped(job_index);
+    let kind = match &e {
         LswbError::InvalidLimit { .. } | LswbError::LimitCount { .. } => {
             PlanErrorKind::MissingLimit
         }
         LswbError::AllCoincident(_) => PlanErrorKind::Coincident,
+        LswbError::Unfittable { .. } | LswbError::Endless { .. } => PlanErrorKind::Limits,
+        LswbError::Geometry { error, .. } => grid_kind(error),
         _ => PlanErrorKind::Invalid,
     };
     PlanError::new(kind, e.to_string()).caused_by(e).at_key(key)

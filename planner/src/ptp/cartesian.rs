@@ -9,13 +9,15 @@
 //! `L/|Δ_k|` (4.46); with `norm = true` the translational magnitude `|ṗ| = ṙ` is bounded by the
 //! first axis's limit directly (and orientation axes stay per axis).
 
-use thiserror::Error;
+use std::fmt;
 
 use crate::Kinematics;
-use crate::ik::IkSettings;
+use crate::ik::{GridError, IkSettings, JointGrid};
 use crate::kinematics::description::CartesianLimits;
+use crate::limits::Limits;
+use crate::lswb::SLOWDOWN_SPAN;
 use crate::path::{Line, Orientation, PathError, TaskPath};
-use crate::ptp::{PtpError, PtpLimits, PtpProblem, time_optimal};
+use crate::ptp::{Profile, PtpError, PtpLimits, PtpProblem, time_optimal};
 use crate::trajectory::ProfileLaw;
 use crate::trajectory::{IkScratch, JointState, Trajectory, sort_phase_times};
 use crate::trajectory::{IkTrajectory, MotionError, PathAlong};
@@ -29,39 +31,30 @@ pub struct CartesianWaypoint {
     pub rpy: Option<[f64; 3]>,
 }
 
-/// Why a Cartesian point-to-point motion could not be planned. Segments and waypoints are
-/// named by their 0-based index, `waypoints[k]`, in messages (segment `k` runs from waypoint `k`
-/// to `k + 1`).
-#[derive(Debug, Clone, PartialEq, Error)]
+/// Why a Cartesian point-to-point motion could not be planned. Waypoints are named by their
+/// 0-based index, `waypoints[k]`, in messages; segment `k` is the line from waypoint `k` to
+/// `k + 1` ([`CartesianPtpError::describe`] names them by another list's indices).
+#[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum CartesianPtpError {
     /// A Cartesian limit the line needs is not given.
-    #[error("Cartesian point-to-point needs a Cartesian {what} limit ([limits.cartesian] {what})")]
     MissingLimit {
         /// `"velocity"`, `"acceleration"` or `"jerk"`.
         what: &'static str,
     },
     /// Two consecutive waypoints have the same position.
-    #[error(
-        "waypoints[{}] and waypoints[{}] have the same position: a zero-length line (remove one of them)",
-        .segment,
-        .segment + 1
-    )]
     ZeroLength {
         /// Segment index, 0-based.
         segment: usize,
     },
     /// A pose robot's waypoint has no roll-pitch-yaw.
-    #[error("waypoints[{waypoint}] has no rpy, but the robot's task is a pose")]
     MissingOrientation {
         /// Waypoint index, 0-based.
         waypoint: usize,
     },
     /// Fewer than two waypoints.
-    #[error("a point-to-point motion needs at least 2 waypoints, got {0}")]
     TooFewWaypoints(usize),
     /// The line could not be built.
-    #[error("the line from waypoints[{}] to waypoints[{}]: {error}", .segment, .segment + 1)]
     Path {
         /// Segment index, 0-based.
         segment: usize,
@@ -69,15 +62,39 @@ pub enum CartesianPtpError {
         error: PathError,
     },
     /// The 1-D profile failed.
-    #[error("the line from waypoints[{}] to waypoints[{}]: {error}", .segment, .segment + 1)]
     Ptp {
         /// Segment index, 0-based.
         segment: usize,
         /// The profile error.
         error: PtpError,
     },
+    /// The joint-space geometry of the line could not be solved (a target out of reach, a
+    /// singular pose, a branch flip).
+    Geometry {
+        /// Segment index, 0-based.
+        segment: usize,
+        /// Why, at which path parameter `s` of the line.
+        error: Box<GridError>,
+    },
+    /// Slowing cannot bring the line within the joint (or orientation) limits: a ratio that is
+    /// not finite, or one slowing does not bring down (a singular pose on the line).
+    Unfittable {
+        /// Segment index, 0-based.
+        segment: usize,
+        /// The largest ratio left.
+        ratio: f64,
+    },
+    /// The line would have to be slowed without end to keep the joint limits (see
+    /// [`SLOWDOWN_SPAN`]): an arm stopping on a singular pose.
+    Endless {
+        /// Segment index, 0-based.
+        segment: usize,
+        /// The duration the slowed line would have, s.
+        duration: f64,
+        /// The joints' own time-optimal move between its ends, s.
+        joint_time: f64,
+    },
     /// Inverse kinematics along the line failed.
-    #[error("the line from waypoints[{}] to waypoints[{}]: {error}", .segment, .segment + 1)]
     Ik {
         /// Segment index, 0-based.
         segment: usize,
@@ -85,6 +102,71 @@ pub enum CartesianPtpError {
         error: Box<MotionError>,
     },
 }
+
+impl CartesianPtpError {
+    /// The segment (line) the error is on, if one.
+    pub fn segment(&self) -> Option<usize> {
+        match self {
+            CartesianPtpError::ZeroLength { segment }
+            | CartesianPtpError::Path { segment, .. }
+            | CartesianPtpError::Ptp { segment, .. }
+            | CartesianPtpError::Geometry { segment, .. }
+            | CartesianPtpError::Unfittable { segment, .. }
+            | CartesianPtpError::Endless { segment, .. }
+            | CartesianPtpError::Ik { segment, .. } => Some(*segment),
+            _ => None,
+        }
+    }
+
+    /// The message, naming the error's line as running from `waypoints[from]` to
+    /// `waypoints[to]` (its `Display` uses `from = segment`, `to = segment + 1`).
+    pub fn describe(&self, from: usize, to: usize) -> String {
+        let line = format!("the line from waypoints[{from}] to waypoints[{to}]");
+        match self {
+            CartesianPtpError::MissingLimit { what } => format!(
+                "Cartesian point-to-point needs a Cartesian {what} limit ([limits.cartesian] {what})"
+            ),
+            CartesianPtpError::ZeroLength { .. } => format!(
+                "waypoints[{from}] and waypoints[{to}] have the same position: a zero-length line \
+                 (remove one of them)"
+            ),
+            CartesianPtpError::MissingOrientation { waypoint } => {
+                format!("waypoints[{waypoint}] has no rpy, but the robot's task is a pose")
+            }
+            CartesianPtpError::TooFewWaypoints(n) => {
+                format!("a point-to-point motion needs at least 2 waypoints, got {n}")
+            }
+            CartesianPtpError::Path { error, .. } => format!("{line}: {error}"),
+            CartesianPtpError::Ptp { error, .. } => format!("{line}: {error}"),
+            CartesianPtpError::Geometry { error, .. } => format!("{line}: {error}"),
+            CartesianPtpError::Ik { error, .. } => format!("{line}: {error}"),
+            CartesianPtpError::Unfittable { ratio, .. } => format!(
+                "{line} cannot keep the joint limits by slowing down (a ratio of {ratio:.3e} \
+                 remains): the arm is at or next to a singular pose on it; move the waypoints \
+                 away from it"
+            ),
+            CartesianPtpError::Endless {
+                duration,
+                joint_time,
+                ..
+            } => format!(
+                "{line} would have to last {duration:.3e} s to keep the joint limits (the joints \
+                 alone move between its ends in {joint_time:.3} s): its joint accelerations grow \
+                 without bound, the arm stops on or passes next to a singular pose; move the \
+                 waypoints away from it"
+            ),
+        }
+    }
+}
+
+impl fmt::Display for CartesianPtpError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let k = self.segment().unwrap_or(0);
+        f.write_str(&self.describe(k, k + 1))
+    }
+}
+
+impl std::error::Error for CartesianPtpError {}
 
 /// Limits of `r` on a line whose task vector changes by `delta` over the length `length`,
 /// thesis (4.46): per axis `lim_k·L/|Δ_k|`, the smallest over the axes that move; with
@@ -135,9 +217,155 @@ pub fn line_limits(
 /// One line of a [`CartesianPtp`].
 pub type LineMotion<'k, K> = IkTrajectory<'k, K, PathAlong<Line, ProfileLaw>>;
 
+/// Ratio a slowed line is brought to (as LSwB's [`FIT_TARGET`](crate::lswb::FIT_TARGET)).
+const FIT_TARGET: f64 = 1.0 - 1e-5;
+
+/// Ratio above which a line is slowed.
+const FIT_TRIGGER: f64 = 1.0 + 1e-9;
+
+/// Most fitting rounds per line.
+const FIT_ROUNDS: usize = 40;
+
+/// Knot intervals of every line's joint grid.
+const GRID_INTERVALS: usize = 64;
+
+/// A line that ends a fit with a ratio above this is refused.
+const UNFITTABLE_RATIO: f64 = 1.0 + 1e-3;
+
+/// How one line is timed: its path and length, the limits of `r` from the Cartesian limits
+/// (4.46), the factors it is slowed by, its joint grid and its profile.
+#[derive(Debug, Clone)]
+struct LinePlan {
+    path: TaskPath<Line>,
+    length: f64,
+    base: PtpLimits,
+    /// Time-scale factor `f` (velocity × f, acceleration × f², jerk × f³).
+    time: f64,
+    /// Extra factor on the velocity limit.
+    speed: f64,
+    grid: JointGrid,
+    profile: Profile,
+}
+
+impl LinePlan {
+    /// The profile for the current factors.
+    fn profile(&self) -> Result<Profile, PtpError> {
+        let (f, g) = (self.time, self.speed);
+        let limits = PtpLimits::new(
+            self.base.vmax * f * g,
+            self.base.amax * f * f,
+            self.base.jmax * f * f * f,
+        );
+        time_optimal(&PtpProblem::new(self.length, 0.0, 0.0, limits))
+    }
+
+    /// Peak ratios of the line on its grid: eight instants per profile phase and four per
+    /// knot interval of its duration.
+    fn ratios(&self, limits: &Limits) -> [f64; 3] {
+        let p = &self.profile;
+        let phases = p.phase_start_times();
+        let per_phase = phases
+            .windows(2)
+            .flat_map(|w| (0..=8).map(move |i| w[0] + (w[1] - w[0]) * (i as f64 / 8.0)));
+        let uniform = 4 * GRID_INTERVALS;
+        let spread = (0..=uniform).map(|i| p.duration() * (i as f64 / uniform as f64));
+        let l = self.length;
+        let law = per_phase.chain(spread).map(|t| {
+            let st = p.state_at(t);
+            [
+                st.position / l,
+                st.velocity / l,
+                st.acceleration / l,
+                st.jerk / l,
+            ]
+        });
+        self.grid.peak_ratios(limits, law)
+    }
+
+    /// Slow the line for the ratios `r` (velocity by `1/ρ_v`, time by
+    /// `min(ρ_a^{-1/2}, ρ_j^{-1/3})`); whether anything changed.
+    fn slow(&mut self, [rv, ra, rj]: [f64; 3]) -> bool {
+        let by_velocity = (FIT_TARGET / rv).min(1.0);
+        let by_time = (FIT_TARGET / ra)
+            .sqrt()
+            .min((FIT_TARGET / rj).cbrt())
+            .min(1.0);
+        let mut changed = false;
+        if by_velocity < 1.0 {
+            self.speed *= by_velocity;
+            changed = true;
+        }
+        if by_time < 1.0 {
+            self.time *= by_time;
+            changed = true;
+        }
+        changed
+    }
+
+    /// Slow the line until its ratios are within [`FIT_TRIGGER`] (or the rounds end); the
+    /// largest ratio left.
+    fn fit(&mut self, limits: &Limits, segment: usize) -> Result<f64, CartesianPtpError> {
+        for _ in 0..FIT_ROUNDS {
+            let r = self.ratios(limits);
+            let worst = r[0].max(r[1]).max(r[2]);
+            let unfittable = CartesianPtpError::Unfittable {
+                segment,
+                ratio: worst,
+            };
+            if !worst.is_finite() {
+                return Err(unfittable);
+            }
+            if worst <= FIT_TRIGGER || !self.slow(r) {
+                return Ok(worst);
+            }
+            if !(self.time > 0.0 && self.speed > 0.0) {
+                return Err(unfittable);
+            }
+            self.profile = self
+                .profile()
+                .map_err(|error| CartesianPtpError::Ptp { segment, error })?;
+            // A slowdown without end (a stop on a singular pose): see `lswb::SLOWDOWN_SPAN`.
+            if let Some(joint_time) = self.grid.joint_move_time(&limits.joint)
+                && self.profile.duration() > SLOWDOWN_SPAN * joint_time + 1.0
+            {
+                return Err(CartesianPtpError::Endless {
+                    segment,
+                    duration: self.profile.duration(),
+                    joint_time,
+                });
+            }
+        }
+        let r = self.ratios(limits);
+        let worst = r[0].max(r[1]).max(r[2]);
+        if worst.is_nan() || worst > UNFITTABLE_RATIO {
+            return Err(CartesianPtpError::Unfittable {
+                segment,
+                ratio: worst,
+            });
+        }
+        Ok(worst)
+    }
+}
+
+/// A line slowed to keep the joint (or orientation) limits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlowedLine {
+    /// The line's first waypoint (0-based).
+    pub segment: usize,
+    /// Time-scale factor applied.
+    pub time: f64,
+    /// Extra factor on the velocity limit.
+    pub velocity: f64,
+}
+
 /// Straight lines through Cartesian waypoints, stopping at each (see the module docs).
 #[derive(Debug)]
 pub struct CartesianPtp<'k, K: Kinematics + ?Sized> {
+    kin: &'k K,
+    settings: IkSettings,
+    limits: Limits,
+    fixed: Vec<bool>,
+    lines: Vec<LinePlan>,
     segments: Vec<LineMotion<'k, K>>,
     /// Start time of each segment.
     starts: Vec<f64>,
@@ -146,7 +374,8 @@ pub struct CartesianPtp<'k, K: Kinematics + ?Sized> {
 
 impl<'k, K: Kinematics + ?Sized> CartesianPtp<'k, K> {
     /// Plan the lines through `waypoints` for `kin` with the Cartesian `limits` (expanded to the
-    /// task dimension), IK starting from `start` (which picks the arm's branch).
+    /// task dimension), kept within the joint limits of the robot file; IK starting from
+    /// `start` (which picks the arm's branch). See [`CartesianPtp::within`].
     ///
     /// # Errors
     /// [`CartesianPtpError`] naming the segment (and path parameter) that failed.
@@ -155,6 +384,35 @@ impl<'k, K: Kinematics + ?Sized> CartesianPtp<'k, K> {
         waypoints: &[CartesianWaypoint],
         limits: &CartesianLimits,
         start: &[f64],
+        settings: IkSettings,
+    ) -> Result<CartesianPtp<'k, K>, CartesianPtpError> {
+        let within = Limits {
+            joint: kin.joint_limits().to_vec(),
+            cartesian: None,
+        };
+        let fixed = vec![false; kin.dof()];
+        CartesianPtp::within(kin, waypoints, limits, &within, start, &fixed, settings)
+    }
+
+    /// Plan the lines through `waypoints` with the Cartesian limits `cartesian` (4.46), then
+    /// slow every line whose joints (or limited task axes, `limits`) would exceed a limit:
+    /// each line's joint-space geometry is solved once as a [`JointGrid`] (continuation from
+    /// `start`, `fixed` joints held, branch guard), its peak ratios measured from the grid and
+    /// its profile, and its limits of `r` scaled (velocity by `1/ρ_v`, time by
+    /// `min(ρ_a^{-1/2}, ρ_j^{-1/3})`) until they hold; then each line is mapped to the joints.
+    ///
+    /// # Errors
+    /// [`CartesianPtpError`] naming the segment (and path parameter) that failed;
+    /// [`CartesianPtpError::Unfittable`] when slowing cannot bring a line within the limits
+    /// (a singular pose on it).
+    #[allow(clippy::too_many_arguments)]
+    pub fn within(
+        kin: &'k K,
+        waypoints: &[CartesianWaypoint],
+        cartesian: &CartesianLimits,
+        limits: &Limits,
+        start: &[f64],
+        fixed: &[bool],
         settings: IkSettings,
     ) -> Result<CartesianPtp<'k, K>, CartesianPtpError> {
         if waypoints.len() < 2 {
@@ -171,10 +429,7 @@ impl<'k, K: Kinematics + ?Sized> CartesianPtp<'k, K> {
                 (crate::TaskKind::Position, _) => Ok(None),
             }
         };
-        let mut segments = Vec::with_capacity(waypoints.len() - 1);
-        let mut starts = Vec::with_capacity(waypoints.len() - 1);
-        let mut q = start.to_vec();
-        let mut t = 0.0;
+        let mut lines: Vec<LinePlan> = Vec::with_capacity(waypoints.len() - 1);
         for segment in 0..waypoints.len() - 1 {
             let (a, b) = (waypoints[segment], waypoints[segment + 1]);
             let mut delta = vec![0.0; m];
@@ -201,26 +456,122 @@ impl<'k, K: Kinematics + ?Sized> CartesianPtp<'k, K> {
             };
             let path = TaskPath::for_task(task, line, orientation)
                 .map_err(|error| CartesianPtpError::Path { segment, error })?;
-            let r_limits = line_limits(&delta, length, limits)?;
-            let profile = time_optimal(&PtpProblem::new(length, 0.0, 0.0, r_limits))
+            let base = line_limits(&delta, length, cartesian)?;
+            let from = lines.last().map_or(start, |l| l.grid.end());
+            let grid = JointGrid::along(
+                kin,
+                &path,
+                (0.0, 1.0),
+                GRID_INTERVALS,
+                from,
+                fixed,
+                settings,
+            )
+            .map_err(|error| CartesianPtpError::Geometry {
+                segment,
+                error: Box::new(error),
+            })?;
+            let profile = time_optimal(&PtpProblem::new(length, 0.0, 0.0, base))
                 .map_err(|error| CartesianPtpError::Ptp { segment, error })?;
-            let law = ProfileLaw::new(profile, length);
-            let motion = IkTrajectory::new(kin, PathAlong::new(path, law), &q, settings).map_err(
-                |error| CartesianPtpError::Ik {
-                    segment,
-                    error: Box::new(error),
-                },
-            )?;
-            q.copy_from_slice(motion.end_configuration());
-            starts.push(t);
-            t += motion.duration();
-            segments.push(motion);
+            let mut plan = LinePlan {
+                path,
+                length,
+                base,
+                time: 1.0,
+                speed: 1.0,
+                grid,
+                profile,
+            };
+            plan.fit(limits, segment)?;
+            lines.push(plan);
         }
-        Ok(CartesianPtp {
-            segments,
-            starts,
-            duration: t,
+        let mut ptp = CartesianPtp {
+            kin,
+            settings,
+            limits: limits.clone(),
+            fixed: fixed.to_vec(),
+            lines,
+            segments: Vec::new(),
+            starts: Vec::new(),
+            duration: 0.0,
+        };
+        for segment in 0..ptp.lines.len() {
+            let motion = ptp.line_motion(segment)?;
+            ptp.segments.push(motion);
+        }
+        ptp.retime();
+        Ok(ptp)
+    }
+
+    /// The joint trajectory of line `segment` with its current profile.
+    fn line_motion(&self, segment: usize) -> Result<LineMotion<'k, K>, CartesianPtpError> {
+        let line = &self.lines[segment];
+        let law = ProfileLaw::new(line.profile.clone(), line.length);
+        let start = &line.grid.joint(0).q;
+        IkTrajectory::with_fixed_joints(
+            self.kin,
+            PathAlong::new(line.path.clone(), law),
+            start,
+            self.settings,
+            &self.fixed,
+        )
+        .map_err(|error| CartesianPtpError::Ik {
+            segment,
+            error: Box::new(error),
         })
+    }
+
+    /// Start times and duration from the segments.
+    fn retime(&mut self) {
+        self.starts.clear();
+        let mut t = 0.0;
+        for s in &self.segments {
+            self.starts.push(t);
+            t += s.duration();
+        }
+        self.duration = t;
+    }
+
+    /// Slow the line that runs at time `t`, where the verification found the ratios `ratios`
+    /// (1 = at a limit), fit it again and map it to the joints; `false` if no line runs at `t`
+    /// or nothing needed slowing.
+    ///
+    /// # Errors
+    /// As [`CartesianPtp::within`].
+    pub fn tighten(&mut self, t: f64, ratios: [f64; 3]) -> Result<bool, CartesianPtpError> {
+        let Some(segment) = (0..self.segments.len())
+            .rev()
+            .find(|&k| self.starts[k] <= t)
+        else {
+            return Ok(false);
+        };
+        let margin = ratios.map(|r| if r > FIT_TRIGGER { r * (1.0 + 1e-4) } else { r });
+        let limits = self.limits.clone();
+        let line = &mut self.lines[segment];
+        if !line.slow(margin) {
+            return Ok(false);
+        }
+        line.profile = line
+            .profile()
+            .map_err(|error| CartesianPtpError::Ptp { segment, error })?;
+        line.fit(&limits, segment)?;
+        self.segments[segment] = self.line_motion(segment)?;
+        self.retime();
+        Ok(true)
+    }
+
+    /// The lines slowed to keep the joint (or orientation) limits.
+    pub fn slowed(&self) -> Vec<SlowedLine> {
+        self.lines
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.time < 1.0 || l.speed < 1.0)
+            .map(|(segment, l)| SlowedLine {
+                segment,
+                time: l.time,
+                velocity: l.speed,
+            })
+            .collect()
     }
 
     /// The lines, one per pair of consecutive waypoints.

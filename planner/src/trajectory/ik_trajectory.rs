@@ -236,11 +236,7 @@ impl<'k, K: Kinematics + ?Sized, M: TaskMotion> IkTrajectory<'k, K, M> {
             polish,
             accept,
         )
-        .map_err(|e| {
-            let mut point = TaskPathPoint::new(motion.task());
-            motion.eval(e.parameter(), &mut point);
-            motion_error(e, point.value())
-        })?;
+        .map_err(motion_error)?;
         Ok(IkTrajectory {
             kin,
             motion,
@@ -277,15 +273,15 @@ impl<'k, K: Kinematics + ?Sized, M: TaskMotion> IkTrajectory<'k, K, M> {
     }
 }
 
-/// A grid error at time `t = e.parameter()` of a motion whose target there is `target`.
-fn motion_error(e: GridError, target: &[f64]) -> MotionError {
-    let target = target.to_vec();
+/// A grid error of the knots (in time) as a motion error.
+fn motion_error(e: GridError) -> MotionError {
     match e {
         GridError::BranchFlip {
             u,
             joint,
             jump,
             step,
+            target,
         } => MotionError::BranchFlip {
             t: u,
             target,
@@ -293,14 +289,20 @@ fn motion_error(e: GridError, target: &[f64]) -> MotionError {
             jump,
             step,
         },
-        GridError::Path(PathIkError::Ik { s, error }) => MotionError::Ik {
+        GridError::Path {
+            error: PathIkError::Ik { s, error },
+            target,
+        } => MotionError::Ik {
             t: s,
             target,
             error,
         },
-        GridError::Path(PathIkError::Singular {
-            s, order, residual, ..
-        }) => MotionError::Singular {
+        GridError::Path {
+            error: PathIkError::Singular {
+                s, order, residual, ..
+            },
+            target,
+        } => MotionError::Singular {
             t: s,
             target,
             order,
@@ -349,7 +351,12 @@ impl<'k, K: Kinematics + ?Sized, M: TaskMotion> Trajectory for IkTrajectory<'k, 
         let curve = MotionCurve(&self.motion);
         sc.solver
             .solve(&curve, t, &sc.seed, &mut sc.joint)
-            .map_err(|e| motion_error(GridError::Path(e), sc.solver.point().value()))?;
+            .map_err(|error| {
+                motion_error(GridError::Path {
+                    error,
+                    target: sc.solver.point().value().to_vec(),
+                })
+            })?;
         let jp = &sc.joint;
         out.q.copy_from_slice(&jp.q);
         out.qd.copy_from_slice(&jp.qs);
