@@ -40,17 +40,18 @@
 use std::ops::Range;
 use std::path::Path;
 
-use serde::Deserialize;
 use toml::Spanned;
 
 use super::error::line_of;
+use super::toml_read::{Document, ReadError, ReadErrorKind, Table, Value};
 use super::{
     CartesianLimits, ChainStep, DescriptionError, ErrorKind, Joint, JointKind, JointLimits,
     LoadOptions, RobotDescription, TaskKind, Transform,
 };
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// The robot file as read from the TOML tree: every value that may need an error message keeps
+/// its span.
+#[derive(Debug)]
 struct RawRobot {
     name: Option<Spanned<String>>,
     convention: Option<Spanned<String>>,
@@ -59,25 +60,17 @@ struct RawRobot {
     home: Option<Spanned<Vec<f64>>>,
     base: Option<RawFrame>,
     tool: Option<RawFrame>,
-    limits: Option<RawLimits>,
+    cartesian: Option<RawCartesian>,
     joints: Option<Spanned<Vec<RawJoint>>>,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug)]
 struct RawFrame {
     xyz: Option<Spanned<Vec<f64>>>,
     rpy: Option<Spanned<Vec<f64>>>,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawLimits {
-    cartesian: Option<RawCartesian>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug)]
 struct RawCartesian {
     velocity: Option<Spanned<toml::Value>>,
     acceleration: Option<Spanned<toml::Value>>,
@@ -85,11 +78,9 @@ struct RawCartesian {
     norm: Option<bool>,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug)]
 struct RawJoint {
     name: Option<Spanned<String>>,
-    #[serde(rename = "type")]
     kind: Spanned<String>,
     a: Option<Spanned<f64>>,
     d: Option<Spanned<f64>>,
@@ -99,6 +90,132 @@ struct RawJoint {
     velocity: Option<Spanned<f64>>,
     acceleration: Option<Spanned<f64>>,
     jerk: Option<Spanned<f64>>,
+}
+
+/// The value of `key` read by `read`, with its span, if the table has the key.
+fn opt<'a, 'i, T>(
+    table: &Table<'a, 'i>,
+    key: &str,
+    read: impl FnOnce(&Value<'a, 'i>) -> Result<T, ReadError>,
+) -> Result<Option<Spanned<T>>, ReadError> {
+    table
+        .get(key)
+        .map(|v| Ok(Spanned::new(v.span(), read(&v)?)))
+        .transpose()
+}
+
+fn string(v: &Value) -> Result<String, ReadError> {
+    v.str().map(str::to_string)
+}
+
+fn frame(table: &Table, key: &str) -> Result<Option<RawFrame>, ReadError> {
+    let Some(value) = table.get(key) else {
+        return Ok(None);
+    };
+    let t = value.table()?;
+    t.deny_unknown(&["xyz", "rpy"])?;
+    Ok(Some(RawFrame {
+        xyz: opt(&t, "xyz", Value::f64s)?,
+        rpy: opt(&t, "rpy", Value::f64s)?,
+    }))
+}
+
+fn cartesian(table: &Table) -> Result<Option<RawCartesian>, ReadError> {
+    let Some(limits) = table.get("limits") else {
+        return Ok(None);
+    };
+    let limits = limits.table()?;
+    limits.deny_unknown(&["cartesian"])?;
+    let Some(c) = limits.get("cartesian") else {
+        return Ok(None);
+    };
+    let c = c.table()?;
+    c.deny_unknown(&["velocity", "acceleration", "jerk", "norm"])?;
+    Ok(Some(RawCartesian {
+        velocity: opt(&c, "velocity", Value::to_toml)?,
+        acceleration: opt(&c, "acceleration", Value::to_toml)?,
+        jerk: opt(&c, "jerk", Value::to_toml)?,
+        norm: c.get("norm").map(|v| v.bool()).transpose()?,
+    }))
+}
+
+fn joint(t: &Table) -> Result<RawJoint, ReadError> {
+    t.deny_unknown(&[
+        "name",
+        "type",
+        "a",
+        "d",
+        "alpha",
+        "theta",
+        "position",
+        "velocity",
+        "acceleration",
+        "jerk",
+    ])?;
+    let kind = t.require("type")?;
+    Ok(RawJoint {
+        name: opt(t, "name", string)?,
+        kind: Spanned::new(kind.span(), string(&kind)?),
+        a: opt(t, "a", Value::f64)?,
+        d: opt(t, "d", Value::f64)?,
+        alpha: opt(t, "alpha", Value::f64)?,
+        theta: opt(t, "theta", Value::f64)?,
+        position: opt(t, "position", Value::f64s)?,
+        velocity: opt(t, "velocity", Value::f64)?,
+        acceleration: opt(t, "acceleration", Value::f64)?,
+        jerk: opt(t, "jerk", Value::f64)?,
+    })
+}
+
+/// Read the keys and types of a robot file (the values are checked by [`parse`]).
+fn read(doc: &Document) -> Result<RawRobot, ReadError> {
+    let root = doc.root();
+    root.deny_unknown(&[
+        "name",
+        "convention",
+        "task",
+        "default_job",
+        "home",
+        "base",
+        "tool",
+        "limits",
+        "joints",
+    ])?;
+    let joints = match root.get("joints") {
+        None => None,
+        Some(v) => {
+            let tables = v.tables()?;
+            let joints = tables.iter().map(joint).collect::<Result<_, _>>()?;
+            Some(Spanned::new(v.span(), joints))
+        }
+    };
+    Ok(RawRobot {
+        name: opt(&root, "name", string)?,
+        convention: opt(&root, "convention", string)?,
+        task: opt(&root, "task", string)?,
+        default_job: opt(&root, "default_job", string)?.map(Spanned::into_inner),
+        home: opt(&root, "home", Value::f64s)?,
+        base: frame(&root, "base")?,
+        tool: frame(&root, "tool")?,
+        cartesian: cartesian(&root)?,
+        joints,
+    })
+}
+
+/// Where a key path is, in a robot file's words: `joint 2` for `joints[1]`, `` `base` `` for
+/// `base`; `None` at the top level.
+fn place(path: &str) -> Option<String> {
+    if path.is_empty() {
+        return None;
+    }
+    let joint = path
+        .strip_prefix("joints[")
+        .and_then(|rest| rest.strip_suffix(']'))
+        .and_then(|i| i.parse::<usize>().ok());
+    Some(match joint {
+        Some(i) => format!("joint {}", i + 1),
+        None => format!("`{path}`"),
+    })
 }
 
 /// Which DH convention the table uses.
@@ -129,26 +246,25 @@ impl Ctx<'_> {
         )
     }
 
-    /// Translate a TOML deserialisation error, naming the key where the message does not.
-    fn toml_error(&self, e: &toml::de::Error) -> DescriptionError {
-        let message = e.message().trim().to_string();
-        let kind = if message.starts_with("unknown field") {
-            ErrorKind::Unknown
-        } else if message.starts_with("missing field") {
-            ErrorKind::Missing
-        } else {
-            ErrorKind::Value
+    /// A reader error in the robot file's words: the place (`joint 2`, `` `tool` ``) and, for
+    /// wrong values, the key (`` `a`: expected a number, found string ``).
+    fn read_error(&self, e: ReadError) -> DescriptionError {
+        let key = e.key;
+        let (parent, last) = match key.rfind('.') {
+            Some(i) => (&key[..i], &key[i + 1..]),
+            None => ("", key.as_str()),
         };
-        let mut message = message
-            .replace("expected f64", "expected a number")
-            .replace("expected a sequence", "expected an array")
-            .replace("expected a boolean", "expected true or false");
-        if kind == ErrorKind::Value
-            && let Some(key) = e.span().and_then(|s| key_on_line(self.text, s.start))
-        {
-            message = format!("`{key}`: {message}");
-        }
-        self.err(e.span(), kind, message)
+        let (kind, message) = match e.kind {
+            ReadErrorKind::Syntax => (ErrorKind::Syntax, format!("malformed TOML: {}", e.message)),
+            ReadErrorKind::Unknown => (ErrorKind::Unknown, e.message),
+            ReadErrorKind::Missing => (ErrorKind::Missing, e.message),
+            _ => (ErrorKind::Value, format!("`{last}`: {}", e.message)),
+        };
+        let message = match (e.kind, place(parent)) {
+            (ReadErrorKind::Syntax, _) | (_, None) => message,
+            (_, Some(place)) => format!("{place}: {message}"),
+        };
+        self.err(e.span, kind, message)
     }
 
     fn finite(&self, value: &Spanned<f64>, what: &str) -> Result<f64, DescriptionError> {
@@ -278,24 +394,6 @@ impl Ctx<'_> {
     }
 }
 
-/// The key of a `key = value` line holding byte `offset`, if that line has one.
-fn key_on_line(text: &str, offset: usize) -> Option<String> {
-    let offset = offset.min(text.len());
-    let start = text.get(..offset)?.rfind('\n').map_or(0, |i| i + 1);
-    let end = text
-        .get(offset..)?
-        .find('\n')
-        .map_or(text.len(), |i| offset + i);
-    let line = text.get(start..end)?;
-    let (key, _) = line.split_once('=')?;
-    let key = key.trim().trim_matches(|c| c == '"' || c == '\'');
-    let is_key = !key.is_empty()
-        && key
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c));
-    is_key.then(|| key.to_string())
-}
-
 /// Append a constant step to `chain`, merging it into a preceding constant step and dropping
 /// identities.
 pub(super) fn push_fixed(chain: &mut Vec<ChainStep>, t: Transform) {
@@ -321,15 +419,8 @@ pub fn parse(
     options: &LoadOptions,
 ) -> Result<RobotDescription, DescriptionError> {
     let ctx = Ctx { text, path };
-    if let Err(e) = toml::from_str::<toml::Table>(text) {
-        let message = e.message().trim().to_string();
-        return Err(ctx.err(
-            e.span(),
-            ErrorKind::Syntax,
-            format!("malformed TOML: {message}"),
-        ));
-    }
-    let raw: RawRobot = toml::from_str(text).map_err(|e| ctx.toml_error(&e))?;
+    let doc = Document::parse(text).map_err(|e| ctx.read_error(e))?;
+    let raw = read(&doc).map_err(|e| ctx.read_error(e))?;
 
     let convention = match &raw.convention {
         None => Convention::Standard,
@@ -526,7 +617,7 @@ pub fn parse(
     }
     push_fixed(&mut chain, tool);
 
-    let cartesian_limits = match &raw.limits.as_ref().and_then(|l| l.cartesian.as_ref()) {
+    let cartesian_limits = match &raw.cartesian {
         None => None,
         Some(c) => Some(CartesianLimits {
             velocity: ctx.cartesian_value(&c.velocity, "velocity", task)?,
@@ -996,6 +1087,61 @@ jerk = 10
             ErrorKind::Value,
             Some(3),
             "`position`",
+        );
+    }
+
+    #[test]
+    fn errors_name_the_key_from_the_tree() {
+        // An element of a multi-line array: its own line, and the key with its index (the
+        // line holds no `key =` to guess it from).
+        check_err(
+            "[[joints]]\ntype = \"revolute\"\nposition = [\n  -1.0,\n  \"x\",\n]\n",
+            ErrorKind::Value,
+            Some(5),
+            "joint 1: `position[1]`: expected a number, found string",
+        );
+        // A table where a number belongs.
+        check_err(
+            "[[joints]]\ntype = \"revolute\"\n[joints.a]\nx = 1\n",
+            ErrorKind::Value,
+            Some(3),
+            "joint 1: `a`: expected a number, found table",
+        );
+        // An unknown key names the table it is in and the keys it has.
+        check_err(
+            "[tool]\nxyz = [0, 0, 0]\nzyx = 1\n[[joints]]\ntype = \"revolute\"\n",
+            ErrorKind::Unknown,
+            Some(3),
+            "`tool`: unknown field `zyx`, expected one of `xyz`, `rpy`",
+        );
+        check_err(
+            "[[joints]]\ntype = \"revolute\"\n[[joints]]\ntype = \"revolute\"\nalfa = 0.1\n",
+            ErrorKind::Unknown,
+            Some(5),
+            "joint 2: unknown field `alfa`",
+        );
+        // A missing key names the joint; its line is the joint's table.
+        check_err(
+            "[[joints]]\ntype = \"revolute\"\n\n[[joints]]\nd = 0.1\n",
+            ErrorKind::Missing,
+            Some(4),
+            "joint 2: missing field `type`",
+        );
+        // A wrong type of a top-level key, and a negative integer where a number is fine.
+        check_err(
+            "home = \"zero\"\n[[joints]]\ntype = \"revolute\"\n",
+            ErrorKind::Value,
+            Some(1),
+            "`home`: expected an array, found string",
+        );
+        let d = ok("[[joints]]\ntype = \"prismatic\"\nd = -1\n");
+        assert_eq!(
+            d.chain,
+            vec![ChainStep::Joint {
+                index: 0,
+                axis: Z,
+                offset: -1.0
+            }]
         );
     }
 

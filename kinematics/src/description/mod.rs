@@ -3,10 +3,12 @@
 //! A [`RobotDescription`] is the immutable model of a serial chain: the actuated joints with
 //! their limits, and the chain of elementary steps from the base frame to the tool frame. Both
 //! file formats, the DH table in TOML ([`dh`]) and URDF ([`urdf`]), are parsed into this one
-//! form; the symbolic engine never sees the file format.
+//! form; the symbolic engine never sees the file format. TOML files are read with the typed
+//! reader of [`toml_read`], which gives every problem its key path and line.
 
 pub mod dh;
 pub mod error;
+pub mod toml_read;
 pub mod urdf;
 
 use std::path::{Path, PathBuf};
