@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 /// What kind of problem a robot file has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum ErrorKind {
     /// The file cannot be read.
     Io,
@@ -25,6 +26,9 @@ pub enum ErrorKind {
     /// URDF: the links do not form a tree (a cycle, a second root, a link with two parents,
     /// several leaves and no tip given).
     Structure,
+    /// Something the file may say but the engine cannot model (URDF: a `<mimic>` joint on the
+    /// chain).
+    Unsupported,
 }
 
 /// An error in a robot description, naming the file, the line (1-based) where known, and what

@@ -5,8 +5,11 @@
 //! without position limits), `prismatic` and `fixed`. Each joint contributes its `<origin>` as a
 //! constant step, then (if movable) its motion about or along `<axis>`. `<limit>` gives the
 //! position limits (revolute and prismatic joints) and the velocity limit; the `<inertial>`
-//! elements of the links on the chain are kept for simulation. Joints and links off the chain are
-//! checked but otherwise ignored, as are elements the engine does not use (`<visual>`,
+//! elements of the links on the chain are kept for simulation. A movable joint on the chain with
+//! a `<mimic>` element (its variable coupled to another joint's) is refused with its line: the
+//! engine has no coupled joints, and treating it as independent would plan motions the robot
+//! cannot make. Joints and links off the chain are checked but otherwise ignored (a mimic
+//! gripper finger off the chain is fine), as are elements the engine does not use (`<visual>`,
 //! `<collision>`, `<transmission>`, `<gazebo>`, ...).
 
 use std::collections::{HashMap, HashSet};
@@ -135,6 +138,8 @@ struct RawJoint<'a, 'i> {
     origin: Transform,
     axis: [f64; 3],
     limits: JointLimits,
+    /// The `<mimic>` element: this joint follows another joint's variable.
+    mimic: Option<Node<'a, 'i>>,
 }
 
 fn parse_joint<'a, 'i>(
@@ -238,6 +243,7 @@ fn parse_joint<'a, 'i>(
         origin,
         axis,
         limits,
+        mimic: child(node, "mimic"),
     })
 }
 
@@ -515,6 +521,20 @@ pub fn parse(
             UrdfKind::Prismatic => Some(JointKind::Prismatic),
             UrdfKind::Fixed => None,
         };
+        if let (Some(_), Some(mimic)) = (kind, joint.mimic) {
+            let leader = mimic.attribute("joint").unwrap_or("?");
+            return Err(ctx.at(
+                mimic,
+                ErrorKind::Unsupported,
+                format!(
+                    "joint \"{}\" on the chain to \"{tip}\" follows joint \"{leader}\" (<mimic>): \
+                     coupled joints are not supported, and planning it as an independent joint \
+                     would break the coupling; make it fixed, remove the <mimic>, or end the \
+                     chain before it (--tip)",
+                    joint.name
+                ),
+            ));
+        }
         if let Some(kind) = kind {
             chain.push(ChainStep::Joint {
                 index: out_joints.len(),
@@ -966,5 +986,42 @@ mod tests {
             Some(5),
             "no movable joints",
         );
+    }
+
+    #[test]
+    fn mimic_joints_on_the_chain_are_refused() {
+        let mimic = "    <mimic joint=\"j1\" multiplier=\"-1\" offset=\"0.1\"/>\n";
+        let chain = format!(
+            "{}{}",
+            joint("j1", "revolute", "a", "b", ""),
+            joint("j2", "revolute", "b", "c", mimic)
+        );
+        let text = robot(&["a", "b", "c"], &chain);
+        check_err(
+            &text,
+            None,
+            ErrorKind::Unsupported,
+            Some(13),
+            "joint \"j2\" on the chain to \"c\" follows joint \"j1\" (<mimic>)",
+        );
+        // Ending the chain before it leaves the mimic joint off the chain.
+        let d = ok(&text, Some("b"));
+        assert_eq!(d.dof(), 1);
+        // A mimic joint off the chain (a second gripper finger) is fine.
+        let fingers = format!(
+            "{}{}",
+            joint("j1", "prismatic", "a", "b", ""),
+            joint("j2", "prismatic", "a", "c", mimic)
+        );
+        let d = ok(&robot(&["a", "b", "c"], &fingers), Some("b"));
+        let names: Vec<&str> = d.joints.iter().map(|j| j.name.as_str()).collect();
+        assert_eq!(names, ["j1"]);
+        // A fixed joint's <mimic> has nothing to follow.
+        let fixed = format!(
+            "{}{}",
+            joint("j1", "revolute", "a", "b", ""),
+            joint("j2", "fixed", "b", "c", mimic)
+        );
+        assert_eq!(ok(&robot(&["a", "b", "c"], &fixed), None).dof(), 1);
     }
 }
