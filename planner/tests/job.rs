@@ -6,8 +6,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use trajgen::io::job::{
-    EventAt, Job, JobError, JobErrorKind, PathShape, PlannerKind, Space, Target, Transition,
+    CartesianLimits, Event, EventAt, Job, JobError, JobErrorKind, JointLimitOverrides, PathShape,
+    PathSpec, PlannerKind, Space, Target, Transition, Waypoint,
 };
+use trajgen::plan::plan;
 use trajgen::{Kinematics, LoadOptions, RuntimeRobot};
 
 fn robots() -> PathBuf {
@@ -72,7 +74,7 @@ type TestResult = Result<(), Box<dyn std::error::Error>>;
 #[track_caller]
 fn expect(text: &str, kind: JobErrorKind, line: Option<usize>, key: &str, words: &str) {
     let (err, path) = load_err(text);
-    assert_eq!(err.file, path, "{err}");
+    assert_eq!(err.file.as_deref(), Some(path.as_path()), "{err}");
     assert_eq!(err.kind, kind, "{err}");
     assert_eq!(err.line, line, "{err}");
     assert_eq!(err.key, key, "{err}");
@@ -103,7 +105,7 @@ fn ur5_example_loads() -> TestResult {
     assert_eq!(job.tip.as_deref(), Some("tool0"));
     assert_eq!(robot.dof(), 6);
     assert_eq!(job.waypoints.len(), 4);
-    assert!(job.robot.ends_with("ur5.urdf"));
+    assert!(job.robot.as_ref().is_some_and(|r| r.ends_with("ur5.urdf")));
     let limits = job.effective_joint_limits(robot.joint_limits());
     assert_eq!(limits[0].velocity, Some(3.15));
     assert_eq!(limits[5].velocity, Some(3.2));
@@ -207,7 +209,10 @@ cylindrical = [0.5, 1.5707963267948966, 0.2]
     assert!(p[0].abs() < 1e-15 && (p[1] - 0.5).abs() < 1e-15 && p[2] == 0.2);
     assert_eq!(job.line("limits.joint.acceleration"), Some(13));
     assert_eq!(job.line("waypoints[1].cylindrical"), Some(20));
-    let robot = RuntimeRobot::from_file(&job.robot, &LoadOptions::default())?;
+    let robot = RuntimeRobot::from_file(
+        job.robot.as_deref().ok_or("no robot")?,
+        &LoadOptions::default(),
+    )?;
     job.validate(&robot)?;
     Ok(())
 }
@@ -224,7 +229,10 @@ fn relative_robot_path_is_resolved_against_the_job() -> TestResult {
         "robot = \"../scorbot.toml\"\nplanner = \"pcm\"\n[path]\nshape = \"helix\"\nradius = 0.25\n",
         Path::new("/a/jobs/x.toml"),
     )?;
-    assert_eq!(job.robot, Path::new("/a/jobs/../scorbot.toml"));
+    assert_eq!(
+        job.robot.as_deref(),
+        Some(Path::new("/a/jobs/../scorbot.toml"))
+    );
     let path = job.path.ok_or("no path")?;
     assert_eq!(path.shape, PathShape::Helix);
     assert_eq!(path.line, 3);
@@ -642,6 +650,63 @@ fn targets_must_match_the_space() {
     );
 }
 
+#[test]
+fn error_kinds_keys_and_lines_come_from_the_tree() {
+    // An element of a multi-line array: the element's own line, not the array's.
+    expect(
+        &scorbot_joint_job(&format!(
+            "[limits.joint]\nvelocity = [\n  1.0,\n  -2.0,\n  1.0,\n]\n{TWO_JOINT_WAYPOINTS}"
+        )),
+        JobErrorKind::Value,
+        Some(7),
+        "limits.joint.velocity[1]",
+        "got -2",
+    );
+    expect(
+        &scorbot_joint_job("[[waypoints]]\njoints = [\n  0.0,\n  \"x\",\n]\n"),
+        JobErrorKind::Type,
+        Some(7),
+        "waypoints[0].joints[1]",
+        "expected a number, found string",
+    );
+    // A value where a table belongs: the format's words, no internal type names.
+    for (body, key, line) in [
+        ("waypoints = [1, 2]\n", "waypoints[0]", 4),
+        ("limits = { cartesian = 0.3 }\n", "limits.cartesian", 4),
+        (
+            "[[waypoints]]\njoints = [0.0, 0.0, 0.0]\nevents = [\"laser_on\"]\n",
+            "waypoints[0].events[0]",
+            6,
+        ),
+    ] {
+        let (err, _) = load_err(&scorbot_joint_job(body));
+        assert_eq!(
+            (err.kind, err.key.as_str(), err.line),
+            (JobErrorKind::Type, key, Some(line)),
+            "{err}"
+        );
+        assert!(err.message.starts_with("expected a table, found "), "{err}");
+    }
+    // An unknown key lists the keys its table has.
+    expect(
+        &scorbot_joint_job(&format!(
+            "{TWO_JOINT_WAYPOINTS}events = [{{ name = \"a\", at = 0.5 }}]\n"
+        )),
+        JobErrorKind::Unknown,
+        Some(8),
+        "waypoints[1].events[0].at",
+        "unknown field `at`, expected one of `name`, `fraction`",
+    );
+    // A float literal too large for an f64 is refused, not read as infinity.
+    expect(
+        &scorbot_joint_job(&format!("sample_rate = 1e400\n{TWO_JOINT_WAYPOINTS}")),
+        JobErrorKind::Value,
+        Some(4),
+        "sample_rate",
+        "too large",
+    );
+}
+
 // ---------------------------------------------------------------- against the robot
 
 #[test]
@@ -815,10 +880,486 @@ fn missing_or_bad_robot_file() -> TestResult {
     Ok(())
 }
 
-// ---------------------------------------------------------------- no input panics
+// ---------------------------------------------------------------- jobs built in code
+
+/// `job` without what only a file has (its path, the robot path, line numbers).
+fn without_file(job: &Job) -> Job {
+    let mut b = Job::builder(job.planner)
+        .space(job.space)
+        .sample_rate(job.sample_rate)
+        .seed(job.seed)
+        .joint_limits(job.joint.clone())
+        .waypoints(job.waypoints.iter().map(|w| {
+            Waypoint {
+                line: 0,
+                events: w
+                    .events
+                    .iter()
+                    .map(|e| Event {
+                        line: 0,
+                        ..e.clone()
+                    })
+                    .collect(),
+                ..w.clone()
+            }
+        }));
+    if let Some(tip) = &job.tip {
+        b = b.tip(tip);
+    }
+    if let Some(q) = &job.start_joints {
+        b = b.start_joints(q.clone());
+    }
+    if let Some(c) = &job.cartesian {
+        b = b.cartesian_limits(c.clone());
+    }
+    if let Some(p) = &job.path {
+        b = b.path(PathSpec::new(p.shape, p.params.clone()));
+    }
+    match b.build() {
+        Ok(job) => job,
+        Err(e) => panic!("{e}"),
+    }
+}
 
 #[test]
-fn fuzzed_jobs_never_panic() -> TestResult {
+#[allow(clippy::approx_constant)] // 1.5708: the job file's own rounded value
+fn a_built_job_equals_its_file_and_plans_the_same() -> TestResult {
+    let (file_job, robot) = Job::load(&robots().join("jobs/ur5-joint-ptp.toml"))?;
+    let built = Job::builder(PlannerKind::Ptp)
+        .space(Space::Joint)
+        .tip("tool0")
+        .sample_rate(2000.0)
+        .joint_limits(JointLimitOverrides {
+            velocity: None,
+            acceleration: Some(vec![5.0]),
+            jerk: Some(vec![50.0]),
+        })
+        .waypoint(
+            Waypoint::joints([0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0])
+                .event(Event::at_fraction("approach", 0.5)),
+        )
+        .waypoint(Waypoint::joints([0.8, -1.2, 1.2, -1.6, -1.5708, 0.5]))
+        .waypoint(
+            Waypoint::joints([1.2, -0.9, 0.6, -1.2, -1.2, 1.0])
+                .event(Event::arrival("gripper_close")),
+        )
+        .waypoint(Waypoint::joints([-0.5, -1.8, 1.9, -1.7, -1.5708, -0.3]))
+        .build()?;
+    assert_eq!(built, without_file(&file_job));
+    assert_eq!(
+        (built.file.as_deref(), built.robot.as_deref()),
+        (None, None)
+    );
+    assert_eq!(built.line("waypoints[1].joints"), None);
+    assert_eq!(file_job.line("waypoints[1].joints"), Some(19));
+    // Its robot is passed directly: checked and planned exactly as the file.
+    built.validate(&robot)?;
+    let (a, b) = (plan(&built, &robot)?, plan(&file_job, &robot)?);
+    assert_eq!((a.duration, a.samples.len()), (b.duration, b.samples.len()));
+    assert_eq!(a.events, b.events);
+    // Without a robot path there is nothing to open.
+    let err = built.open_robot().err().ok_or("expected an error")?;
+    assert_eq!(
+        (err.kind, err.key.as_str(), err.file, err.line),
+        (JobErrorKind::Missing, "robot", None, None)
+    );
+    // With one it loads like a file's.
+    let named = Job::builder(PlannerKind::Ptp)
+        .robot(robots().join("ur5.urdf"))
+        .tip("tool0")
+        .space(Space::Joint)
+        .joint_limits(built.joint.clone())
+        .waypoints(built.waypoints.clone())
+        .build()?;
+    assert_eq!(named.open_robot()?.dof(), 6);
+    Ok(())
+}
+
+#[test]
+fn every_builder_setter_matches_its_key() -> TestResult {
+    let text = format!(
+        r#"robot = '{}'
+planner = "lswb"
+sample_rate = 500
+seed = 3
+start_joints = [0.1, -0.5, 1.0]
+[limits.cartesian]
+velocity = [0.3, 0.3, 0.2]
+acceleration = 1.0
+jerk = 5.0
+norm = true
+[[waypoints]]
+position = [0.4, -0.1, 0.3]
+blend = 0.02
+transition = "special"
+events = [{{ name = "laser_on" }}, {{ name = "valve", fraction = 0.25 }}]
+[[waypoints]]
+cylindrical = [0.5, 1.5, 0.2]
+"#,
+        scorbot()
+    );
+    let file_job = Job::parse_str(&text, Path::new("/jobs/all.toml"))?;
+    let built = Job::builder(PlannerKind::Lswb)
+        .sample_rate(500.0)
+        .seed(3)
+        .start_joints([0.1, -0.5, 1.0])
+        .cartesian_limits(CartesianLimits {
+            velocity: Some(vec![0.3, 0.3, 0.2]),
+            acceleration: Some(vec![1.0]),
+            jerk: Some(vec![5.0]),
+            norm: true,
+        })
+        .waypoint(
+            Waypoint::position([0.4, -0.1, 0.3])
+                .blend(0.02)
+                .transition(Transition::Special)
+                .event(Event::arrival("laser_on"))
+                .event(Event::at_fraction("valve", 0.25)),
+        )
+        .waypoint(Waypoint::cylindrical(0.5, 1.5, 0.2))
+        .build()?;
+    assert_eq!(built, without_file(&file_job));
+    let pose = Job::builder(PlannerKind::Ptp)
+        .waypoint(Waypoint::position([0.4, -0.1, 0.3]).rpy([3.1, 0.0, 0.0]))
+        .waypoint(Waypoint::new(Target::Position([0.4, 0.1, 0.3])).rpy([3.1, 0.0, 0.2]))
+        .build()?;
+    assert_eq!(pose.waypoints[1].rpy, Some([3.1, 0.0, 0.2]));
+    let pcm = Job::builder(PlannerKind::Pcm)
+        .path(PathSpec::new(PathShape::Helix, toml::Table::new()))
+        .build()?;
+    assert_eq!(
+        pcm.path.map(|p| (p.shape, p.line)),
+        Some((PathShape::Helix, 0))
+    );
+    Ok(())
+}
+
+#[test]
+fn a_built_job_is_checked_like_a_file() {
+    let wp = |x: f64| Waypoint::position([0.4, x, 0.3]);
+    let two = || Job::builder(PlannerKind::Lswb).waypoint(wp(-0.1));
+    let joint = || Job::builder(PlannerKind::Ptp).space(Space::Joint);
+    // Each mistake built in code, and the same mistake in a file (after the robot and planner
+    // lines): the same kind, key and message; the file's error has its file and line.
+    let cases: Vec<(Result<Job, JobError>, &str, &str)> = vec![
+        (
+            two().waypoint(wp(0.1).blend(-0.1)).build(),
+            "planner = \"lswb\"\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\nblend = -0.1\n",
+            "waypoints[1].blend",
+        ),
+        (
+            two().sample_rate(0.0).waypoint(wp(0.1)).build(),
+            "planner = \"lswb\"\nsample_rate = 0.0\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\n",
+            "sample_rate",
+        ),
+        (
+            two()
+                .waypoint(wp(0.1).event(Event::at_fraction("v", 0.5)))
+                .build(),
+            "planner = \"lswb\"\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\nevents = [{ name = \"v\", fraction = 0.5 }]\n",
+            "waypoints[1].events[0].fraction",
+        ),
+        (
+            two().waypoint(wp(f64::NAN)).build(),
+            "planner = \"lswb\"\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n[[waypoints]]\nposition = [0.4, nan, 0.3]\n",
+            "waypoints[1].position[1]",
+        ),
+        (
+            two().waypoint(wp(0.1).event(Event::arrival(" "))).build(),
+            "planner = \"lswb\"\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\nevents = [{ name = \" \" }]\n",
+            "waypoints[1].events[0].name",
+        ),
+        (
+            two()
+                .joint_limits(JointLimitOverrides {
+                    velocity: Some(vec![1.0, -2.0, 1.0]),
+                    ..Default::default()
+                })
+                .waypoint(wp(0.1))
+                .build(),
+            "planner = \"lswb\"\n[limits.joint]\nvelocity = [1.0, -2.0, 1.0]\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\n",
+            "limits.joint.velocity[1]",
+        ),
+        (
+            two()
+                .cartesian_limits(CartesianLimits {
+                    jerk: Some(vec![]),
+                    ..Default::default()
+                })
+                .waypoint(wp(0.1))
+                .build(),
+            "planner = \"lswb\"\n[limits.cartesian]\njerk = []\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\n",
+            "limits.cartesian.jerk",
+        ),
+        (
+            joint()
+                .waypoint(Waypoint::joints([0.0, 0.0, 0.0]))
+                .waypoint(wp(0.1))
+                .build(),
+            "planner = \"ptp\"\nspace = \"joint\"\n[[waypoints]]\njoints = [0.0, 0.0, 0.0]\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\n",
+            "waypoints[1].position",
+        ),
+        (
+            joint()
+                .waypoint(Waypoint::joints([0.0, 0.0, 0.0]))
+                .waypoint(Waypoint::joints([0.0, 0.0]))
+                .build(),
+            "planner = \"ptp\"\nspace = \"joint\"\n[[waypoints]]\njoints = [0.0, 0.0, 0.0]\n[[waypoints]]\njoints = [0.0, 0.0]\n",
+            "waypoints[1].joints",
+        ),
+        (
+            joint().waypoint(Waypoint::joints(Vec::new())).build(),
+            "planner = \"ptp\"\nspace = \"joint\"\n[[waypoints]]\njoints = []\n",
+            "waypoints[0].joints",
+        ),
+        (
+            Job::builder(PlannerKind::Ptp).waypoint(wp(0.1)).build(),
+            "planner = \"ptp\"\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\n",
+            "waypoints",
+        ),
+        (
+            Job::builder(PlannerKind::Pcm).build(),
+            "planner = \"pcm\"\n",
+            "path",
+        ),
+        (
+            Job::builder(PlannerKind::Pcm)
+                .space(Space::Joint)
+                .path(PathSpec::new(PathShape::Line, toml::Table::new()))
+                .build(),
+            "planner = \"pcm\"\nspace = \"joint\"\n[path]\nshape = \"line\"\n",
+            "space",
+        ),
+        (
+            two()
+                .waypoint(wp(0.1))
+                .path(PathSpec::new(PathShape::Line, toml::Table::new()))
+                .build(),
+            "planner = \"lswb\"\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\n[path]\nshape = \"line\"\n",
+            "path",
+        ),
+        (
+            two().tip("").waypoint(wp(0.1)).build(),
+            "tip = \"\"\nplanner = \"lswb\"\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\n",
+            "tip",
+        ),
+    ];
+    for (built, body, key) in cases {
+        let built = error_of(built);
+        let path = Path::new("/jobs/job.toml");
+        let file = error_of(Job::parse_str(&format!("robot = 'r.toml'\n{body}"), path));
+        assert_eq!(
+            (built.kind, built.key.as_str(), built.message.as_str()),
+            (file.kind, key, file.message.as_str()),
+            "{key}: built {built} / file {file}"
+        );
+        assert_eq!(file.key, key, "{file}");
+        assert_eq!((built.file.as_deref(), built.line), (None, None), "{built}");
+        assert_eq!(file.file.as_deref(), Some(path), "{file}");
+        assert!(file.line.is_some() || key == "path", "{file}");
+        assert_eq!(built.to_string(), format!("{key}: {}", built.message));
+    }
+}
+
+// ---------------------------------------------------------------- fuzzed input
+
+/// The value at a dotted key (`waypoints[1].events[0].name`) of a TOML table, if it has one.
+fn value_at<'t>(table: &'t toml::Table, key: &str) -> Option<&'t toml::Value> {
+    let mut parts = key.split('.');
+    let first = parts.next()?;
+    let (name, indices) = split_indices(first)?;
+    let mut value = table.get(name)?;
+    value = index(value, &indices)?;
+    for part in parts {
+        let (name, indices) = split_indices(part)?;
+        value = index(value.as_table()?.get(name)?, &indices)?;
+    }
+    Some(value)
+}
+
+fn split_indices(part: &str) -> Option<(&str, Vec<usize>)> {
+    let (name, rest) = part.split_once('[').map_or((part, ""), |(n, r)| (n, r));
+    let indices = rest
+        .split('[')
+        .filter(|s| !s.is_empty())
+        .map(|s| s.trim_end_matches(']').parse().ok())
+        .collect::<Option<Vec<usize>>>()?;
+    Some((name, indices))
+}
+
+fn index<'t>(mut value: &'t toml::Value, indices: &[usize]) -> Option<&'t toml::Value> {
+    for &i in indices {
+        value = value.as_array()?.get(i)?;
+    }
+    Some(value)
+}
+
+/// A TOML number as `f64`.
+fn number(v: &toml::Value) -> Option<f64> {
+    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+}
+
+/// Numbers of an array, or a single number as a one-element list.
+fn numbers(v: &toml::Value) -> Option<Vec<f64>> {
+    match v {
+        toml::Value::Array(items) => items.iter().map(number).collect(),
+        other => number(other).map(|x| vec![x]),
+    }
+}
+
+/// `job` holds exactly what the TOML `text` says (read independently, by toml's own
+/// deserialiser), with the documented defaults where it says nothing.
+fn assert_job_says(job: &Job, text: &str, path: &Path) {
+    let t: toml::Table = match text.parse() {
+        Ok(t) => t,
+        Err(e) => panic!("a job was read from invalid TOML ({e}):\n{text}"),
+    };
+    let known = [
+        "robot",
+        "tip",
+        "planner",
+        "space",
+        "sample_rate",
+        "seed",
+        "start_joints",
+        "limits",
+        "waypoints",
+        "path",
+    ];
+    assert!(t.keys().all(|k| known.contains(&k.as_str())), "{text}");
+    let s = |k: &str| t.get(k).and_then(toml::Value::as_str);
+    let robot = s("robot").map(|r| path.parent().map(|p| p.join(r)));
+    assert_eq!(robot, Some(job.robot.clone()), "{text}");
+    assert_eq!(s("tip"), job.tip.as_deref(), "{text}");
+    assert_eq!(s("planner"), Some(job.planner.as_str()), "{text}");
+    let space = Space::ALL
+        .iter()
+        .find(|(_, sp)| *sp == job.space)
+        .map(|(n, _)| *n);
+    assert_eq!(s("space").or(Some("cartesian")), space, "{text}");
+    let rate = t.get("sample_rate").map_or(Some(2000.0), number);
+    assert_eq!(rate, Some(job.sample_rate), "{text}");
+    let seed = t.get("seed").map_or(Some(0), toml::Value::as_integer);
+    assert_eq!(seed, i64::try_from(job.seed).ok(), "{text}");
+    assert_eq!(
+        t.get("start_joints").map(numbers),
+        job.start_joints.clone().map(Some),
+        "{text}"
+    );
+    let limits = |kind: &str, key: &str| value_at(&t, &format!("limits.{kind}.{key}")).map(numbers);
+    let joint = &job.joint;
+    for (key, got) in [
+        ("velocity", &joint.velocity),
+        ("acceleration", &joint.acceleration),
+        ("jerk", &joint.jerk),
+    ] {
+        assert_eq!(limits("joint", key), got.clone().map(Some), "{key}: {text}");
+    }
+    match &job.cartesian {
+        None => assert!(value_at(&t, "limits.cartesian").is_none(), "{text}"),
+        Some(c) => {
+            for (key, got) in [
+                ("velocity", &c.velocity),
+                ("acceleration", &c.acceleration),
+                ("jerk", &c.jerk),
+            ] {
+                assert_eq!(limits("cartesian", key), got.clone().map(Some), "{text}");
+            }
+            let norm = value_at(&t, "limits.cartesian.norm").map_or(Some(false), |v| v.as_bool());
+            assert_eq!(norm, Some(c.norm), "{text}");
+        }
+    }
+    let listed = t.get("waypoints").and_then(toml::Value::as_array);
+    assert_eq!(listed.map_or(0, Vec::len), job.waypoints.len(), "{text}");
+    for (w, v) in job.waypoints.iter().zip(listed.into_iter().flatten()) {
+        let get = |k: &str| v.get(k);
+        let target = match &w.target {
+            Target::Position(p) => get("position").and_then(numbers) == Some(p.to_vec()),
+            Target::Cylindrical { r, phi, z } => {
+                get("cylindrical").and_then(numbers) == Some(vec![*r, *phi, *z])
+            }
+            Target::Joints(q) => get("joints").and_then(numbers).as_ref() == Some(q),
+        };
+        assert!(target, "{:?} vs {v}: {text}", w.target);
+        assert_eq!(
+            get("rpy").map(numbers),
+            w.rpy.map(|r| Some(r.to_vec())),
+            "{text}"
+        );
+        assert_eq!(
+            get("blend").map_or(Some(0.0), number),
+            Some(w.blend),
+            "{text}"
+        );
+        let transition = TRANSITION_NAMES
+            .iter()
+            .find(|(_, t)| *t == w.transition)
+            .map(|(n, _)| *n);
+        assert_eq!(
+            get("transition").map_or(Some("normal"), |t| t.as_str()),
+            transition,
+            "{text}"
+        );
+        let events = get("events").and_then(toml::Value::as_array);
+        assert_eq!(events.map_or(0, Vec::len), w.events.len(), "{text}");
+        for (e, ev) in w.events.iter().zip(events.into_iter().flatten()) {
+            assert_eq!(
+                ev.get("name").and_then(toml::Value::as_str),
+                Some(e.name.as_str())
+            );
+            let at = ev.get("fraction").map(|f| number(f).map(EventAt::Fraction));
+            assert_eq!(at.unwrap_or(Some(EventAt::Arrival)), Some(e.at), "{text}");
+        }
+    }
+    match (&job.path, t.get("path").and_then(toml::Value::as_table)) {
+        (None, None) => {}
+        (Some(p), Some(table)) => {
+            let mut params = table.clone();
+            let shape = params.remove("shape");
+            let name = PathShape::ALL
+                .iter()
+                .find(|(_, s)| *s == p.shape)
+                .map(|(n, _)| *n);
+            assert_eq!(shape.as_ref().and_then(toml::Value::as_str), name, "{text}");
+            assert_eq!(params, p.params, "{text}");
+        }
+        (p, table) => panic!("path {p:?} vs {table:?}: {text}"),
+    }
+}
+
+const TRANSITION_NAMES: [(&str, Transition); 2] = [
+    ("normal", Transition::Normal),
+    ("special", Transition::Special),
+];
+
+/// `e` names the file, a key (unless the TOML itself is malformed) and a line wherever the
+/// text has the key; `table` is the text read by toml's own deserialiser, if it is valid TOML.
+fn assert_error_is_placed(e: &JobError, text: &str, path: &Path, table: Option<&toml::Table>) {
+    assert_eq!(e.file.as_deref(), Some(path), "{e}");
+    assert!(!e.message.is_empty(), "{e}");
+    let lines = text.split('\n').count();
+    assert!(
+        e.line.is_none_or(|l| (1..=lines).contains(&l)),
+        "{e}: line of {lines}"
+    );
+    match table {
+        None => assert!(e.line.is_some(), "invalid TOML without a line: {e}\n{text}"),
+        Some(table) => {
+            assert_ne!(
+                e.kind,
+                JobErrorKind::Syntax,
+                "valid TOML called malformed: {e}"
+            );
+            assert!(!e.key.is_empty(), "no key: {e}\n{text}");
+            if value_at(table, &e.key).is_some() {
+                assert!(e.line.is_some(), "the text has {} but no line: {e}", e.key);
+            }
+        }
+    }
+}
+
+#[test]
+fn fuzzed_jobs_are_read_as_written_or_refused_with_file_key_and_line() -> TestResult {
     let base = std::fs::read_to_string(robots().join("jobs/ur5-joint-ptp.toml"))?
         + "[limits.cartesian]\nvelocity = [0.3, 0.3, 0.3, 1.0, 1.0, 1.0]\nnorm = true\n"
         + "[[waypoints]]\njoints = [0.1, 0.0, 0.0, 0.0, 0.0, 0.0]\nblend = 0.1\ntransition = \"special\"\n";
@@ -826,7 +1367,8 @@ fn fuzzed_jobs_never_panic() -> TestResult {
     let path = robots().join("jobs/fuzz.toml");
     let mut rng = ChaCha8Rng::seed_from_u64(0x5eed);
     let alphabet = b"[]{}=,.\"'#\n 0123456789-+eE_abcnrtuxyz";
-    let (mut ok, mut err) = (0, 0);
+    let (mut ok, mut valid) = (0, 0);
+    let mut kinds = std::collections::BTreeSet::new();
     for _ in 0..2000 {
         let mut bytes = base.as_bytes().to_vec();
         for _ in 0..rng.random_range(1..=4) {
@@ -845,18 +1387,28 @@ fn fuzzed_jobs_never_panic() -> TestResult {
             }
         }
         let text = String::from_utf8_lossy(&bytes);
+        let table = text.parse::<toml::Table>().ok();
         match Job::parse_str(&text, &path) {
             Ok(job) => {
                 ok += 1;
-                let _ = job.validate(&robot);
+                assert_job_says(&job, &text, &path);
+                if let Err(e) = job.validate(&robot) {
+                    kinds.insert(format!("{:?} (validate)", e.kind));
+                    assert_error_is_placed(&e, &text, &path, table.as_ref());
+                } else {
+                    valid += 1;
+                }
             }
             Err(e) => {
-                err += 1;
-                assert!(!e.message.is_empty());
-                let _ = e.to_string();
+                kinds.insert(format!("{:?}", e.kind));
+                assert_error_is_placed(&e, &text, &path, table.as_ref());
             }
         }
     }
-    assert!(ok > 0 && err > 0, "ok {ok}, err {err}");
+    // The mutations reach every stage: valid jobs, and errors of every kind of the reader.
+    assert!(ok > 0 && valid > 0, "ok {ok}, valid {valid}");
+    for kind in ["Syntax", "Unknown", "Missing", "Value", "Count"] {
+        assert!(kinds.contains(kind), "no {kind} error among {kinds:?}");
+    }
     Ok(())
 }

@@ -1,4 +1,5 @@
-//! Errors in job files: always the file, the line where known, the dotted key and the problem.
+//! Errors in jobs: the file (none for a job built in code), the line where known, the dotted key
+//! and the problem.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -7,6 +8,7 @@ use trajgen_kinematics::description::DescriptionError;
 
 /// What kind of problem a job file has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum JobErrorKind {
     /// The job file cannot be read.
     Io,
@@ -26,15 +28,16 @@ pub enum JobErrorKind {
     Robot,
 }
 
-/// An error in a job file.
+/// An error in a job.
 ///
-/// Displays as `file:line: key: message` (the line and key are left out where unknown). Array
-/// indices in `key` are 0-based, as in `waypoints[0].joints[2]`.
+/// Displays as `file:line: key: message` (the line and key are left out where unknown, the file
+/// for a job built in code: `waypoints[1].blend: message`). Array indices in `key` are 0-based,
+/// as in `waypoints[0].joints[2]`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{}", render(.file, *.line, .key, .message))]
+#[error("{}", render(.file.as_deref(), *.line, .key, .message))]
 pub struct JobError {
-    /// The job file.
-    pub file: PathBuf,
+    /// The job file; `None` for a job built in code.
+    pub file: Option<PathBuf>,
     /// 1-based line in the job file, where known.
     pub line: Option<usize>,
     /// The dotted key the problem is at, e.g. `limits.joint.velocity[1]`; empty if none.
@@ -48,29 +51,32 @@ pub struct JobError {
     pub robot_error: Option<Box<DescriptionError>>,
 }
 
-fn render(file: &Path, line: Option<usize>, key: &str, message: &str) -> String {
-    let mut s = file.display().to_string();
-    if let Some(line) = line {
-        s.push_str(&format!(":{line}"));
+fn render(file: Option<&Path>, line: Option<usize>, key: &str, message: &str) -> String {
+    let mut parts = Vec::new();
+    match (file, line) {
+        (Some(file), Some(line)) => parts.push(format!("{}:{line}", file.display())),
+        (Some(file), None) => parts.push(file.display().to_string()),
+        (None, Some(line)) => parts.push(format!("line {line}")),
+        (None, None) => {}
     }
     if !key.is_empty() {
-        s.push_str(&format!(": {key}"));
+        parts.push(key.to_string());
     }
-    s.push_str(&format!(": {message}"));
-    s
+    parts.push(message.to_string());
+    parts.join(": ")
 }
 
 impl JobError {
-    /// A new error without a robot cause.
+    /// A new error without a robot cause; `file` is `None` for a job built in code.
     pub fn new(
-        file: &Path,
+        file: Option<&Path>,
         line: Option<usize>,
         key: impl Into<String>,
         kind: JobErrorKind,
         message: impl Into<String>,
     ) -> JobError {
         JobError {
-            file: file.to_path_buf(),
+            file: file.map(Path::to_path_buf),
             line,
             key: key.into(),
             kind,
@@ -96,11 +102,4 @@ impl fmt::Display for JobErrorKind {
     }
 }
 
-/// The 1-based line of byte offset `offset` in `text`.
-pub(crate) fn line_of(text: &str, offset: usize) -> usize {
-    text.as_bytes()[..offset.min(text.len())]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
-}
+pub(crate) use trajgen_kinematics::description::error::line_of;

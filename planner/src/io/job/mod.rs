@@ -6,6 +6,60 @@
 //! the dotted key (`waypoints[2].joints`, `limits.joint.velocity[1]`; array indices are 0-based)
 //! and what is wrong. No input makes these functions panic.
 //!
+//! The file is read from toml's spanned parse tree by a typed reader
+//! ([`trajgen_kinematics::description::toml_read`]) that knows every table's keys and types: the
+//! kind of each error (unknown key, missing key, wrong type, ...) and its key path come from
+//! the tree, never from an error message. The checks of the values are shared with jobs built
+//! in code.
+//!
+//! # Jobs built in code
+//!
+//! [`Job::builder`] builds the same [`Job`] without a file: a built job has no
+//! [`file`](Job::file), no line numbers ([`Job::line`] is `None`, `line` fields are 0) and
+//! usually no [`robot`](Job::robot) path — its robot is passed to [`Job::validate`] and the
+//! planner directly. [`JobBuilder::build`] runs the same checks with the same errors as a file
+//! (everything that needs no robot); its errors name the key without a file or line.
+//!
+//! ```
+//! use trajgen::io::job::{
+//!     CartesianLimits, Event, Job, JobErrorKind, PlannerKind, Transition, Waypoint,
+//! };
+//! use trajgen::{LoadOptions, RuntimeRobot};
+//!
+//! let job = Job::builder(PlannerKind::Lswb)
+//!     .sample_rate(1000.0)
+//!     .cartesian_limits(CartesianLimits {
+//!         velocity: Some(vec![0.3]),
+//!         acceleration: Some(vec![1.0]),
+//!         jerk: Some(vec![5.0]),
+//!         norm: false,
+//!     })
+//!     .waypoint(Waypoint::position([0.4, -0.1, 0.3]).event(Event::arrival("laser_on")))
+//!     .waypoint(Waypoint::position([0.4, 0.1, 0.3]).blend(0.02).transition(Transition::Special))
+//!     .waypoint(Waypoint::cylindrical(0.45, 0.5, 0.2))
+//!     .build()?;
+//! assert_eq!(job.waypoints[1].blend, 0.02);
+//! assert_eq!((job.file.as_deref(), job.line("waypoints[1].blend")), (None, None));
+//!
+//! // The robot is given directly; the job is checked against it as a file's would be.
+//! let robot = RuntimeRobot::from_file("../robots/scorbot.toml".as_ref(), &LoadOptions::default())?;
+//! job.validate(&robot)?;
+//!
+//! // The same checks and errors as a file, without file and line.
+//! let err = Job::builder(PlannerKind::Lswb)
+//!     .waypoint(Waypoint::position([0.4, -0.1, 0.3]))
+//!     .waypoint(Waypoint::position([0.4, 0.1, 0.3]).blend(-0.1))
+//!     .build()
+//!     .err()
+//!     .ok_or("expected an error")?;
+//! assert_eq!((err.kind, err.key.as_str(), err.line), (JobErrorKind::Value, "waypoints[1].blend", None));
+//! assert_eq!(
+//!     err.to_string(),
+//!     "waypoints[1].blend: the blend radius must be a finite number >= 0 (m), got -0.1"
+//! );
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! # Keys
 //!
 //! ```toml
@@ -51,14 +105,16 @@
 //! When `space = "joint"`, every joint needs a positive velocity, acceleration and jerk limit,
 //! from `[limits.joint]` or else from the robot file.
 
+mod builder;
+mod check;
 mod error;
-mod parse;
-mod raw;
+mod read;
 mod validate;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+pub use builder::JobBuilder;
 pub use error::{JobError, JobErrorKind};
 
 use trajgen_kinematics::description::{JointLimits, LoadOptions};
@@ -176,8 +232,29 @@ pub struct Event {
     pub name: String,
     /// When it fires.
     pub at: EventAt,
-    /// 1-based line in the job file.
+    /// 1-based line in the job file (0 for a job built in code).
     pub line: usize,
+}
+
+impl Event {
+    /// An event fired on arrival at its waypoint (`{ name = "..." }`).
+    pub fn arrival(name: impl Into<String>) -> Event {
+        Event {
+            name: name.into(),
+            at: EventAt::Arrival,
+            line: 0,
+        }
+    }
+
+    /// An event fired at `fraction` (in [0, 1]) of the segment leaving its waypoint
+    /// (`{ name = "...", fraction = f }`).
+    pub fn at_fraction(name: impl Into<String>, fraction: f64) -> Event {
+        Event {
+            name: name.into(),
+            at: EventAt::Fraction(fraction),
+            line: 0,
+        }
+    }
 }
 
 /// One `[[waypoints]]` entry.
@@ -193,8 +270,63 @@ pub struct Waypoint {
     pub transition: Transition,
     /// Events attached to this waypoint.
     pub events: Vec<Event>,
-    /// 1-based line of the waypoint in the job file.
+    /// 1-based line of the waypoint in the job file (0 for a job built in code).
     pub line: usize,
+}
+
+impl Waypoint {
+    /// A waypoint reaching `target`: no orientation, no blend (it stops there), a normal
+    /// transition and no events.
+    pub fn new(target: Target) -> Waypoint {
+        Waypoint {
+            target,
+            rpy: None,
+            blend: 0.0,
+            transition: Transition::Normal,
+            events: Vec::new(),
+            line: 0,
+        }
+    }
+
+    /// `position = [x, y, z]` (m).
+    pub fn position(p: [f64; 3]) -> Waypoint {
+        Waypoint::new(Target::Position(p))
+    }
+
+    /// `cylindrical = [r, phi, z]` (m, rad, m).
+    pub fn cylindrical(r: f64, phi: f64, z: f64) -> Waypoint {
+        Waypoint::new(Target::Cylindrical { r, phi, z })
+    }
+
+    /// `joints = [...]`: one value per joint (joint-space jobs).
+    pub fn joints(q: impl Into<Vec<f64>>) -> Waypoint {
+        Waypoint::new(Target::Joints(q.into()))
+    }
+
+    /// The same waypoint with `rpy = [roll, pitch, yaw]` (pose robots).
+    pub fn rpy(mut self, rpy: [f64; 3]) -> Waypoint {
+        self.rpy = Some(rpy);
+        self
+    }
+
+    /// The same waypoint with blend radius `radius` (m in Cartesian space, rad or m per joint
+    /// in joint space).
+    pub fn blend(mut self, radius: f64) -> Waypoint {
+        self.blend = radius;
+        self
+    }
+
+    /// The same waypoint passed with `transition`.
+    pub fn transition(mut self, transition: Transition) -> Waypoint {
+        self.transition = transition;
+        self
+    }
+
+    /// The same waypoint with one more event.
+    pub fn event(mut self, event: Event) -> Waypoint {
+        self.events.push(event);
+        self
+    }
 }
 
 /// The shape of a PCM path.
@@ -230,17 +362,29 @@ pub struct PathSpec {
     pub shape: PathShape,
     /// The other keys of `[path]` (shape parameters), unchecked for now.
     pub params: toml::Table,
-    /// 1-based line of `[path]`.
+    /// 1-based line of `[path]` (0 for a job built in code).
     pub line: usize,
+}
+
+impl PathSpec {
+    /// A path of `shape` with its parameters.
+    pub fn new(shape: PathShape, params: toml::Table) -> PathSpec {
+        PathSpec {
+            shape,
+            params,
+            line: 0,
+        }
+    }
 }
 
 /// A parsed and checked job.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Job {
-    /// The job file.
-    pub file: PathBuf,
-    /// The robot file, resolved against the job file's folder.
-    pub robot: PathBuf,
+    /// The job file; `None` for a job built in code.
+    pub file: Option<PathBuf>,
+    /// The robot file, resolved against the job file's folder (always given in a file); a job
+    /// built in code may name one, or leave it `None` and be planned with its robot directly.
+    pub robot: Option<PathBuf>,
     /// URDF tool link.
     pub tip: Option<String>,
     /// The planner.
@@ -262,7 +406,8 @@ pub struct Job {
     pub waypoints: Vec<Waypoint>,
     /// The PCM path.
     pub path: Option<PathSpec>,
-    /// 1-based line of every key read, by dotted key.
+    /// 1-based line of every key and array element read, by dotted key (empty for a job built
+    /// in code).
     lines: BTreeMap<String, usize>,
 }
 
@@ -282,11 +427,17 @@ impl Job {
         }
     }
 
+    /// A job built in code for `planner` (see the module documentation): Cartesian space,
+    /// 2000 Hz, seed 0, no limits, no waypoints until they are added.
+    pub fn builder(planner: PlannerKind) -> JobBuilder {
+        JobBuilder::new(planner)
+    }
+
     /// Read and check a job file (everything that needs no robot).
     pub fn from_file(path: &Path) -> Result<Job, JobError> {
         let bytes = std::fs::read(path).map_err(|e| {
             JobError::new(
-                path,
+                Some(path),
                 None,
                 "",
                 JobErrorKind::Io,
@@ -300,7 +451,7 @@ impl Job {
                 let text = String::from_utf8_lossy(e.as_bytes());
                 let line = error::line_of(&text, valid);
                 Err(JobError::new(
-                    path,
+                    Some(path),
                     Some(line),
                     "",
                     JobErrorKind::Syntax,
@@ -312,7 +463,7 @@ impl Job {
 
     /// Parse and check job text; `path` names the file in errors and anchors the robot path.
     pub fn parse_str(text: &str, path: &Path) -> Result<Job, JobError> {
-        parse::parse(text, path)
+        read::parse(text, path)
     }
 
     /// Read a job file, open its robot and check the job against the robot.
@@ -331,9 +482,33 @@ impl Job {
         }
     }
 
-    /// The 1-based line of a dotted key (as in [`JobError::key`]), if the job gives that key.
+    /// The 1-based line of a dotted key (as in [`JobError::key`]; array elements too, as in
+    /// `waypoints[1].joints[2]`), if the job file gives that key; `None` for a job built in code.
     pub fn line(&self, key: &str) -> Option<usize> {
         self.lines.get(key).copied()
+    }
+
+    /// The line of `key`, or of the array holding it (`limits.joint.velocity[1]` falls back to
+    /// `limits.joint.velocity`); never the line of an enclosing table.
+    fn line_near(&self, key: &str) -> Option<usize> {
+        let mut key = key;
+        loop {
+            if let Some(line) = self.line(key) {
+                return Some(line);
+            }
+            key = key.strip_suffix(']')?.rsplit_once('[')?.0;
+        }
+    }
+
+    /// An error at `key` of this job (with its file and, where it has one, the line).
+    fn error(&self, key: &str, kind: JobErrorKind, message: impl Into<String>) -> JobError {
+        JobError::new(
+            self.file.as_deref(),
+            self.line_near(key),
+            key,
+            kind,
+            message,
+        )
     }
 
     /// Every event with the index of its waypoint, in waypoint order.

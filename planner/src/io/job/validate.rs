@@ -7,14 +7,19 @@ use super::{Job, JobError, JobErrorKind, Space, Target};
 use crate::limits::{Limits, cartesian_value};
 
 impl Job {
-    fn error(&self, key: &str, kind: JobErrorKind, message: impl Into<String>) -> JobError {
-        JobError::new(&self.file, self.line(key), key, kind, message)
-    }
-
-    /// Open the job's robot file (with its `tip`).
+    /// Open the job's robot file (with its `tip`). A job built in code without a robot path is
+    /// a [`JobErrorKind::Missing`] error at `robot`: pass its robot to the planner directly.
     pub fn open_robot(&self) -> Result<RuntimeRobot, JobError> {
-        let is_dh = self
-            .robot
+        let Some(robot) = &self.robot else {
+            return Err(self.error(
+                "robot",
+                JobErrorKind::Missing,
+                "the job names no robot file: a job built in code is checked and planned with \
+                 its robot directly (Job::validate(&robot), plan(&job, &robot)), or give it one \
+                 with JobBuilder::robot",
+            ));
+        };
+        let is_dh = robot
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
         if is_dh && self.tip.is_some() {
@@ -24,11 +29,11 @@ impl Job {
                 "tip is for URDF robots only; a DH table ends at its tool frame",
             ));
         }
-        RuntimeRobot::from_file(&self.robot, &self.load_options()).map_err(|e| {
+        RuntimeRobot::from_file(robot, &self.load_options()).map_err(|e| {
             let mut err = self.error(
                 "robot",
                 JobErrorKind::Robot,
-                format!("cannot load the robot {}: {e}", self.robot.display()),
+                format!("cannot load the robot {}: {e}", robot.display()),
             );
             err.robot_error = Some(Box::new(e));
             err
@@ -132,10 +137,8 @@ impl Job {
                             None => "none".to_string(),
                             Some(v) => v.to_string(),
                         };
-                        return Err(JobError::new(
-                            &self.file,
-                            self.line(&key),
-                            format!("{key}[{j}]"),
+                        return Err(self.error(
+                            &format!("{key}[{j}]"),
                             JobErrorKind::Missing,
                             format!(
                                 "joint {} has no positive {name} limit (robot file: {what}); a \
