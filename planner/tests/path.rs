@@ -965,20 +965,63 @@ fn arc_length_of_irregular_paths_is_refused() {
     assert!((Cusp.length() - 1.0).abs() <= 1e-14);
 }
 
+/// Odd parameters give what the formulas give, never a made-up point: NaN in every position
+/// coordinate for `s = NaN`, no finite coordinate for `s = ±∞`, and for a huge finite `s` the
+/// analytic extrapolation (module docs), which may overflow to ±∞ but is never NaN.
 #[test]
-fn evaluation_never_panics_on_odd_parameters() {
-    let shapes: [&dyn Path; 4] = [
-        &Helix::thesis_6_1(),
-        &Spiral::thesis_6_5(),
-        &Line::thesis_6_2(),
-        &test_spline(SplineEnds::Natural),
+fn odd_parameters_give_nan_infinity_or_the_extrapolated_formula() {
+    let spline = test_spline(SplineEnds::Natural);
+    let shapes: [(&str, &dyn Path); 4] = [
+        ("helix", &Helix::thesis_6_1()),
+        ("spiral", &Spiral::thesis_6_5()),
+        ("line", &Line::thesis_6_2()),
+        ("spline", &spline),
     ];
-    for p in shapes {
-        for s in [f64::NAN, f64::INFINITY, -f64::INFINITY, -1e300, 1e300] {
-            let _ = p.point(s);
+    for (name, p) in shapes {
+        let at_nan = p.point(f64::NAN).p;
+        assert!(
+            at_nan.iter().all(|c| c.is_nan()),
+            "{name} at NaN: {at_nan:?}"
+        );
+        for s in [f64::INFINITY, -f64::INFINITY] {
+            let at = p.point(s).p;
+            assert!(at.iter().all(|c| !c.is_finite()), "{name} at {s}: {at:?}");
         }
-        // Analytic extrapolation: the helix formula holds beyond the ends.
+        for s in [-1e300, 1e300] {
+            let pt = p.point(s);
+            let levels = [pt.p, pt.ps, pt.pss, pt.psss];
+            assert!(
+                levels.iter().flatten().all(|c| !c.is_nan()),
+                "{name} at {s}: {pt:?}"
+            );
+        }
     }
+    for s in [-1e300, 1e300] {
+        // The line's formula P(s) = a + s·(b − a), exactly.
+        let line = Line::thesis_6_2().point(s);
+        assert_eq!(line.p, [0.4, -0.1 + s * 0.3, 0.3 + s * 0.2]);
+        assert_eq!(line.ps, [0.0, 0.3, 0.2]);
+        // The helix stays on its cylinder (radius 0.25 about the z axis) and rises linearly.
+        let h = Helix::thesis_6_1().point(s).p;
+        assert!(
+            (h[0].hypot(h[1]) - 0.25).abs() <= 1e-15,
+            "helix at {s}: {h:?}"
+        );
+        assert_eq!(h[2], 0.15 + (0.3585 - 0.15) * s);
+        // The spiral's radius grows as 0.05·s, in its plane z = 0.
+        let sp = Spiral::thesis_6_5().point(s).p;
+        assert!(
+            (sp[0].hypot(sp[1]) / (0.05 * s.abs()) - 1.0).abs() <= 1e-12,
+            "{sp:?}"
+        );
+        assert_eq!(sp[2], 0.0);
+        // The spline continues its end cubics (here overflowing to infinity).
+        let piece = if s < 0.0 { 0 } else { spline.pieces() - 1 };
+        let mut end = PathPoint::default();
+        spline.eval_piece(piece, s, &mut end);
+        assert_eq!(spline.point(s), end);
+    }
+    // Analytic extrapolation just outside [0, 1]: the helix formula holds beyond the ends.
     let h = Helix::thesis_6_1().point(1.25);
     assert!(dist(h.p, [0.0, 0.25, 0.15 + (0.3585 - 0.15) * 1.25]) <= 1e-15);
 }
