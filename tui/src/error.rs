@@ -1,4 +1,6 @@
-//! The two kinds of failure of the command line and their exit codes.
+//! The two kinds of failure of the command line and their exit codes: 2 only for a wrong
+//! command line, 1 for everything the files say (unreadable, malformed, or content that
+//! cannot be planned or is infeasible) and for failures of the terminal or the output.
 
 use std::fmt;
 use std::process::ExitCode;
@@ -6,9 +8,12 @@ use std::process::ExitCode;
 /// Why a command failed; printed to stderr as `error: MESSAGE`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Failure {
-    /// The command line is wrong (exit code 2).
+    /// The command line is wrong: a bad argument, an option that does not fit its file, an
+    /// output path that is refused (exit code 2).
     Usage(String),
-    /// A file cannot be read or is malformed, or the terminal failed (exit code 1).
+    /// A file cannot be read or is malformed, its content cannot be planned (an unreachable
+    /// target, waypoints that all coincide) or violates its limits, an output cannot be
+    /// written, or the terminal failed (exit code 1).
     File(String),
 }
 

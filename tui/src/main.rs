@@ -9,8 +9,9 @@
 //! * `trajtui check ROBOT traj.csv [--job JOB] [--json]` — the independent check (exit 1 on a
 //!   violation).
 //!
-//! Errors go to stderr as `error: MESSAGE`; the exit code is 2 for usage errors and 1 for
-//! unreadable or malformed files.
+//! Errors go to stderr as `error: MESSAGE`; the exit code is 2 only for a wrong command line
+//! (including a refused `-o` target) and 1 for everything else: unreadable or malformed files,
+//! jobs whose content cannot be planned, infeasible trajectories, failed writes.
 
 mod app;
 mod check;

@@ -1,13 +1,20 @@
 //! `trajtui plan`: plan a job headless, check it, write the CSV and print the summary.
+//!
+//! `-o traj.csv` writes two files as one result: the samples to `traj.csv` and the events to
+//! `traj.events.csv` (a header only when the job has no events), both prepared completely as
+//! temporary files before either is renamed into place; if the second rename fails the first
+//! is undone, so the pair on disk is always from one run. A target that is a symbolic link, a
+//! FIFO, a device or a directory, or that is the job or robot file itself, is refused before
+//! planning (a wrong command line, exit code 2).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 use trajgen::check::MaxRatio;
-use trajgen::io::csv::{write_atomic, write_csv_file};
+use trajgen::io::csv::{CsvWriter, check_target, commit_all, format_f64};
 use trajgen::io::job::Job;
-use trajgen::plan::{EventTime, plan};
+use trajgen::plan::{EventTime, Plan, plan};
 
 use crate::cli::PlanArgs;
 use crate::error::{Failure, written};
@@ -35,12 +42,97 @@ fn events_path(output: &Path) -> PathBuf {
     output.with_file_name(format!("{stem}.events.csv"))
 }
 
+/// The header of the events file.
+const EVENTS_HEADER: [&str; 4] = ["name", "waypoint", "time", "sample"];
+
+/// Whether `target` (which may not exist yet) is the file `input`: the same file (device and
+/// inode) if both exist, else the same canonical path.
+fn same_file(target: &Path, input: &Path) -> bool {
+    let Ok(input) = std::fs::canonicalize(input) else {
+        return false;
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let (Ok(a), Ok(b)) = (std::fs::metadata(target), std::fs::metadata(&input)) {
+            return (a.dev(), a.ino()) == (b.dev(), b.ino());
+        }
+    }
+    let folder = match target.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    match (std::fs::canonicalize(folder), target.file_name()) {
+        (Ok(folder), Some(name)) => folder.join(name) == input,
+        _ => false,
+    }
+}
+
+/// Check the targets of `-o` (the CSV and its events file) before planning: each must be a
+/// regular file or a new name, and neither the job nor its robot file. A refusal is a wrong
+/// command line.
+fn check_outputs(output: &Path, job: &Job, job_file: &Path) -> Result<PathBuf, Failure> {
+    let events = events_path(output);
+    for target in [output, events.as_path()] {
+        check_target(target)
+            .map_err(|e| Failure::Usage(format!("-o {}: {e}", output.display())))?;
+        let inputs = [
+            Some(("job", job_file)),
+            job.robot.as_deref().map(|r| ("robot", r)),
+        ];
+        for (what, input) in inputs.into_iter().flatten() {
+            if same_file(target, input) {
+                return Err(Failure::Usage(format!(
+                    "-o {}: {} is the {what} file {}; choose another output path",
+                    output.display(),
+                    target.display(),
+                    input.display()
+                )));
+            }
+        }
+    }
+    Ok(events)
+}
+
+/// Write the samples to `output` and the events to `events`, as one result (see the module
+/// documentation).
+fn write_outputs(result: &Plan, output: &Path, events: &Path) -> Result<(), Failure> {
+    let failed = |e: trajgen::io::csv::CsvError| Failure::File(e.to_string());
+    let mut csv = CsvWriter::for_samples(output, result.samples.dof(), result.samples.task())
+        .map_err(failed)?;
+    csv.write_samples(&result.samples).map_err(failed)?;
+    let mut ev = CsvWriter::create(events, &EVENTS_HEADER).map_err(failed)?;
+    let mut time = String::new();
+    for e in &result.events {
+        time.clear();
+        format_f64(&mut time, e.time);
+        let fields = [
+            e.name.clone(),
+            e.waypoint.to_string(),
+            time.clone(),
+            e.sample.to_string(),
+        ];
+        ev.write_record(&fields).map_err(failed)?;
+    }
+    commit_all(vec![
+        csv.finish().map_err(failed)?,
+        ev.finish().map_err(failed)?,
+    ])
+    .map_err(failed)
+}
+
 /// Run `trajtui plan`, writing the summary to `out`. An infeasible result is reported (with the
-/// worst sample) and ends with exit code 1; no CSV is written for it.
+/// worst sample) and ends with exit code 1; no CSV is written for it. A job that cannot be
+/// planned (an unreachable target, waypoints that all coincide) is exit code 1 too, like a
+/// malformed file; only a wrong command line (such as a refused `-o`) is 2.
 pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
     let (job, robot) = Job::load(&args.job).map_err(|e| Failure::File(e.to_string()))?;
+    let events = match &args.output {
+        Some(output) => Some(check_outputs(output, &job, &args.job)?),
+        None => None,
+    };
     let result =
-        plan(&job, &robot).map_err(|e| Failure::Usage(format!("{}: {e}", args.job.display())))?;
+        plan(&job, &robot).map_err(|e| Failure::File(format!("{}: {e}", args.job.display())))?;
     let summary = Summary {
         planner: result.planner.as_str(),
         duration: result.duration,
@@ -85,19 +177,8 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
             result.report
         )));
     }
-    if let Some(output) = &args.output {
-        write_csv_file(&result.samples, output).map_err(|e| Failure::File(e.to_string()))?;
-        if !result.events.is_empty() {
-            let path = events_path(output);
-            write_atomic(&path, |w| {
-                writeln!(w, "name,waypoint,time,sample")?;
-                for e in &result.events {
-                    writeln!(w, "{},{},{},{}", e.name, e.waypoint, e.time, e.sample)?;
-                }
-                Ok(())
-            })
-            .map_err(|e| Failure::File(e.to_string()))?;
-        }
+    if let (Some(output), Some(events)) = (&args.output, &events) {
+        write_outputs(&result, output, events)?;
     }
     Ok(())
 }

@@ -227,3 +227,251 @@ fn pick_and_place_lswb_plans_feasible_with_notes() {
     assert!(duration < 5.8325, "duration {duration}");
     assert!(s["notes"].is_array(), "{s}");
 }
+
+/// The files in `dir`, sorted.
+fn entries(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+fn read(path: &Path) -> String {
+    match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) => panic!("{}: {e}", path.display()),
+    }
+}
+
+fn write(path: &Path, text: &str) {
+    if let Err(e) = std::fs::write(path, text) {
+        panic!("{}: {e}", path.display());
+    }
+}
+
+/// The straight-line job (no events) in `dir`, with its robot path made absolute.
+fn line_job(dir: &Path) -> PathBuf {
+    let text = read(&root().join("robots/jobs/straight-line.toml")).replace(
+        "robot = \"../scorbot.toml\"",
+        &format!(
+            "robot = \"{}\"",
+            root().join("robots/scorbot.toml").display()
+        ),
+    );
+    let job = dir.join("line.toml");
+    write(&job, &text);
+    job
+}
+
+/// A job whose content cannot be planned is exit code 1 (like a malformed file), not 2: only
+/// a wrong command line is 2.
+#[test]
+fn unplannable_jobs_exit_1() {
+    let dir = scratch("unplannable");
+    let robot = root().join("robots/scorbot.toml");
+    let line = read(&line_job(&dir));
+    let cases = [
+        (
+            "coincide",
+            format!(
+                "robot = \"{}\"\nplanner = \"lswb\"\n[limits.cartesian]\nvelocity = 0.3\n\
+                 acceleration = 1.0\njerk = 5.0\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\n\
+                 [[waypoints]]\nposition = [0.4, 0.1, 0.3]\n",
+                robot.display()
+            ),
+            "coincide",
+        ),
+        (
+            "unreachable",
+            line.replace("position = [0.4, 0.2, 0.5]", "position = [4.0, 2.0, 5.0]"),
+            "out of reach",
+        ),
+    ];
+    for (name, text, words) in cases {
+        let job = dir.join(format!("{name}.toml"));
+        write(&job, &text);
+        let csv = dir.join(format!("{name}.csv"));
+        let o = trajtui(&["plan", &job.to_string_lossy(), "-o", &csv.to_string_lossy()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{name}: {err}");
+        assert!(
+            err.starts_with("error: ")
+                && err.contains(&format!("{name}.toml"))
+                && err.contains(words),
+            "{name}: {err}"
+        );
+        assert!(!csv.exists(), "{name}: wrote an output");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `-o` onto a FIFO, a device, a directory or a symbolic link (for the CSV or its events file)
+/// is a wrong command line: refused before planning, nothing replaced or written.
+#[cfg(unix)]
+#[test]
+fn output_onto_a_fifo_device_directory_or_link_is_refused() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = scratch("targets");
+    let job = line_job(&dir);
+    let job_arg = job.to_string_lossy().into_owned();
+    let fifo = dir.join("fifo.csv");
+    let made = Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo failed");
+    let real = dir.join("real.csv");
+    write(&real, "keep me");
+    let link = dir.join("link.csv");
+    if let Err(e) = std::os::unix::fs::symlink(&real, &link) {
+        panic!("{e}");
+    }
+    let sub = dir.join("sub.csv");
+    if let Err(e) = std::fs::create_dir(&sub) {
+        panic!("{e}");
+    }
+    // The events file of `pair.csv` is a FIFO: the pair is refused as a whole.
+    let pair_events = dir.join("pair.events.csv");
+    let made = Command::new("mkfifo").arg(&pair_events).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo failed");
+    let before = entries(&dir);
+    for (target, words) in [
+        (fifo.clone(), "FIFO"),
+        (PathBuf::from("/dev/null"), "character device"),
+        (sub.clone(), "directory"),
+        (link.clone(), "symbolic link"),
+        (
+            dir.join("pair.csv"),
+            "pair.events.csv: refusing to write: it is a FIFO",
+        ),
+    ] {
+        let o = trajtui(&["plan", &job_arg, "-o", &target.to_string_lossy()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{}: {err}", target.display());
+        assert!(
+            err.starts_with("error: -o ") && err.contains(words),
+            "{err}"
+        );
+        assert!(
+            o.stdout.is_empty(),
+            "planned anyway: {}",
+            String::from_utf8_lossy(&o.stdout)
+        );
+    }
+    assert_eq!(entries(&dir), before);
+    assert!(matches!(std::fs::symlink_metadata(&fifo), Ok(m) if m.file_type().is_fifo()));
+    assert!(matches!(std::fs::symlink_metadata(&link), Ok(m) if m.file_type().is_symlink()));
+    assert_eq!(read(&real), "keep me");
+    assert!(matches!(std::fs::metadata("/dev/null"), Ok(m) if m.file_type().is_char_device()));
+    // A folder that does not exist is a failed write (exit 1), not a wrong command line.
+    let missing = dir.join("no/such/folder/out.csv");
+    let o = trajtui(&["plan", &job_arg, "-o", &missing.to_string_lossy()]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `-o` naming the job or the robot file (however spelled, for the CSV or its events file) is
+/// refused, and the file is left as it was.
+#[test]
+fn output_onto_the_job_or_robot_file_is_refused() {
+    let dir = scratch("inputs");
+    let robot = dir.join("robot.toml");
+    write(&robot, &read(&root().join("robots/scorbot.toml")));
+    let text = read(&root().join("robots/jobs/straight-line.toml"))
+        .replace("robot = \"../scorbot.toml\"", "robot = \"robot.toml\"");
+    let job = dir.join("line.toml");
+    write(&job, &text);
+    // A job whose name is the events file of `-o out.csv`.
+    let events_job = dir.join("out.events.csv");
+    write(&events_job, &text);
+    let sub = dir.join("sub");
+    if let Err(e) = std::fs::create_dir(&sub) {
+        panic!("{e}");
+    }
+    let cases = [
+        (job.clone(), job.clone(), "the job file"),
+        (job.clone(), sub.join("../line.toml"), "the job file"),
+        (job.clone(), robot.clone(), "the robot file"),
+        (job.clone(), sub.join("../robot.toml"), "the robot file"),
+        (
+            events_job.clone(),
+            dir.join("out.csv"),
+            "out.events.csv is the job file",
+        ),
+    ];
+    for (job, output, words) in cases {
+        let o = trajtui(&[
+            "plan",
+            &job.to_string_lossy(),
+            "-o",
+            &output.to_string_lossy(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{}: {err}", output.display());
+        assert!(
+            err.starts_with("error: -o ") && err.contains(words),
+            "{err}"
+        );
+    }
+    assert_eq!(read(&job), text);
+    assert_eq!(read(&events_job), text);
+    assert_eq!(read(&robot), read(&root().join("robots/scorbot.toml")));
+    assert_eq!(
+        entries(&dir),
+        ["line.toml", "out.events.csv", "robot.toml", "sub"]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The CSV and its events file are one result: the events file is always written (a header
+/// only without events), so no stale events survive a later run; event names are CSV-quoted.
+#[test]
+fn the_events_file_always_comes_with_its_csv() {
+    let dir = scratch("events");
+    let csv = dir.join("traj.csv");
+    let events = dir.join("traj.events.csv");
+    let csv_arg = csv.to_string_lossy().into_owned();
+    // A run with events, whose names need quoting.
+    let text = read(&root().join("robots/jobs/ur5-joint-ptp.toml"))
+        .replace(
+            "robot = \"../ur5.urdf\"",
+            &format!("robot = \"{}\"", root().join("robots/ur5.urdf").display()),
+        )
+        .replace("name = \"approach\"", "name = 'approach, \"slow\"'");
+    let job = dir.join("ur5.toml");
+    write(&job, &text);
+    let o = trajtui(&["plan", &job.to_string_lossy(), "-o", &csv_arg, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = json(&o);
+    let first = &s["events"][0];
+    assert_eq!(first["name"], "approach, \"slow\"");
+    let lines: Vec<String> = read(&events).lines().map(str::to_string).collect();
+    assert_eq!(lines.len(), 3, "{lines:?}");
+    assert_eq!(lines[0], "name,waypoint,time,sample");
+    let time = first["time"].as_f64().unwrap_or(f64::NAN);
+    let sample = first["sample"].as_u64().unwrap_or(0);
+    assert_eq!(
+        lines[1],
+        format!("\"approach, \"\"slow\"\"\",1,{time},{sample}")
+    );
+    assert!(lines[2].starts_with("gripper_close,3,"), "{lines:?}");
+    // A later run without events over the same pair: the events file is rewritten, empty.
+    let o = trajtui(&["plan", &line_job(&dir).to_string_lossy(), "-o", &csv_arg]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(read(&events), "name,waypoint,time,sample\n");
+    assert!(
+        read(&csv).starts_with("t,q1,q2,q3,"),
+        "the CSV is the new run's"
+    );
+    assert_eq!(
+        entries(&dir),
+        ["line.toml", "traj.csv", "traj.events.csv", "ur5.toml"]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
