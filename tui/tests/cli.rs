@@ -380,7 +380,8 @@ fn a_job_file_shows_its_robot() {
     let robot = root().join("robots/scorbot.toml");
     let job = dir.join("job.toml");
     let text = format!(
-        "robot = {:?}\nplanner = \"lswb\"\n",
+        "robot = {:?}\nplanner = \"lswb\"\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n\
+         [[waypoints]]\nposition = [0.4, 0.2, 0.5]\n",
         robot.to_string_lossy()
     );
     assert!(std::fs::write(&job, text).is_ok());
@@ -392,4 +393,40 @@ fn a_job_file_shows_its_robot() {
         "{out}"
     );
     assert!(out.contains("tool position"), "{out}");
+}
+
+/// A job opened in the session is checked as `trajtui plan` checks it: a job that cannot be
+/// planned is refused with its file, line and key (exit 1), not shown as if it were fine.
+#[test]
+fn an_invalid_job_file_is_refused_with_exit_1() {
+    let dir = std::env::temp_dir().join(format!("trajtui-badjob-{}", std::process::id()));
+    assert!(std::fs::create_dir_all(&dir).is_ok());
+    let robot = root().join("robots/scorbot.toml");
+    for (name, rest, words) in [
+        (
+            "no-waypoints.toml",
+            "",
+            "waypoints: planner = \"lswb\" needs at least 2",
+        ),
+        (
+            "bad-blend.toml",
+            "[[waypoints]]\nposition = [0.4, -0.1, 0.3]\nblend = -1\n[[waypoints]]\nposition = [0.4, 0.2, 0.5]\n",
+            "bad-blend.toml:5: waypoints[0].blend: the blend radius must be",
+        ),
+        (
+            "pose.toml",
+            "[[waypoints]]\nposition = [0.4, -0.1, 0.3]\nrpy = [0, 0, 0]\n[[waypoints]]\nposition = [0.4, 0.2, 0.5]\n",
+            "pose.toml:5: waypoints[0].rpy: the robot's task is a position only",
+        ),
+    ] {
+        let job = dir.join(name);
+        let text = format!(
+            "robot = {:?}\nplanner = \"lswb\"\n{rest}",
+            robot.to_string_lossy()
+        );
+        assert!(std::fs::write(&job, text).is_ok());
+        let err = failing(&[&job.to_string_lossy()], 1);
+        assert!(err.contains(words), "{name}: {err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,10 +1,14 @@
 //! What `trajtui ROBOT_OR_JOB` opens: a robot file, or the robot of a job file.
 //!
-//! Job files (SPEC §3) are not planned yet: a `.toml` with a top-level `robot = "PATH"` key is
-//! taken as a job, and the session shows its robot (the path is relative to the job file; the
-//! job's `tip` key chooses the URDF tool link) with a notice that planning arrives later.
+//! A `.toml` with a top-level `robot = "PATH"` key is taken as a job (SPEC §3). It is read and
+//! checked against its robot like `trajtui plan` does ([`Job::load`]): a job with any problem is
+//! refused with its `file:line: key: message` (exit code 1). Planning in the session arrives
+//! later, so the session shows the job's robot (the path relative to the job file; the job's
+//! `tip` chooses the URDF tool link) with a notice that says so.
 
 use std::path::{Path, PathBuf};
+
+use trajgen::io::job::Job;
 
 use crate::error::Failure;
 
@@ -23,7 +27,7 @@ pub struct Target {
 }
 
 /// Decide what `path` names. A file that cannot be read or is not TOML is passed on as a robot
-/// file, so that the robot loader reports the problem with its line.
+/// file, so that the robot loader reports the problem with its line; a job is validated.
 pub fn resolve(path: &Path) -> Result<Target, Failure> {
     let robot_file = Target {
         robot: path.to_path_buf(),
@@ -43,32 +47,16 @@ pub fn resolve(path: &Path) -> Result<Target, Failure> {
     let Ok(table) = text.parse::<toml::Table>() else {
         return Ok(robot_file);
     };
-    let Some(robot) = table.get("robot") else {
+    if !table.contains_key("robot") {
         return Ok(robot_file);
-    };
-    let Some(robot) = robot.as_str() else {
-        return Err(Failure::File(format!(
-            "{}: `robot` must be the path of the robot file (relative to the job file), as a string",
-            path.display()
-        )));
-    };
-    let tip = match table.get("tip") {
-        None => None,
-        Some(tip) => Some(
-            tip.as_str()
-                .ok_or_else(|| {
-                    Failure::File(format!(
-                        "{}: `tip` must be a link name, as a string",
-                        path.display()
-                    ))
-                })?
-                .to_string(),
-        ),
-    };
-    let base = path.parent().unwrap_or(Path::new(""));
+    }
+    let (job, _) = Job::load(path).map_err(|e| Failure::File(e.to_string()))?;
+    let robot = job
+        .robot
+        .ok_or_else(|| Failure::File(format!("{}: the job names no robot file", path.display())))?;
     Ok(Target {
-        robot: base.join(robot),
-        tip,
+        robot,
+        tip: job.tip,
         notice: Some(JOB_NOTICE.to_string()),
     })
 }
@@ -85,19 +73,20 @@ mod tests {
         path
     }
 
+    fn robots() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots")
+    }
+
     #[test]
     fn a_job_names_its_robot_relative_to_itself() {
-        let job = write(
-            "job.toml",
-            "robot = \"../scorbot.toml\"\nplanner = \"lswb\"\ntip = \"tool0\"\n",
-        );
+        let job = robots().join("jobs/ur5-joint-ptp.toml");
         let Ok(t) = resolve(&job) else {
             panic!("job not resolved")
         };
         assert_eq!(
             t.robot,
             job.parent()
-                .map(|p| p.join("../scorbot.toml"))
+                .map(|p| p.join("../ur5.urdf"))
                 .unwrap_or_default()
         );
         assert_eq!(t.tip.as_deref(), Some("tool0"));
@@ -123,6 +112,42 @@ mod tests {
         let missing = Path::new("no/such/file.toml");
         assert!(matches!(resolve(missing), Ok(Target { notice: None, .. })));
         let bad = write("bad-job.toml", "robot = 3\n");
-        assert!(matches!(resolve(&bad), Err(Failure::File(m)) if m.contains("`robot`")));
+        assert!(
+            matches!(resolve(&bad), Err(Failure::File(m)) if m.contains("bad-job.toml:1: robot: expected a string"))
+        );
+    }
+
+    #[test]
+    fn a_job_is_validated_before_its_robot_is_shown() {
+        let scorbot = robots().join("scorbot.toml");
+        let body =
+            |rest: &str| format!("robot = {:?}\nplanner = \"ptp\"\n{rest}", scorbot.display());
+        // No waypoints, a key with a typo, a joint target outside the robot's limits.
+        for (name, text, words) in [
+            (
+                "no-waypoints.toml",
+                body(""),
+                "waypoints: planner = \"ptp\" needs at least 2",
+            ),
+            (
+                "typo.toml",
+                body("sample_rat = 100\n"),
+                "typo.toml:3: sample_rat: unknown field `sample_rat`",
+            ),
+            (
+                "outside.toml",
+                body(
+                    "space = \"joint\"\n[[waypoints]]\njoints = [0.0, 0.0, 0.0]\n\
+                     [[waypoints]]\njoints = [0.0, 1.0, 0.0]\n",
+                ),
+                "outside.toml:7: waypoints[1].joints: joint 2 value 1 is outside",
+            ),
+        ] {
+            let job = write(name, &text);
+            match resolve(&job) {
+                Err(Failure::File(m)) => assert!(m.contains(words), "{name}: {m}"),
+                other => panic!("{name}: {other:?}"),
+            }
+        }
     }
 }
