@@ -284,12 +284,42 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
             },
         };
         if depth == 0 || h == 0.0 {
-            return Err(failure);
+            return Err(self.root_cause(curve, from, h, failure));
         }
         let mid = self.advance(curve, from, from.s + 0.5 * h, depth - 1)?;
         self.advance(curve, &mid, u, depth - 1)
     }
+
+    /// A branch flip where the curve is about to leave the workspace (the branches of an arm
+    /// meet at its boundary) is reported as what it is: the first target a little further on
+    /// that no configuration reaches. Probes [`LOOK_AHEAD`] intervals of length `h` past
+    /// `from` (seeded from `from`); any other failure is returned as it is.
+    fn root_cause<C: TaskCurve + ?Sized>(
+        &mut self,
+        curve: &C,
+        from: &JointPathPoint,
+        h: f64,
+        failure: GridError,
+    ) -> GridError {
+        if !matches!(failure, GridError::BranchFlip { .. }) {
+            return failure;
+        }
+        let mut probe = JointPathPoint::new(from.q.len());
+        for k in 1..=LOOK_AHEAD {
+            let u = from.s + k as f64 * h;
+            if let Err(error @ PathIkError::Ik { .. }) = self.solve(curve, u, &from.q, &mut probe) {
+                return GridError::Path {
+                    error,
+                    target: self.point.value().to_vec(),
+                };
+            }
+        }
+        failure
+    }
 }
+
+/// Intervals probed past a branch flip for a target out of reach ([`GridSolver::root_cause`]).
+const LOOK_AHEAD: usize = 64;
 
 /// A joint that fails the branch guard on an interval.
 struct Guard {

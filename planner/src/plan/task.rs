@@ -156,7 +156,7 @@ pub(crate) fn waypoint_key(job: &Job, i: usize) -> String {
 
 /// Fill in the file and line of `error` from the job, and the key if it has none.
 pub(crate) fn locate(job: &Job, mut error: PlanError) -> PlanError {
-    error.file = Some(job.file.clone());
+    error.file = job.file.clone();
     if error.line.is_none() && !error.key.is_empty() {
         // The key's own line, else the line of the table it belongs to.
         let table = error.key.split('.').next().unwrap_or("");
