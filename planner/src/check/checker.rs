@@ -39,8 +39,8 @@ pub struct Checker {
     options: CheckOptions,
     names: Vec<String>,
     rows: usize,
-    first_t: f64,
-    last_t: f64,
+    /// Times of the first and the last well-formed row.
+    span: Option<(f64, f64)>,
     structure: Structure,
     joints: Vec<Joint>,
     task: Option<Task>,
@@ -114,8 +114,7 @@ impl Checker {
                 .map(|c| Task::new(1 + 4 * dof + task_names.len(), task_names, c)),
             names,
             rows: 0,
-            first_t: 0.0,
-            last_t: 0.0,
+            span: None,
             joints,
             window: Window::default(),
             viol,
@@ -146,10 +145,7 @@ impl Checker {
             return;
         }
         let t = row[0];
-        if k == 0 {
-            self.first_t = t;
-        }
-        self.last_t = t;
+        self.span = Some((self.span.map_or(t, |s| s.0), t));
         for joint in &mut self.joints {
             joint.row(k, row, &mut self.viol, &self.options);
         }
@@ -233,11 +229,7 @@ impl Checker {
         let violations = viol.into_sorted();
         CheckReport {
             samples: self.rows,
-            duration: if self.rows == 0 {
-                0.0
-            } else {
-                self.last_t - self.first_t
-            },
+            duration: self.span.map_or(0.0, |(first, last)| last - first),
             max_ratio,
             feasible: violations.is_empty(),
             worst,

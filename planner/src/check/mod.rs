@@ -45,8 +45,8 @@
 //! On an interval the columns are tied to the jerk `j(s)` between the samples by Taylor's theorem
 //! with integral remainder (`s` from `t₀`): `qdd₁ − qdd₀ = ∫ j`, `qd₁ − qd₀ − h·qdd₀ =
 //! ∫ (h − s) j`, `q₁ − q₀ − h·qd₀ − h²qdd₀/2 = ∫ (h − s)²/2 · j`. Four residuals combine these so
-//! that a constant jerk (and for the first three a linear one) drops out exactly; written with
-//! the jerk's steps `dj(σ)` at the times `σ` of the interval, each is `∫ K(σ) dj(σ)` for a kernel
+//! that a constant jerk drops out of each exactly (a linear one out of all but `S₁`); written
+//! with the jerk's steps `dj(σ)` at the times `σ` of the interval, each is `∫ K(σ) dj(σ)` for a kernel
 //! `K`:
 //!
 //! * `S₂ = Δq − h(qd₀ + qd₁)/2 + h²(qdd₁ − qdd₀)/12`, `K₂(σ) = u(2u − h)(u − h)/12` with
@@ -86,9 +86,9 @@
 //! column checked against the integral of the ones after it). A sample whose two intervals both
 //! break the same bound is reported once, with the better of the two; an interval that breaks a
 //! sound bound alone is reported at its last sample. The severity of a sound-bound violation is
-//! mismatch / allowed; that of a sampled-jerk violation is its mismatch over the sound bound of
-//! its level (below 1: a jerk pulse between the samples could have made it, the sampled jerk
-//! says none did).
+//! mismatch / allowed; that of a sampled-jerk violation is its mismatch over the mismatch the
+//! sound bound of its level allows (below 1: a jerk pulse between the samples could have made
+//! it, the sampled jerk says none did).
 //!
 //! # Allowances
 //!
