@@ -442,7 +442,7 @@ impl Joint {
                     )
                 } else {
                     format!(
-                        "sample {index} (t = {time} s): {checked} does not integrate {from} on either interval next to it ({ta} s to {tb} s) as the sampled jerk allows: residual {residual}, {value} beyond a monotone jerk between the samples > tolerance {limit}"
+                        "sample {index} (t = {time} s): {checked} does not integrate {from} on either interval next to it ({ta} s to {tb} s) as the sampled jerk allows: residual {residual}, {value} beyond a monotone jerk between the samples > tolerance {limit} (only a jerk reversing within a period on both sides would explain it)"
                     )
                 }
             },

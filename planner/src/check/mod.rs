@@ -77,7 +77,10 @@
 //! goes up and down within one interval (a jerk phase shorter than `h` between phases of the other
 //! sense), so a sample is reported only when **both** intervals next to it break their
 //! sampled-jerk bound: a lone short pulse is accepted (the sound bounds still hold it), and only
-//! a sample whose two intervals both hold such a pulse can be reported falsely. The first and
+//! a sample whose two intervals both hold such a pulse can be reported falsely — in practice a
+//! motion whose jerk phases are all shorter than a period, such as a move of less than about
+//! `J·h³` (6·10⁻⁹ rad for `J = 50` at 2 kHz) or a velocity change below `J·h²`; sample it
+//! faster. The first and
 //! last sample of a run have one interval and are judged by the sound bounds alone. Where the
 //! jerk is constant, these bounds find a velocity error of one sample down to about
 //! `tol·J·h²/4` (`3·10⁻¹²` rad/s for `J = 50` at 2 kHz).
