@@ -78,9 +78,9 @@
 //! sense), so a sample is reported only when **both** intervals next to it break their
 //! sampled-jerk bound: a lone short pulse is accepted (the sound bounds still hold it), and only
 //! a sample whose two intervals both hold such a pulse can be reported falsely — in practice a
-//! motion whose jerk phases are all shorter than a period, such as a move of less than about
-//! `J·h³` (6·10⁻⁹ rad for `J = 50` at 2 kHz) or a velocity change below `J·h²`; sample it
-//! faster. The first and
+//! motion whose jerk phases are all shorter than a period: a rest-to-rest move of less than a
+//! few `J·h³` (`J·h³ = 6·10⁻⁹` rad for `J = 50` at 2 kHz), a velocity change of less than a few
+//! `J·h²` (`1.25·10⁻⁵` rad/s); sample such a motion faster. The first and
 //! last sample of a run have one interval and are judged by the sound bounds alone. Where the
 //! jerk is constant, these bounds find a velocity error of one sample down to about
 //! `tol·J·h²/4` (`3·10⁻¹²` rad/s for `J = 50` at 2 kHz).
