@@ -287,8 +287,8 @@ fn joint_table<T: Trajectory>(traj: &T, from: f64, to: f64) -> Result<SampleTabl
 /// t ≈ 2327.65 s a position residual sits at its Taylor bound (the jerk at its limit on both
 /// sides) and the sample times' rounding, of order ε·t ≈ 5e-13 s, pushes it 1.2e-5 of the bound
 /// over a tolerance that ignored t. The 20 s around it (40 000 samples, to keep the test short)
-/// pass with every ratio ≤ 1 (to rounding); a 1e-7 relative error of one sample of `q`, and of one of `qd`,
-/// is still found there.
+/// pass with every ratio ≤ 1 (to rounding); a 1e-7 relative error of one sample of `q`, and of
+/// one of `qd`, is still found there.
 #[test]
 fn a_long_joint_lswb_passes_and_a_tiny_error_of_one_sample_is_still_found() -> TestResult {
     let scorbot = robot("scorbot.toml")?;

@@ -46,8 +46,8 @@
 //! with integral remainder (`s` from `t₀`): `qdd₁ − qdd₀ = ∫ j`, `qd₁ − qd₀ − h·qdd₀ =
 //! ∫ (h − s) j`, `q₁ − q₀ − h·qd₀ − h²qdd₀/2 = ∫ (h − s)²/2 · j`. Four residuals combine these so
 //! that a constant jerk drops out of each exactly (a linear one out of all but `S₁`); written
-//! with the jerk's steps `dj(σ)` at the times `σ` of the interval, each is `∫ K(σ) dj(σ)` for a kernel
-//! `K`:
+//! with the changes `dj(σ)` of the jerk at the times `σ` of the interval (its steps, or `j'dσ`),
+//! each is `∫ K(σ) dj(σ)` for a kernel `K`:
 //!
 //! * `S₂ = Δq − h(qd₀ + qd₁)/2 + h²(qdd₁ − qdd₀)/12`, `K₂(σ) = u(2u − h)(u − h)/12` with
 //!   `u = h − σ` (a cubic with zeros at `0, h/2, h` and extremes `±(√3/216)·h³`);
@@ -80,10 +80,10 @@
 //! a sample whose two intervals both hold such a pulse can be reported falsely — in practice a
 //! motion whose jerk phases are all shorter than a period: a rest-to-rest move of less than a
 //! few `J·h³` (`J·h³ = 6·10⁻⁹` rad for `J = 50` at 2 kHz), a velocity change of less than a few
-//! `J·h²` (`1.25·10⁻⁵` rad/s); sample such a motion faster. The first and
-//! last sample of a run have one interval and are judged by the sound bounds alone. Where the
-//! jerk is constant, these bounds find a velocity error of one sample down to about
-//! `tol·J·h²/4` (`3·10⁻¹²` rad/s for `J = 50` at 2 kHz).
+//! `J·h²` (`1.25·10⁻⁵` rad/s); sample such a motion faster. The first and last sample of a run
+//! have one interval and are judged by the sound bounds alone. Where the jerk is constant, these
+//! bounds find a velocity error of one sample down to about `tol·J·h²/4` (`3·10⁻¹²` rad/s for
+//! `J = 50` at 2 kHz).
 //!
 //! `S₂` is reported on the `qd` column, `S₁` and `T₁` on `qdd`, `T₀` on `qddd` (the derivative
 //! column checked against the integral of the ones after it). A sample whose two intervals both

@@ -111,9 +111,9 @@ pub struct Violation {
     pub message: String,
 }
 
-/// The result of [`check`](super::check) or [`Checker::finish`](super::Checker::finish). Serializes as
-/// `{"samples", "duration", "max_ratio": {…six ratios…}, "feasible", "worst", "joints", "axes",
-/// "violations"}`; its `Display` names the worst violation.
+/// The result of [`check`](super::check) or [`Checker::finish`](super::Checker::finish).
+/// Serializes as `{"samples", "duration", "max_ratio": {…six ratios…}, "feasible", "worst",
+/// "joints", "axes", "violations"}`; its `Display` names the worst violation.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct CheckReport {
     /// Number of samples.
