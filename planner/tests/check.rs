@@ -10,7 +10,7 @@ use trajgen::io::csv::{SampleTable, column_names};
 use trajgen::io::job::Job;
 use trajgen::limits::{CartesianLimits, JointLimits, Limits};
 use trajgen::lswb::{JointLswb, LswbWaypoint, Transition};
-use trajgen::plan::{check_limits, plan};
+use trajgen::plan::{PlanOptions, check_limits, plan};
 use trajgen::trajectory::{DEFAULT_SAMPLE_RATE, JointRows, Trajectory, sample_times};
 use trajgen::{LoadOptions, RuntimeRobot};
 
@@ -271,7 +271,12 @@ fn joint_table<T: Trajectory>(traj: &T, from: f64, to: f64) -> Result<SampleTabl
     let rows = times.len();
     let mut cols = [(); 4].map(|_| vec![0.0; rows * n]);
     let [q, qd, qdd, qddd] = &mut cols;
-    traj.joint_states(&times, &mut JointRows { q, qd, qdd, qddd });
+    traj.joint_states(
+        &times,
+        &mut traj.scratch(),
+        &mut JointRows { q, qd, qdd, qddd },
+    )
+    .map_err(|e| e.to_string())?;
     let mut data = Vec::with_capacity(rows * (1 + 4 * n));
     for (k, t) in times.iter().enumerate() {
         data.push(*t);
@@ -363,8 +368,8 @@ fn streaming_check_equals_the_table_check_on_the_bundled_jobs() -> TestResult {
         let job = Job::from_file(&jobs.join(format!("{name}.toml")))?;
         let robot = job.open_robot()?;
         job.validate(&robot)?;
-        let planned = plan(&job, &robot)?;
-        let s = &planned.samples;
+        let planned = plan(&job, &robot, &PlanOptions::default())?;
+        let s = planned.samples().ok_or("no samples kept")?;
         let limits = check_limits(&job, &robot);
         let table = SampleTable::from_samples(s);
         let from_table = check(&table, &limits, &defaults());
@@ -385,7 +390,9 @@ fn streaming_check_equals_the_table_check_on_the_bundled_jobs() -> TestResult {
         assert_eq!(checker.samples(), s.len());
         let streamed = checker.finish();
         assert_eq!(streamed, from_table, "{name}");
-        assert_eq!(streamed, planned.report, "{name}");
+        // The plan's own verdict rests on these rows and more (a densified grid).
+        assert!(planned.report.feasible, "{name}: {}", planned.report);
+        assert!(planned.verified_rows >= s.len(), "{name}");
         assert!(streamed.feasible, "{name}: {streamed}");
     }
     Ok(())

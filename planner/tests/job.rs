@@ -955,7 +955,10 @@ fn a_built_job_equals_its_file_and_plans_the_same() -> TestResult {
     // Its robot is passed directly: checked and planned exactly as the file.
     built.validate(&robot)?;
     let options = trajgen::plan::PlanOptions::default();
-    let (a, b) = (plan(&built, &robot, &options)?, plan(&file_job, &robot, &options)?);
+    let (a, b) = (
+        plan(&built, &robot, &options)?,
+        plan(&file_job, &robot, &options)?,
+    );
     assert_eq!((a.duration, a.sample_count), (b.duration, b.sample_count));
     assert_eq!(a.events, b.events);
     // Without a robot path there is nothing to open.

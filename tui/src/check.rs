@@ -2,8 +2,8 @@
 
 use std::io::Write;
 
-use trajgen::check::{CheckOptions, check};
-use trajgen::io::csv::read_csv;
+use trajgen::check::{CheckOptions, Checker};
+use trajgen::io::csv::CsvReader;
 use trajgen::io::job::Job;
 use trajgen::limits::Limits;
 
@@ -23,8 +23,18 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<(), Failure> {
         }
         None => Limits::from_robot(&robot),
     };
-    let table = read_csv(&args.csv).map_err(|e| Failure::File(e.to_string()))?;
-    let report = check(&table, &limits, &CheckOptions::default());
+    // Row by row: a CSV of any length is checked in constant memory.
+    let failed = |e: trajgen::io::csv::CsvError| Failure::File(e.to_string());
+    let mut reader = CsvReader::open(&args.csv).map_err(failed)?;
+    let dof = reader.dof();
+    let names: Vec<String> = reader.header()[1 + 4 * dof..].to_vec();
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let mut checker = Checker::new(dof, &names, &limits, &CheckOptions::default());
+    let mut row = Vec::with_capacity(reader.width());
+    while reader.read_row(&mut row).map_err(failed)?.is_some() {
+        checker.push(&row);
+    }
+    let report = checker.finish();
     let text = if args.json {
         serde_json::to_string(&report).map_err(|e| Failure::File(e.to_string()))?
     } else {

@@ -16,8 +16,8 @@
 //! [`PlanOptions::keep_samples`].
 
 use crate::Kinematics;
-use crate::check::{CheckReport, check};
-use crate::io::csv::{SampleTable, column_names, task_column_names};
+use crate::check::{CheckReport, Checker};
+use crate::io::csv::task_column_names;
 use crate::limits::Limits;
 use crate::trajectory::{SampleGrid, Samples, Trajectory, sample_at};
 
@@ -142,9 +142,8 @@ where
     let keep = grid.len() <= options.keep_samples;
     let (dof, task) = (robot.dof(), robot.task());
     let mut kept = keep.then(|| Samples::empty(dof, task));
-    let header = column_names(dof, task_column_names(task));
-    let mut table = Vec::with_capacity(rows.len() * header.len());
-    let mut row = Vec::with_capacity(header.len());
+    let mut checker = Checker::new(dof, task_column_names(task), limits, &options.check);
+    let mut row = Vec::with_capacity(1 + 4 * dof + task.dim());
     let blocks = rows.len().div_ceil(ROWS_PER_BLOCK).max(1);
     for (b, block) in rows.chunks(ROWS_PER_BLOCK).enumerate() {
         if options.cancelled() {
@@ -157,7 +156,7 @@ where
         let samples = sample_at(traj, robot, times).map_err(sampling)?;
         for k in 0..samples.len() {
             samples.row_into(k, &mut row);
-            table.extend_from_slice(&row);
+            checker.push(&row);
         }
         if let Some(kept) = &mut kept {
             kept.append(
@@ -171,15 +170,8 @@ where
         }
         options.report(Stage::Verifying, (b + 1) as f64 / blocks as f64);
     }
-    let table = SampleTable::new(header, table).ok_or_else(|| {
-        PlanError::new(
-            PlanErrorKind::Sampling,
-            "the verification rows do not form a sample table",
-        )
-    })?;
-    let report = check(&table, limits, &options.check);
     Ok(Verified {
-        report,
+        report: checker.finish(),
         samples: kept,
         grid_len: grid.len(),
         rows: rows.len(),
