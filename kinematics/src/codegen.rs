@@ -101,6 +101,7 @@ pub fn robot_tokens(desc: &RobotDescription, options: &CodegenOptions) -> TokenS
         let (v, a, jk) = (opt(l.velocity), opt(l.acceleration), opt(l.jerk));
         quote!(#krate::kinematics::description::JointLimits { position: #position, velocity: #v, acceleration: #a, jerk: #jk })
     });
+    let joint_names = desc.joints.iter().map(|j| j.name.as_str());
     let home = match &desc.home {
         Some(h) => {
             let values = h.iter().map(|&v| signed_lit(v));
@@ -185,6 +186,8 @@ pub fn robot_tokens(desc: &RobotDescription, options: &CodegenOptions) -> TokenS
             pub const OUTPUT_LEN: [usize; 4] = [#(#length_lits),*];
             /// Joint limits from the description.
             pub const JOINT_LIMITS: [#krate::kinematics::description::JointLimits; #n] = [#(#limits),*];
+            /// Joint names from the description.
+            pub const JOINT_NAMES: [&'static str; #n] = [#(#joint_names),*];
             /// Home configuration from the description (`home = [...]`), if it gives one.
             pub const HOME: ::core::option::Option<[f64; #n]> = #home;
 
@@ -216,6 +219,10 @@ pub fn robot_tokens(desc: &RobotDescription, options: &CodegenOptions) -> TokenS
 
             fn joint_limits(&self) -> &[#krate::kinematics::description::JointLimits] {
                 &Self::JOINT_LIMITS
+            }
+
+            fn joint_name(&self, j: usize) -> &str {
+                Self::JOINT_NAMES[j]
             }
 
             fn cartesian_limits(&self) -> ::core::option::Option<&#krate::kinematics::description::CartesianLimits> {

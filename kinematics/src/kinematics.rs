@@ -219,6 +219,12 @@ pub trait Kinematics: Sync {
     /// Joint limits from the robot file, one entry per joint.
     fn joint_limits(&self) -> &[JointLimits];
 
+    /// The name of joint `j` (0-based) in the robot file (`q1`, `q2`, … where it gives none).
+    ///
+    /// # Panics
+    /// If `j >= self.dof()`.
+    fn joint_name(&self, j: usize) -> &str;
+
     /// Default Cartesian (process) limits from the robot file, if it gives them.
     fn cartesian_limits(&self) -> Option<&CartesianLimits> {
         None

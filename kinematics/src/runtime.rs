@@ -95,6 +95,10 @@ impl Kinematics for RuntimeRobot {
         &self.limits
     }
 
+    fn joint_name(&self, j: usize) -> &str {
+        &self.description.joints[j].name
+    }
+
     fn cartesian_limits(&self) -> Option<&CartesianLimits> {
         self.description.cartesian_limits.as_ref()
     }

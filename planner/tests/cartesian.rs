@@ -281,7 +281,8 @@ fn unreachable_targets_are_clear_errors_and_repeated_waypoints_merge() -> TestRe
     let (job, robot) = Job::load(&through)?;
     let e = plan_failure(plan(&job, &robot, &PlanOptions::default()))?;
     eprintln!("unreachable region: {e}");
-    assert_eq!(e.kind, PlanErrorKind::Unreachable);
+    // Reachable only with the elbow past its range, on every branch the planner tries.
+    assert_eq!(e.kind, PlanErrorKind::JointRange);
     assert_eq!(e.key, "waypoints[2].position", "{e}");
     assert!(e.to_string().contains("from waypoints[1]"), "{e}");
     // Zero length: merged, with a note.

@@ -76,6 +76,9 @@ pub(super) struct Task {
     unwrapped: Vec<Option<(f64, f64)>>,
     /// Time and task coordinates of the row before the newest (scratch).
     prev: Vec<f64>,
+    /// The largest distance of the tool point from the origin (or |coordinate|) seen so far,
+    /// per coordinate: the scale of the arithmetic a coordinate came out of.
+    seen: Vec<f64>,
 }
 
 impl Task {
@@ -112,6 +115,7 @@ impl Task {
             axes,
             unwrapped: vec![None; m],
             prev: Vec::with_capacity(m + 1),
+            seen: vec![0.0; m],
         }
     }
 
@@ -162,7 +166,11 @@ impl Task {
                 (Coordinate::Angle, _) => x.abs().max(std::f64::consts::PI),
                 _ => x.abs(),
             };
-            row.push(TASK_ROUNDING * EPS * scale);
+            // A coordinate near 0 still carries the rounding of the larger numbers it was
+            // computed from (a tool arriving at the origin: start + u·r): the scale is the
+            // largest seen so far, never the table's derivatives.
+            self.seen[i] = self.seen[i].max(scale);
+            row.push(TASK_ROUNDING * EPS * self.seen[i]);
         }
         let t = row[0];
         for i in 0..m {

@@ -128,10 +128,11 @@
 //! stencil, for any spacing, so it never exceeds the true maximum there: a ratio above 1 is a
 //! real violation up to rounding. To keep rounding from raising a ratio, the magnitude is
 //! lowered by the stencil's own error bound before dividing by the limit. Each position is taken
-//! to be off by `ρᵢ = 32ε·sᵢ + 2v̂·2ε|tᵢ|`: `sᵢ` is the distance of the tool point from the origin,
-//! `‖(x, y, z)‖ᵢ`, for `x, y, z` (forward kinematics and inverse-kinematics residuals are errors
-//! of the tool point, whatever one coordinate's size), `max(|θᵢ|, π)` for an angle, `|xᵢ|`
-//! otherwise; `v̂` is the stencil's largest secant, doubled to bound the velocity at its samples,
+//! to be off by `ρᵢ = 32ε·sᵢ + 2v̂·2ε|tᵢ|`: `sᵢ` is the largest distance of the tool point from
+//! the origin, `‖(x, y, z)‖`, seen up to row `i`, for `x, y, z` (forward kinematics and
+//! inverse-kinematics residuals are errors of the tool point, whatever one coordinate's size, and
+//! a tool arriving at the origin still carries the rounding of the coordinates it came from),
+//! `max(|θ|, π)` likewise for an angle, `|x|` likewise otherwise; `v̂` is the stencil's largest secant, doubled to bound the velocity at its samples,
 //! times the time error. The error is propagated through the stencil's own differences:
 //! `e_v = (ρ₀ + ρ₁)/h + ε|v|`, `e_a = 2(e_v + e_v')/(t₂ − t₀) + 2ε|a|`,
 //! `e_j = 3(e_a + e_a')/(t₃ − t₀) + 2ε|j|` (`8ρ/h³` for even spacing), so a short interval raises

@@ -16,8 +16,10 @@ pub enum PlanErrorKind {
     MissingLimit,
     /// Every waypoint coincides: there is nothing to travel.
     Coincident,
-    /// No joint configuration reaches a target (out of reach, or only outside a joint's range).
+    /// No joint configuration reaches a target: it is out of the arm's reach.
     Unreachable,
+    /// A target is reachable only with a joint outside its range (on every branch tried).
+    JointRange,
     /// The arm is singular where the motion needs it to move (or stop).
     Singular,
     /// Inverse kinematics would have to change branch along the motion.

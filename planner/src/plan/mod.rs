@@ -35,6 +35,7 @@ mod error;
 mod events;
 mod motion;
 mod options;
+mod start;
 mod task;
 mod verify;
 
@@ -44,10 +45,11 @@ pub use error::{PlanError, PlanErrorKind};
 pub use events::EventTime;
 pub use motion::{Motion, MotionScratch};
 pub use options::{PlanOptions, Progress, ProgressFn, Stage};
+pub use start::BRANCH_SEEDS;
 pub use verify::{MIN_ROWS, SHORTEST_PHASE};
 
 use crate::check::{CheckReport, ViolationKind};
-use crate::ik::{GridError, IkSettings, PathIkError};
+use crate::ik::{GridError, IkFailure, IkSettings, IkTarget, PathIkError};
 use crate::io::job::{Job, PlannerKind, Space, Target};
 use crate::limits::{CartesianLimits, JointLimits, Limits, expand_cartesian};
 use crate::lswb::{
@@ -171,7 +173,9 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
     let motion = match (job.planner, job.space) {
         (PlannerKind::Ptp, Space::Joint) => Motion::JointPtp(joint_ptp(job, &prepared, &limits)?),
         (PlannerKind::Ptp, Space::Cartesian) => {
-            Motion::CartesianPtp(Box::new(cartesian_ptp(job, robot, &prepared, &limits)?))
+            let (ptp, start_notes) = cartesian_ptp(job, robot, &prepared, &limits, options)?;
+            notes.extend(start_notes);
+            Motion::CartesianPtp(Box::new(ptp))
         }
         (PlannerKind::Lswb, Space::Joint) => {
             let motion = joint_lswb_motion(job, &prepared, &limits)?;
@@ -185,7 +189,8 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
             Motion::JointLswb(Box::new(motion))
         }
         (PlannerKind::Lswb, Space::Cartesian) => {
-            let f = cartesian_fit(job, robot, &prepared, &limits)?;
+            let (f, start_notes) = cartesian_fit(job, robot, &prepared, &limits, options)?;
+            notes.extend(start_notes);
             let traj = f.trajectory().map_err(|e| lswb_error(job, &prepared, e))?;
             fit = Some(f);
             Motion::CartesianLswb(Box::new(traj))
@@ -421,12 +426,12 @@ fn required_cartesian(limits: &Limits, dim: usize) -> Result<CartesianLimits, Pl
 }
 
 /// The configuration inverse kinematics starts from: `start_joints`, else the robot's `home`,
-/// else every joint at 0 moved into its position limits.
+/// else the documented non-singular default ([`start::default_start`]).
 fn start_configuration<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Vec<f64> {
     match (&job.start_joints, robot.home()) {
         (Some(q), _) => q.clone(),
         (None, Some(home)) => home.to_vec(),
-        (None, None) => job.start_configuration(robot.joint_limits()),
+        (None, None) => start::default_start(job, robot),
     }
 }
 
@@ -440,6 +445,9 @@ fn motion_error(
     e: &MotionError,
 ) -> PlanError {
     let kind = match e {
+        MotionError::Ik { error, .. } if matches!(error.reason, IkFailure::JointLimit { .. }) => {
+            PlanErrorKind::JointRange
+        }
         MotionError::Ik { .. } => PlanErrorKind::Unreachable,
         MotionError::Singular { .. } => PlanErrorKind::Singular,
         MotionError::BranchFlip { .. } => PlanErrorKind::BranchFlip,
@@ -474,21 +482,22 @@ fn cartesian_ptp<'k, K: Kinematics + ?Sized>(
     robot: &'k K,
     prepared: &Prepared,
     limits: &Limits,
-) -> Result<CartesianPtp<'k, K>, PlanError> {
+    options: &PlanOptions,
+) -> Result<(CartesianPtp<'k, K>, Vec<String>), PlanError> {
     let waypoints = cartesian_targets(job, robot, prepared)?;
     let cartesian = required_cartesian(limits, robot.task().dim())?;
-    let start = start_configuration(job, robot);
-    let fixed = vec![false; robot.dof()];
-    CartesianPtp::within(
-        robot,
-        &waypoints,
-        &cartesian,
-        limits,
-        &start,
-        &fixed,
-        IkSettings::default(),
-    )
-    .map_err(|e| ptp_error(job, prepared, e))
+    on_a_branch(job, robot, prepared, options, |start, fixed| {
+        CartesianPtp::within(
+            robot,
+            &waypoints,
+            &cartesian,
+            limits,
+            start,
+            fixed,
+            IkSettings::default(),
+        )
+        .map_err(|e| ptp_error(job, prepared, e))
+    })
 }
 
 /// A Cartesian point-to-point error as a [`PlanError`] at the job key of the waypoint the
@@ -526,11 +535,72 @@ fn grid_kind(e: &GridError) -> PlanErrorKind {
             ..
         } => PlanErrorKind::Singular,
         GridError::Path {
+            error: PathIkError::Ik { error, .. },
+            ..
+        } if matches!(error.reason, IkFailure::JointLimit { .. }) => PlanErrorKind::JointRange,
+        GridError::Path {
             error: PathIkError::Ik { .. },
             ..
         } => PlanErrorKind::Unreachable,
         _ => PlanErrorKind::Invalid,
     }
+}
+
+/// Build a Cartesian motion from the job's start (module `start`): on the branch continued
+/// from it, or — where that branch cannot hold the task inside the joint ranges — on the
+/// nearest other branch of the first waypoint that can. Returns the motion and the notes.
+fn on_a_branch<K: Kinematics + ?Sized, T>(
+    job: &Job,
+    robot: &K,
+    prepared: &Prepared,
+    options: &PlanOptions,
+    build: impl Fn(&[f64], &[bool]) -> Result<T, PlanError>,
+) -> Result<(T, Vec<String>), PlanError> {
+    let start = start_configuration(job, robot);
+    let (fixed, held) = start::held_joints(job, robot, &start);
+    let mut notes: Vec<String> = held.into_iter().collect();
+    let first = match build(&start, &fixed) {
+        Ok(t) => return Ok((t, notes)),
+        Err(e)
+            if matches!(
+                e.kind,
+                PlanErrorKind::JointRange | PlanErrorKind::BranchFlip
+            ) =>
+        {
+            e
+        }
+        Err(e) => return Err(e),
+    };
+    let targets = cartesian_targets(job, robot, prepared)?;
+    let w = &targets[0];
+    let target = match w.rpy {
+        Some(rpy) => IkTarget::pose_rpy(w.position, rpy),
+        None => IkTarget::position(w.position),
+    };
+    let seeds = start::branch_seeds(robot, &target, &start, &fixed);
+    let count = seeds.len();
+    for seed in seeds {
+        if options.cancelled() {
+            return Err(PlanError::new(
+                PlanErrorKind::Cancelled,
+                "planning was cancelled",
+            ));
+        }
+        if let Ok(t) = build(&seed, &fixed) {
+            let q: Vec<String> = seed.iter().map(|v| format!("{v:.4}")).collect();
+            notes.push(format!(
+                "the branch continued from the start configuration cannot hold the task ({}: \
+                 {}); planned instead on the nearest of {count} other branches of waypoints[{}] \
+                 that can, starting at joints [{}]",
+                first.key,
+                first.message,
+                prepared.kept[0],
+                q.join(", ")
+            ));
+            return Ok((t, notes));
+        }
+    }
+    Err(first)
 }
 
 /// The LSwB waypoints of the kept job waypoints: coordinates, blend radius (the largest of a
@@ -587,7 +657,8 @@ fn cartesian_fit<'k, K: Kinematics + ?Sized>(
     robot: &'k K,
     prepared: &Prepared,
     limits: &Limits,
-) -> Result<CartesianFit<'k, K>, PlanError> {
+    options: &PlanOptions,
+) -> Result<(CartesianFit<'k, K>, Vec<String>), PlanError> {
     let targets = cartesian_targets(job, robot, prepared)?;
     let points = targets
         .iter()
@@ -601,19 +672,19 @@ fn cartesian_fit<'k, K: Kinematics + ?Sized>(
         .collect();
     let waypoints = lswb_waypoints(job, prepared, points);
     let cartesian = required_cartesian(limits, robot.task().dim())?;
-    let start = start_configuration(job, robot);
-    let fixed = vec![false; robot.dof()];
-    CartesianFit::new(
-        robot,
-        &waypoints,
-        &cartesian,
-        limits,
-        &start,
-        &fixed,
-        IkSettings::default(),
-        &LswbOptions::default(),
-    )
-    .map_err(|e| lswb_error(job, prepared, e))
+    on_a_branch(job, robot, prepared, options, |start, fixed| {
+        CartesianFit::new(
+            robot,
+            &waypoints,
+            &cartesian,
+            limits,
+            start,
+            fixed,
+            IkSettings::default(),
+            &LswbOptions::default(),
+        )
+        .map_err(|e| lswb_error(job, prepared, e))
+    })
 }
 
 /// The joint-space point-to-point trajectory of a `ptp` job in joint space.
@@ -635,8 +706,14 @@ pub fn cartesian_lswb<'k, K: Kinematics + ?Sized>(
     robot: &'k K,
 ) -> Result<(IkTrajectory<'k, K, CartesianLswb>, JointFit), PlanError> {
     let prepared = prepare(job).map_err(|e| locate(job, e))?;
-    let fit =
-        cartesian_fit(job, robot, &prepared, &job.limits(robot)).map_err(|e| locate(job, e))?;
+    let (fit, _) = cartesian_fit(
+        job,
+        robot,
+        &prepared,
+        &job.limits(robot),
+        &PlanOptions::default(),
+    )
+    .map_err(|e| locate(job, e))?;
     let traj = fit
         .trajectory()
         .map_err(|e| locate(job, lswb_error(job, &prepared, e)))?;

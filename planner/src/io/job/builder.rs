@@ -31,6 +31,7 @@ impl JobBuilder {
                 sample_rate: 2000.0,
                 seed: 0,
                 start_joints: None,
+                hold_joints: None,
                 cartesian: None,
                 joint: JointLimitOverrides::default(),
                 waypoints: Vec::new(),
@@ -74,6 +75,16 @@ impl JobBuilder {
     /// `start_joints = [...]`: where inverse kinematics starts in a Cartesian job.
     pub fn start_joints(mut self, q: impl Into<Vec<f64>>) -> JobBuilder {
         self.job.start_joints = Some(q.into());
+        self
+    }
+
+    /// `hold_joints = [...]`: the joints (by name) a redundant arm holds at their start value
+    /// in a Cartesian job.
+    pub fn hold_joints<S: Into<String>>(
+        mut self,
+        names: impl IntoIterator<Item = S>,
+    ) -> JobBuilder {
+        self.job.hold_joints = Some(names.into_iter().map(Into::into).collect());
         self
     }
 

@@ -91,6 +91,17 @@ impl Job {
         if let Some(q) = &self.start_joints {
             self.check_numbers(q, "start_joints", None, "one value per joint")?;
         }
+        if let Some(names) = &self.hold_joints {
+            for (i, name) in names.iter().enumerate() {
+                if name.trim().is_empty() || names[..i].contains(name) {
+                    return Err(self.error(
+                        &format!("hold_joints[{i}]"),
+                        JobErrorKind::Value,
+                        format!("\"{name}\" is empty or named twice: give each held joint once"),
+                    ));
+                }
+            }
+        }
         if let Some(c) = &self.cartesian {
             self.check_limit(&c.velocity, "limits.cartesian.velocity")?;
             self.check_limit(&c.acceleration, "limits.cartesian.acceleration")?;

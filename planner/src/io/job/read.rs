@@ -19,7 +19,7 @@ use super::{
 };
 
 /// The top-level keys of a job file.
-const JOB_KEYS: [&str; 10] = [
+const JOB_KEYS: [&str; 11] = [
     "robot",
     "tip",
     "planner",
@@ -27,6 +27,7 @@ const JOB_KEYS: [&str; 10] = [
     "sample_rate",
     "seed",
     "start_joints",
+    "hold_joints",
     "limits",
     "waypoints",
     "path",
@@ -403,6 +404,18 @@ impl Reader<'_> {
             Some(j) => Some(self.numbers(&j)?),
             None => None,
         };
+        let hold_joints = match root.get("hold_joints") {
+            Some(h) => {
+                self.note(&h);
+                let items = h.array().map_err(|e| self.fail(e))?;
+                let mut names = Vec::with_capacity(items.len());
+                for item in &items {
+                    names.push(self.string(item)?);
+                }
+                Some(names)
+            }
+            None => None,
+        };
         let (mut cartesian, mut joint) = (None, JointLimitOverrides::default());
         if let Some(limits) = root.get("limits") {
             let limits = self.table(&limits)?;
@@ -434,6 +447,7 @@ impl Reader<'_> {
             sample_rate,
             seed,
             start_joints,
+            hold_joints,
             cartesian,
             joint,
             waypoints,

@@ -96,6 +96,37 @@ impl Job {
         if let Some(q) = &self.start_joints {
             self.check_joint_values(q, "start_joints", limits)?;
         }
+        if let Some(names) = &self.hold_joints {
+            let free = dof.saturating_sub(names.len());
+            for (i, name) in names.iter().enumerate() {
+                if !(0..dof).any(|j| robot.joint_name(j) == name) {
+                    let known: Vec<String> = (0..dof)
+                        .map(|j| format!("\"{}\"", robot.joint_name(j)))
+                        .collect();
+                    return Err(self.error(
+                        &format!("hold_joints[{i}]"),
+                        JobErrorKind::Value,
+                        format!(
+                            "the robot has no joint \"{name}\" (its joints: {})",
+                            known.join(", ")
+                        ),
+                    ));
+                }
+            }
+            if free < task.dim() {
+                return Err(self.error(
+                    "hold_joints",
+                    JobErrorKind::Count,
+                    format!(
+                        "holding {} joints leaves {free} to follow a {}-coordinate task: hold at \
+                         most {} (the arm's redundancy)",
+                        names.len(),
+                        task.dim(),
+                        dof.saturating_sub(task.dim())
+                    ),
+                ));
+            }
+        }
         for (i, w) in self.waypoints.iter().enumerate() {
             let base = format!("waypoints[{i}]");
             match &w.target {
