@@ -1,7 +1,7 @@
 //! The `robot!` macro: reads a DH table (TOML) or a URDF at compile time and generates a type
 //! with specialised forward kinematics, Jacobian and second/third derivative tensors.
 //!
-//! ```ignore
+//! ```text
 //! trajgen::robot!(pub struct Scorbot from "robots/scorbot.toml");
 //! trajgen::robot!(pub struct Ur5 from "robots/ur5.urdf", tip = "tool0");
 //! ```

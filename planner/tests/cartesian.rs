@@ -8,7 +8,7 @@ use std::path::{Path as FsPath, PathBuf};
 use trajgen::ik::{IkSettings, IkSolver, IkTarget};
 use trajgen::ik::{JointPathPoint, solve_along};
 use trajgen::io::job::Job;
-use trajgen::path::{Helix, Line, TaskPath};
+use trajgen::path::{Helix, TaskPath};
 use trajgen::plan::{PlanError, PlanErrorKind, PlanOptions, plan};
 use trajgen::ptp::{CartesianPtp, CartesianWaypoint};
 use trajgen::ptp::{PtpLimits, PtpProblem, time_optimal};
@@ -307,7 +307,8 @@ fn unreachable_targets_are_clear_errors_and_repeated_waypoints_merge() -> TestRe
 }
 
 /// The UR5 (pose task): a Cartesian line with a change of orientation keeps the tool on the
-/// line and its roll-pitch-yaw on the straight interpolation (4.3).
+/// line and its rotation on the geodesic between the end rotations (the short way), checked
+/// against nalgebra's quaternion slerp.
 #[test]
 fn pose_robot_line_follows_position_and_orientation() -> TestResult {
     let robot = RuntimeRobot::from_file(&robots().join("ur5.toml"), &LoadOptions::default())?;
@@ -338,8 +339,8 @@ fn pose_robot_line_follows_position_and_orientation() -> TestResult {
         },
     ];
     let motion = CartesianPtp::through(&robot, &wps, &limits, &q0, IkSettings::default())?;
-    let line = Line::new(a, b)?;
-    let _ = line;
+    let quat = |rpy: [f64; 3]| nalgebra::UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+    let (qa, qb) = (quat(ra), quat(rb));
     let mut js = JointState::new(robot.dof());
     let mut worst = 0.0f64;
     for k in 0..=200 {
@@ -351,8 +352,9 @@ fn pose_robot_line_follows_position_and_orientation() -> TestResult {
         let f = (x[0] - a[0]) / (b[0] - a[0]);
         for i in 0..3 {
             worst = worst.max((x[i] - (a[i] + f * (b[i] - a[i]))).abs());
-            worst = worst.max((x[3 + i] - (ra[i] + f * (rb[i] - ra[i]))).abs());
         }
+        let expected = qa.slerp(&qb, f);
+        worst = worst.max(quat([x[3], x[4], x[5]]).angle_to(&expected));
     }
     eprintln!("UR5 pose line: worst deviation from the interpolated pose {worst:.2e}");
     assert!(worst < 1e-9, "{worst:e}");

@@ -894,14 +894,30 @@ joints = [-0.4, -0.8, 0.9]
     Ok(())
 }
 
-/// A pose task: roll-pitch-yaw move with the position along every segment ((4.3)) and through
-/// the blends, C², every per-axis limit (orientation axes included) held.
+/// The unit quaternion `(w, x, y, z)` of a roll-pitch-yaw, its sign flipped to lie on the
+/// side of `near` (the short way from it).
+fn quaternion_near(rpy: &[f64], near: Option<&[f64]>) -> Vec<f64> {
+    let q = nalgebra::UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+    let mut q = vec![q.w, q.i, q.j, q.k];
+    if near.is_some_and(|p| p.iter().zip(&q).map(|(a, b)| a * b).sum::<f64>() < 0.0) {
+        q.iter_mut().for_each(|v| *v = -*v);
+    }
+    q
+}
+
+/// A pose task: the orientation turns the short way with the position, as one LSwB in the
+/// position and the quaternion of each waypoint (signs chosen for the short way). On every
+/// segment the rotation is the normalised chord between the end quaternions at the fraction
+/// of the position's progress (the geodesic); the seven coordinates are C² and hold their
+/// limits (the quaternion's at half the smallest roll-pitch-yaw limit); the roll, pitch and
+/// yaw handed over are those of the planned quaternion. One waypoint turns roll through ±π,
+/// which the short way crosses without a jump.
 #[test]
-fn pose_task_carries_rpy_linearly_through_segments_and_blends() -> TestResult {
+fn pose_task_turns_the_short_way_through_segments_and_blends() -> TestResult {
     let n = Transition::Normal;
     let input = [
         wp(&[0.4, 0.0, 0.3, 3.0, 0.0, 0.0], 0.0, n),
-        wp(&[0.4, 0.3, 0.3, 3.0, 0.3, 0.2], 0.08, n),
+        wp(&[0.4, 0.3, 0.3, -3.0, 0.3, 0.2], 0.08, n),
         wp(&[0.1, 0.3, 0.4, 2.8, 0.3, 0.6], 0.08, Transition::Special),
         wp(&[0.1, 0.0, 0.2, 2.8, 0.0, 0.6], 0.0, n),
     ];
@@ -913,41 +929,68 @@ fn pose_task_carries_rpy_linearly_through_segments_and_blends() -> TestResult {
     };
     let motion = CartesianLswb::plan(TaskKind::Pose, &input, &cart)?;
     let m = motion.lswb();
-    assert_eq!(m.dim(), 6);
-    let limits = LswbLimits::from_cartesian(&cart, 6)?;
-    assert_geometry(m, &input, 1e-9)?;
+    assert_eq!(m.dim(), 7);
+    let mut quaternions: Vec<LswbWaypoint> = Vec::new();
+    for w in &input {
+        let near = quaternions.last().map(|p: &LswbWaypoint| &p.point[3..]);
+        let mut point = w.point[..3].to_vec();
+        point.extend(quaternion_near(&w.point[3..], near));
+        quaternions.push(wp(&point, w.blend, w.transition));
+    }
+    let limits = LswbLimits::new(
+        &[0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5],
+        &[2.0, 2.0, 2.0, 1.5, 1.5, 1.5, 1.5],
+        &[20.0, 20.0, 20.0, 5.0, 5.0, 5.0, 5.0],
+        false,
+        7,
+    )?;
+    assert_geometry(m, &quaternions, 1e-9)?;
     assert_c2(m, &limits);
     let r = max_ratios(m, &limits, &piece_times(m, 1000));
     assert!(r.iter().all(|&x| x <= 1.0 + 1e-9), "{r:?}");
-    // On segments the orientation is the linear function of the position of (4.1)/(4.3).
+    let unit = |q: &[f64]| {
+        nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]))
+    };
+    let mut p = TaskPathPoint::new(TaskKind::Pose);
+    let mut roll_step = 0.0f64;
+    let mut last_roll: Option<f64> = None;
     for span in m.pieces().iter().filter(|p| p.kind == PieceKind::Segment) {
         let seg = m
             .segments()
             .iter()
             .find(|s| s.from == span.waypoint)
             .ok_or("segment")?;
-        let (a, b) = (&input[seg.from].point, &input[seg.to].point);
+        let (a, b) = (&quaternions[seg.from].point, &quaternions[seg.to].point);
         let len = norm3(&[b[0] - a[0], b[1] - a[1], b[2] - a[2]]);
         for i in 0..=50 {
             let t = span.start + span.duration * f64::from(i) / 50.0;
             let x = &state(m, t)[0];
-            let along = norm3(&[x[0] - a[0], x[1] - a[1], x[2] - a[2]]);
-            for k in 3..6 {
-                let want = a[k] + (b[k] - a[k]) * along / len;
-                assert!(
-                    (x[k] - want).abs() < 1e-9,
-                    "rpy {k} at t = {t}: {} vs {want}",
-                    x[k]
-                );
-            }
+            let f = norm3(&[x[0] - a[0], x[1] - a[1], x[2] - a[2]]) / len;
+            let chord: Vec<f64> = (3..7).map(|k| a[k] + f * (b[k] - a[k])).collect();
+            motion.eval(t, &mut p);
+            let rpy = p.value();
+            let handed = nalgebra::UnitQuaternion::from_euler_angles(rpy[3], rpy[4], rpy[5]);
+            let off = handed.angle_to(&unit(&chord));
+            assert!(off < 1e-9, "t = {t}: {off:e} rad off the geodesic");
         }
     }
-    // The TaskMotion interface hands the same values over.
-    let mut p = TaskPathPoint::new(TaskKind::Pose);
+    // Roll never jumps by 2π between dense samples other than by wrapping at ±π.
+    for i in 0..=4000 {
+        let t = m.duration() * f64::from(i) / 4000.0;
+        motion.eval(t, &mut p);
+        let roll = p.value()[3];
+        if let Some(r0) = last_roll {
+            let d = (roll - r0).abs();
+            roll_step = roll_step.max(d.min((d - 2.0 * std::f64::consts::PI).abs()));
+        }
+        last_roll = Some(roll);
+    }
+    assert!(roll_step < 0.01, "roll moved {roll_step} between samples");
+    // The TaskMotion interface hands the planned positions over unchanged.
     motion.eval(0.5 * m.duration(), &mut p);
     let s = state(m, 0.5 * m.duration());
-    assert_eq!(p.value(), &s[0][..]);
-    assert_eq!(p.d3(), &s[3][..]);
+    assert_eq!(&p.value()[..3], &s[0][..3]);
+    assert_eq!(&p.d3()[..3], &s[3][..3]);
     Ok(())
 }
 

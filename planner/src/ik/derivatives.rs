@@ -82,6 +82,16 @@ pub enum PathIkError {
         /// `‖J x − b‖ / ‖b‖` of the best (minimum-norm least-squares) solution.
         residual: f64,
     },
+    /// The path's own derivatives are not finite at `s`: for a pose task, the orientation
+    /// passes pitch = ±π/2, where roll and yaw are not functions of the rotation and their rates
+    /// are unbounded.
+    #[error(
+        "at path parameter s = {s}: the task's rates are unbounded there (a pose task's orientation at pitch = ±90°, where roll-pitch-yaw rates have no bound: keep the tool's x axis off the vertical, or turn it there on the spot)"
+    )]
+    TaskRates {
+        /// The path parameter.
+        s: f64,
+    },
     /// The path and the robot have different task dimensions, or the start has the wrong
     /// number of joints.
     #[error("dimension mismatch: {0}")]

@@ -123,7 +123,10 @@ impl GridError {
     pub fn parameter(&self) -> f64 {
         match self {
             GridError::Path {
-                error: PathIkError::Ik { s, .. } | PathIkError::Singular { s, .. },
+                error:
+                    PathIkError::Ik { s, .. }
+                    | PathIkError::Singular { s, .. }
+                    | PathIkError::TaskRates { s },
                 ..
             } => *s,
             GridError::BranchFlip { u, .. } => *u,
@@ -188,6 +191,15 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
         curve.eval(u, &mut self.point);
         let target = IkTarget::from_task_value(self.kin.task(), self.point.value())
             .map_err(|reason| PathIkError::Dimension(reason.to_string()))?;
+        let p = &self.point;
+        if p.d1()
+            .iter()
+            .chain(p.d2())
+            .chain(p.d3())
+            .any(|v| !v.is_finite())
+        {
+            return Err(PathIkError::TaskRates { s: u });
+        }
         let n = self.kin.dof();
         match self.ik.solve_into(&target, seed, &mut out.q) {
             Ok(_) => {}

@@ -9,7 +9,9 @@ use super::segment::{Segment, plan_speeds};
 use super::waypoints::{Adjustment, LswbWaypoint, check_waypoints};
 use crate::ik::TaskCurve;
 use crate::kinematics::description::CartesianLimits;
-use crate::path::{MAX_TASK_DIM, TaskPathPoint};
+use crate::numeric::jet::Jet;
+use crate::path::TaskPathPoint;
+use crate::path::orientation::{quaternion_of_rpy, rpy_of_quaternion};
 use crate::ptp::{Profile, PtpLimits};
 use crate::trajectory::TaskMotion;
 use crate::trajectory::{JointState, MotionError, Trajectory, sort_phase_times};
@@ -672,6 +674,15 @@ impl CartesianLswb {
 
     /// [`CartesianLswb::plan`] with [`LswbOptions`] ([`Lswb::plan_with`]).
     ///
+    /// For a pose task the orientation is planned as the unit quaternion of each waypoint's
+    /// roll-pitch-yaw, its sign chosen so that consecutive waypoints turn the short way
+    /// (`q_k·q_{k−1} ≥ 0`): the segments and blends carry the quaternion's four coordinates with
+    /// the position (the seven coordinates are one LSwB), and the task's roll, pitch and yaw are
+    /// those of the rotation of the (normalised) quaternion at every instant. Their limits enter
+    /// the plan as half the smallest roll-pitch-yaw limit per quaternion coordinate (a rotation
+    /// at `|ω|` moves the unit quaternion at `|ω|/2`); [`CartesianFit`](super::CartesianFit)
+    /// then keeps the rates of the angles themselves within their limits.
+    ///
     /// # Errors
     /// As [`Lswb::plan_with`].
     pub fn plan_with(
@@ -681,17 +692,61 @@ impl CartesianLswb {
         options: &LswbOptions,
     ) -> Result<CartesianLswb, LswbError> {
         let limits = LswbLimits::from_cartesian(limits, task.dim())?;
+        if task == TaskKind::Position {
+            return Ok(CartesianLswb {
+                task,
+                lswb: Lswb::plan_with(waypoints, &limits, 3, options)?,
+            });
+        }
+        let mut quaternions: Vec<LswbWaypoint> = Vec::with_capacity(waypoints.len());
+        let mut last: Option<[f64; 4]> = None;
+        for (k, w) in waypoints.iter().enumerate() {
+            if w.point.len() != 6 {
+                return Err(LswbError::Dimension {
+                    waypoint: k,
+                    expected: 6,
+                    got: w.point.len(),
+                });
+            }
+            let mut q = quaternion_of_rpy([w.point[3], w.point[4], w.point[5]]);
+            if let Some(p) = last
+                && p.iter().zip(&q).map(|(a, b)| a * b).sum::<f64>() < 0.0
+            {
+                q = q.map(|v| -v);
+            }
+            last = Some(q);
+            let mut point = w.point[..3].to_vec();
+            point.extend_from_slice(&q);
+            quaternions.push(LswbWaypoint::new(point, w.blend, w.transition));
+        }
+        let quarter = |v: &[f64]| {
+            let mut out = v[..3].to_vec();
+            let least = v[3..].iter().fold(f64::INFINITY, |a, &b| a.min(b));
+            out.extend([0.5 * least; 4]);
+            out
+        };
+        let limits = LswbLimits::new(
+            &quarter(limits.velocity()),
+            &quarter(limits.acceleration()),
+            &quarter(limits.jerk()),
+            limits.norm(),
+            COORDS,
+        )?;
         Ok(CartesianLswb {
             task,
-            lswb: Lswb::plan_with(waypoints, &limits, 3, options)?,
+            lswb: Lswb::plan_with(&quaternions, &limits, 3, options)?,
         })
     }
 
-    /// The planned motion.
+    /// The planned motion (for a pose task in position and quaternion coordinates, see
+    /// [`CartesianLswb::plan_with`]).
     pub fn lswb(&self) -> &Lswb {
         &self.lswb
     }
 }
+
+/// Coordinates of a Cartesian LSwB at most: the position and a quaternion.
+const COORDS: usize = 7;
 
 impl CartesianLswb {
     /// Piece `k` (in time order, as [`Lswb::pieces`]) as a task curve of its own parameter
@@ -701,13 +756,44 @@ impl CartesianLswb {
     }
 
     /// The task point of the coordinates `coords` (value and three derivatives, with respect
-    /// to time or to a piece's parameter alike).
-    fn task_point(&self, coords: &[[f64; MAX_TASK_DIM]; 4], out: &mut TaskPathPoint) {
+    /// to time or to a piece's parameter alike): the position as it is, and for a pose task the
+    /// roll, pitch and yaw of the quaternion's rotation (NaN rates at gimbal lock).
+    fn task_point(&self, coords: &[[f64; COORDS]; 4], out: &mut TaskPathPoint) {
         out.set_kind(self.task);
         for (order, row) in coords.iter().enumerate() {
-            let dst = out.derivative_mut(order);
-            let n = dst.len();
-            dst.copy_from_slice(&row[..n]);
+            out.derivative_mut(order)[..3].copy_from_slice(&row[..3]);
+        }
+        if self.task == TaskKind::Position {
+            return;
+        }
+        let q: [Jet; 4] = std::array::from_fn(|i| {
+            Jet::from_derivatives(
+                coords[0][3 + i],
+                coords[1][3 + i],
+                coords[2][3 + i],
+                coords[3][3 + i],
+            )
+        });
+        match rpy_of_quaternion(q) {
+            Some(angles) => {
+                for (i, a) in angles.iter().enumerate() {
+                    for (order, v) in a.derivatives().into_iter().enumerate() {
+                        out.derivative_mut(order)[3 + i] = v;
+                    }
+                }
+            }
+            None => {
+                let [w, x, y, z] = q.map(|j| j.value());
+                let rpy = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                    w, x, y, z,
+                ))
+                .euler_angles();
+                let rpy = [rpy.0, rpy.1, rpy.2];
+                out.derivative_mut(0)[3..].copy_from_slice(&rpy);
+                for order in 1..4 {
+                    out.derivative_mut(order)[3..].fill(f64::NAN);
+                }
+            }
         }
     }
 }
@@ -726,7 +812,7 @@ impl TaskMotion for CartesianLswb {
     }
 
     fn eval(&self, t: f64, out: &mut TaskPathPoint) {
-        let mut buf = [[0.0; MAX_TASK_DIM]; 4];
+        let mut buf = [[0.0; COORDS]; 4];
         let [x, xd, xdd, xddd] = &mut buf;
         self.lswb.eval(t, x, xd, xdd, xddd);
         self.task_point(&buf, out);
@@ -754,7 +840,7 @@ impl TaskCurve for CartesianPiece<'_> {
     }
 
     fn eval(&self, u: f64, out: &mut TaskPathPoint) {
-        let mut buf = [[0.0; MAX_TASK_DIM]; 4];
+        let mut buf = [[0.0; COORDS]; 4];
         let [x, xu, xuu, xuuu] = &mut buf;
         self.motion.lswb.piece_eval(self.k, u, x, xu, xuu, xuuu);
         self.motion.task_point(&buf, out);

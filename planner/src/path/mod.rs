@@ -38,7 +38,7 @@ mod coords;
 mod error;
 mod helix;
 mod line;
-mod orientation;
+pub(crate) mod orientation;
 mod plane;
 mod polar;
 mod spiral;

@@ -531,7 +531,7 @@ fn grid_kind(e: &GridError) -> PlanErrorKind {
     match e {
         GridError::BranchFlip { .. } => PlanErrorKind::BranchFlip,
         GridError::Path {
-            error: PathIkError::Singular { .. },
+            error: PathIkError::Singular { .. } | PathIkError::TaskRates { .. },
             ..
         } => PlanErrorKind::Singular,
         GridError::Path {

@@ -16,7 +16,7 @@ use crate::ik::{GridError, IkSettings, JointGrid};
 use crate::kinematics::description::CartesianLimits;
 use crate::limits::Limits;
 use crate::lswb::SLOWDOWN_SPAN;
-use crate::path::{Line, Orientation, PathError, TaskPath};
+use crate::path::{Line, Orientation, OrientationPoint, PathError, TaskPath};
 use crate::ptp::{Profile, PtpError, PtpLimits, PtpProblem, time_optimal};
 use crate::trajectory::ProfileLaw;
 use crate::trajectory::{IkScratch, JointState, Trajectory, sort_phase_times};
@@ -444,13 +444,21 @@ impl<'k, K: Kinematics + ?Sized> CartesianPtp<'k, K> {
                 .map_err(|error| CartesianPtpError::Path { segment, error })?;
             let orientation = match (rpy(segment)?, rpy(segment + 1)?) {
                 (Some(ra), Some(rb)) => {
-                    for (d, (b, a)) in delta[3..].iter_mut().zip(rb.iter().zip(&ra)) {
-                        *d = b - a;
+                    let o = Orientation::geodesic(ra, rb)
+                        .map_err(|error| CartesianPtpError::Path { segment, error })?;
+                    // The largest rate of each angle along the line sets its share of (4.46)
+                    // (the geodesic turns at a constant rate; its angles' rates vary); the fit
+                    // below keeps the true rates within their limits.
+                    let mut point = OrientationPoint::default();
+                    for i in 0..=8 {
+                        o.eval(i as f64 / 8.0, &mut point);
+                        for (d, r) in delta[3..].iter_mut().zip(point.d1) {
+                            if r.is_finite() {
+                                *d = d.max(r.abs());
+                            }
+                        }
                     }
-                    Some(
-                        Orientation::linear(ra, rb)
-                            .map_err(|error| CartesianPtpError::Path { segment, error })?,
-                    )
+                    Some(o)
                 }
                 _ => None,
             };
