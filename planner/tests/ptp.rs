@@ -530,3 +530,567 @@ fn equal_end_velocities_short_moves_are_exact() {
         "worst relative end-position error {worst:e}"
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// The edges of the f64 range: every input gives an exact profile or a documented refusal.
+// ---------------------------------------------------------------------------------------
+
+/// "A few ulps": the end state of an `Ok` profile must match the problem to this many
+/// units of roundoff, relative to the distance (position) or to the largest velocity or
+/// acceleration of the profile (end velocity and acceleration).
+const ULPS: f64 = 16.0 * f64::EPSILON;
+
+/// The smallest subnormal: a result below the normal range is the nearest subnormal, so
+/// comparisons there allow a few of these in absolute terms.
+const TINY: f64 = 4.0 * f64::from_bits(1);
+
+/// Tolerance of the direct ramp served for a distance just below it (`SHORT_TOLERANCE` of
+/// `ptp::step1`): the only case where the end position may differ from `x` by more than
+/// rounding.
+const DIRECT_RAMP_TOLERANCE: f64 = 1e-12;
+
+/// `error ≤ tolerance`, false for a NaN error.
+fn within(error: f64, tolerance: f64) -> bool {
+    error <= tolerance
+}
+
+/// [`check_profile`] at any magnitude: the end state exact to a few ulps, the start state
+/// exact, the limits respected to rounding at every phase boundary and midpoint, every
+/// number finite.
+fn check_exact(pb: &PtpProblem, p: &Profile) -> Result<(), String> {
+    let PtpLimits { vmax, amax, jmax } = pb.limits;
+    let x = pb.distance;
+    let tau = p.tau();
+    let t_end = p.duration();
+    if !(t_end > 0.0 && t_end.is_finite()) {
+        return Err(format!("bad duration {t_end}"));
+    }
+    if tau.iter().any(|&t| !(t >= 0.0 && t.is_finite())) {
+        return Err(format!("bad tau {tau:?}"));
+    }
+    if tau[0] != tau[2] || tau[4] != tau[6] {
+        return Err(format!("asymmetric ramp {tau:?}"));
+    }
+    if classify(&tau) != Some(p.case()) {
+        return Err(format!("case {} inconsistent with {tau:?}", p.case()));
+    }
+    if p.jerk() != jmax || p.phase_jerks().iter().any(|j| j.abs() != jmax && *j != 0.0) {
+        return Err(format!("jerk {} is not jmax {jmax}", p.jerk()));
+    }
+    // The state at the start of phase 1 (not `state_at(0)`, which reports the first phase of
+    // non-zero length: a jerk phase shorter than the smallest subnormal time rounds to 0).
+    let states: Vec<_> = (0..=7).filter_map(|k| p.boundary_state(k)).collect();
+    let start = states[0];
+    if start.position != 0.0 || start.velocity != pb.v0 || start.acceleration != 0.0 {
+        return Err(format!("start state {start:?}"));
+    }
+    let v_peak = states
+        .iter()
+        .fold(pb.v0.max(pb.ve), |m, s| m.max(s.velocity.abs()));
+    let a_peak = states
+        .iter()
+        .fold(0.0f64, |m, s| m.max(s.acceleration.abs()));
+    let end = p.state_at(t_end);
+    let direct = ramp_distance(pb.v0, pb.ve, amax, jmax);
+    let position_tol = if x < direct {
+        DIRECT_RAMP_TOLERANCE * x
+    } else {
+        ULPS * x + TINY
+    };
+    if !within((end.position - x).abs(), position_tol) {
+        return Err(format!(
+            "end position {:e} != {x:e} (relative {:e})",
+            end.position,
+            (end.position - x) / x
+        ));
+    }
+    if !within((end.velocity - pb.ve).abs(), ULPS * v_peak + TINY) {
+        return Err(format!("end velocity {:e} != {:e}", end.velocity, pb.ve));
+    }
+    if !within(end.acceleration.abs(), ULPS * a_peak + TINY) {
+        return Err(format!(
+            "end acceleration {:e} (peak {a_peak:e})",
+            end.acceleration
+        ));
+    }
+    let times = p.phase_start_times();
+    let mut last_position = 0.0f64;
+    for k in 0..7 {
+        let mid = p.state_at(times[k] + 0.5 * tau[k]);
+        for s in [states[k], mid] {
+            let finite = [s.position, s.velocity, s.acceleration, s.jerk]
+                .iter()
+                .all(|v| v.is_finite());
+            if !finite {
+                return Err(format!("non-finite state {s:?} in phase {k}"));
+            }
+            if s.velocity > vmax * (1.0 + ULPS) + TINY || s.velocity < -(ULPS * v_peak + TINY) {
+                return Err(format!(
+                    "velocity {:e} beyond [0, {vmax:e}] in phase {k}",
+                    s.velocity
+                ));
+            }
+            if s.acceleration.abs() > amax * (1.0 + ULPS) + TINY {
+                return Err(format!(
+                    "acceleration {:e} beyond {amax:e} in phase {k}",
+                    s.acceleration
+                ));
+            }
+        }
+        // Positions never go back (velocities are ≥ 0), up to rounding.
+        if states[k + 1].position < last_position - (ULPS * x + TINY) {
+            return Err(format!("position decreases at the end of phase {k}"));
+        }
+        last_position = states[k + 1].position;
+    }
+    Ok(())
+}
+
+/// The problem in other units, `x' = x·2^length` and `t' = t·2^time`: velocities
+/// ×2^(length − time), accelerations ×2^(length − 2·time), jerk ×2^(length − 3·time), and
+/// the duration ×2^time. `None` when a scaled value would not be a normal float (the
+/// scaling would then round).
+fn rescaled(pb: &PtpProblem, length: i32, time: i32) -> Option<PtpProblem> {
+    let scale = |v: f64, e: i32| {
+        let r = v * 2f64.powi(e);
+        (v == 0.0 || (r.is_normal() && r.abs() >= f64::MIN_POSITIVE)).then_some(r)
+    };
+    let PtpLimits { vmax, amax, jmax } = pb.limits;
+    // Exponents beyond ±1023 do not fit one powi factor: scale in two steps.
+    let s = |v: f64, e: i32| scale(v, e / 2).and_then(|h| scale(h, e - e / 2));
+    Some(PtpProblem::new(
+        s(pb.distance, length)?,
+        s(pb.v0, length - time)?,
+        s(pb.ve, length - time)?,
+        PtpLimits::new(
+            s(vmax, length - time)?,
+            s(amax, length - 2 * time)?,
+            s(jmax, length - 3 * time)?,
+        ),
+    ))
+}
+
+/// Checks a `NotRepresentable` refusal: the quantity it names is really out of range, by
+/// solving the same problem in other units (distance and time rescaled by powers of two so
+/// that the distance and the claimed duration are about 1), whose profile must exist and
+/// have that duration and mean velocity and acceleration once converted back. Where the
+/// other units would push a parameter out of the normal range, only the claim's
+/// consistency is checked.
+fn check_not_representable(pb: &PtpProblem, e: &PtpError) -> Result<(), String> {
+    let PtpError::NotRepresentable {
+        distance,
+        name,
+        value,
+        quantity,
+        log2,
+        log2_duration,
+    } = *e
+    else {
+        return Err(format!("unexpected error {e}"));
+    };
+    let PtpLimits { vmax, amax, jmax } = pb.limits;
+    let named = match name {
+        "vmax" => vmax,
+        "amax" => amax,
+        "jmax" => jmax,
+        "v0" => pb.v0,
+        "ve" => pb.ve,
+        _ => return Err(format!("names no parameter: {e}")),
+    };
+    let text = e.to_string();
+    if distance != pb.distance || value != named || !text.contains(name) || !text.contains(quantity)
+    {
+        return Err(format!("inconsistent refusal {e}"));
+    }
+    let out = match quantity {
+        "duration (s)" => log2 == log2_duration && !(-1022.0..1024.0).contains(&log2),
+        "velocity" | "acceleration" => log2 < -1022.0,
+        _ => return Err(format!("unknown quantity: {e}")),
+    };
+    if !out {
+        return Err(format!("the claimed {quantity} 2^{log2} is in range: {e}"));
+    }
+    let length = -(pb.distance.log2().round() as i32);
+    let time = -(log2_duration.round() as i32);
+    let Some(other) = rescaled(pb, length, time) else {
+        return Ok(());
+    };
+    let p = match time_optimal(&other) {
+        Ok(p) => p,
+        Err(e2) => return Err(format!("in other units ({other:?}) still {e2}")),
+    };
+    check_exact(&other, &p)?;
+    let t = p.duration().log2() - f64::from(time);
+    if (t - log2_duration).abs() > 1e-9 {
+        return Err(format!(
+            "duration 2^{t} in other units, refusal says 2^{log2_duration}"
+        ));
+    }
+    Ok(())
+}
+
+/// [`check_too_short`] at any magnitude.
+fn check_too_short_exact(pb: &PtpProblem, e: &PtpError) -> Result<(), String> {
+    let PtpError::TooShort {
+        distance,
+        minimum,
+        reachable_ve,
+    } = *e
+    else {
+        return Err(format!("unexpected error {e}"));
+    };
+    let (a, j) = (pb.limits.amax, pb.limits.jmax);
+    let direct = ramp_distance(pb.v0, pb.ve, a, j);
+    if distance != pb.distance
+        || minimum != direct
+        || direct.is_nan()
+        || within(direct, pb.distance)
+    {
+        return Err(format!("false claim: {e}, direct ramp {direct:e}"));
+    }
+    let (lo, hi) = (pb.v0.min(pb.ve), pb.v0.max(pb.ve));
+    if !(lo..=hi).contains(&reachable_ve) {
+        return Err(format!(
+            "reachable ve {reachable_ve:e} outside [{lo:e}, {hi:e}]"
+        ));
+    }
+    let covered = ramp_distance(pb.v0, reachable_ve, a, j);
+    let next = if pb.ve > pb.v0 {
+        reachable_ve.next_up()
+    } else {
+        reachable_ve.next_down()
+    };
+    let covered_next = ramp_distance(pb.v0, next, a, j);
+    let close = covered <= pb.distance && covered >= pb.distance * (1.0 - 1e-9);
+    let best_float = covered <= pb.distance && covered_next > pb.distance;
+    if !(close || best_float) {
+        return Err(format!(
+            "reachable ve {reachable_ve:e} covers {covered:e} (next float {covered_next:e}), not {distance:e}"
+        ));
+    }
+    let fixed = PtpProblem::new(pb.distance, pb.v0, reachable_ve, pb.limits);
+    match time_optimal(&fixed) {
+        Ok(p) => check_exact(&fixed, &p),
+        Err(e @ PtpError::NotRepresentable { .. }) => check_not_representable(&fixed, &e),
+        Err(e) => Err(format!("reachable ve rejected: {e}")),
+    }
+}
+
+/// The outcome of one problem at any magnitude: `Ok` and exact, or a refusal whose claim
+/// holds; anything else (including `NoConvergence`) is a failure.
+fn check_any(pb: &PtpProblem) -> Result<&'static str, String> {
+    match time_optimal(pb) {
+        Ok(p) => check_exact(pb, &p).map(|()| "ok"),
+        Err(e @ PtpError::TooShort { .. }) => check_too_short_exact(pb, &e).map(|()| "too short"),
+        Err(e @ PtpError::NotRepresentable { .. }) => {
+            check_not_representable(pb, &e).map(|()| "not representable")
+        }
+        Err(PtpError::InvalidParameter { name, value, .. })
+            if ["distance", "vmax", "amax"].contains(&name)
+                && value > f64::MAX * (1.0 - 2f64.powi(-40)) =>
+        {
+            Ok("near f64::MAX")
+        }
+        Err(e) => Err(format!("{e}")),
+    }
+}
+
+/// The issue's three inputs: a tiny distance used to come out 4× too long (the closed-form
+/// cubic lost its radicand to underflow), the smallest subnormal distance and an all-1e308
+/// problem failed with an internal "root solve did not converge".
+#[test]
+fn issue_inputs_at_the_edges_are_exact() {
+    for (x, limit) in [(1e-162, 1.0), (5e-324, 1.0), (1e308, 1e308)] {
+        let pb = PtpProblem::new(x, 0.0, 0.0, PtpLimits::new(limit, limit, limit));
+        let p = match time_optimal(&pb) {
+            Ok(p) => p,
+            Err(e) => panic!("{pb:?}: {e}"),
+        };
+        if let Err(msg) = check_exact(&pb, &p) {
+            panic!("{pb:?}: {msg}");
+        }
+        // Neither vmax nor amax is reached: four jerk phases of (x/(2j))^(1/3) each.
+        assert_eq!(p.case(), 13, "{pb:?}: {:?}", p.tau());
+        let tau = x.cbrt() * 0.5f64.cbrt() / limit.cbrt();
+        assert!(
+            ((p.tau()[0] - tau) / tau).abs() < 1e-15,
+            "{pb:?}: tau {:?}, expected {tau:e}",
+            p.tau()
+        );
+        let end = p.state_at(p.duration()).position;
+        assert!(
+            ((end - x) / x).abs() <= 4.0 * f64::EPSILON,
+            "{pb:?}: end {end:e}"
+        );
+    }
+}
+
+/// Velocities and limits at the edges: passing at 1 m/s through 1e-300 m (where the
+/// cubic's coefficients leave the f64 range), braking from 1e200 m/s, limits so large they
+/// never bind, a subnormal-free cruise at 1e-300 m/s, and the all-1e308 problem moving at
+/// vmax throughout.
+#[test]
+fn extreme_velocities_are_exact() {
+    let cases = [
+        PtpProblem::new(1e-300, 1.0, 1.0, PtpLimits::new(2.0, 1.0, 1.0)),
+        PtpProblem::new(1e-300, 1.0, 1.0, PtpLimits::new(1.0, 1.0, 1.0)),
+        PtpProblem::new(1e300, 1e200, 0.0, PtpLimits::new(1e200, 1e150, 1e90)),
+        PtpProblem::new(1.0, 0.0, 0.0, PtpLimits::new(1e300, 1.0, 1.0)),
+        PtpProblem::new(1.0, 0.0, 0.0, PtpLimits::new(1e300, 1e300, 1.0)),
+        PtpProblem::new(1.0, 0.0, 0.0, PtpLimits::new(1e-300, 1.0, 1e300)),
+        PtpProblem::new(1e-10, 0.0, 0.0, PtpLimits::new(1e300, 1e-300, 1e300)),
+        PtpProblem::new(1e308, 1e308, 1e308, PtpLimits::new(1e308, 1e308, 1e308)),
+    ];
+    for pb in cases {
+        match check_any(&pb) {
+            Ok("ok") => {}
+            other => panic!("{pb:?}: {other:?}"),
+        }
+    }
+}
+
+/// Profiles `f64` cannot hold are refused, naming the parameter: longer than `f64::MAX`
+/// seconds (too small a vmax or amax for the distance), shorter than `2^-1022` s (passing
+/// a tiny distance at a huge speed), or with a cruise at a subnormal vmax or a long
+/// acceleration phase at a subnormal amax; a distance next to `f64::MAX` is refused up
+/// front. Before, all failed with an internal
+/// message or returned a profile of zero duration.
+#[test]
+fn unrepresentable_profiles_are_refused_with_the_parameter_named() {
+    for (pb, name, quantity) in [
+        (
+            PtpProblem::new(1e308, 0.0, 0.0, PtpLimits::new(1e-308, 1.0, 1.0)),
+            "vmax",
+            "duration (s)",
+        ),
+        (
+            PtpProblem::new(1e308, 0.0, 0.0, PtpLimits::new(1e308, 1e-310, 1e308)),
+            "amax",
+            "duration (s)",
+        ),
+        (
+            PtpProblem::new(1e300, 0.0, 0.0, PtpLimits::new(1e300, 1e-320, 1e-300)),
+            "amax",
+            "duration (s)",
+        ),
+        (
+            PtpProblem::new(1e-56, 1e295, 1e295, PtpLimits::new(1e295, 1.0, 1.0)),
+            "v0",
+            "duration (s)",
+        ),
+        (
+            PtpProblem::new(1e-300, 0.0, 0.0, PtpLimits::new(1e-315, 1.0, 1.0)),
+            "vmax",
+            "velocity",
+        ),
+        (
+            PtpProblem::new(1e-300, 0.0, 0.0, PtpLimits::new(1.0, 1e-315, 1.0)),
+            "amax",
+            "acceleration",
+        ),
+    ] {
+        match time_optimal(&pb) {
+            Err(
+                e @ PtpError::NotRepresentable {
+                    name: n,
+                    quantity: q,
+                    ..
+                },
+            ) => {
+                assert_eq!((n, q), (name, quantity), "{pb:?}: {e}");
+                if let Err(msg) = check_not_representable(&pb, &e) {
+                    panic!("{pb:?}: {msg}");
+                }
+            }
+            other => panic!("{pb:?}: {other:?}"),
+        }
+    }
+    let pb = PtpProblem::new(f64::MAX, 0.0, 0.0, PtpLimits::new(1e308, 1e308, 1e308));
+    match time_optimal(&pb) {
+        Err(PtpError::InvalidParameter { name, reason, .. }) => {
+            assert_eq!(name, "distance");
+            assert!(reason.contains("f64::MAX"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// A magnitude log-uniform over all positive floats (subnormals included), or, one time in
+/// four, within `2^±70`, around the bounds of the `f64` path.
+fn any_magnitude() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        3 => (-1074.0..1023.99f64).prop_map(f64::exp2),
+        1 => (-70.0..70.0f64).prop_map(f64::exp2),
+    ]
+}
+
+/// A velocity as a fraction of vmax: at rest, at vmax, anywhere, or within a log-uniform
+/// distance of either end.
+fn any_fraction() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        1 => Just(0.0),
+        1 => Just(1.0),
+        2 => 0.0..=1.0f64,
+        1 => (-1074.0..0.0f64).prop_map(f64::exp2),
+        1 => (-60.0..0.0f64).prop_map(|e| 1.0 - f64::exp2(e)),
+    ]
+}
+
+fn any_problem() -> impl Strategy<Value = PtpProblem> {
+    (
+        any_magnitude(),
+        any_magnitude(),
+        any_magnitude(),
+        any_magnitude(),
+        any_fraction(),
+        any_fraction(),
+        0..4u8,
+        (-14.0..0.0f64, any::<bool>()),
+    )
+        .prop_map(|(x, vmax, amax, jmax, f0, fe, shape, (e, above))| {
+            let v0 = f0 * vmax;
+            // Equal end velocities (every joint move), or independent ones; with an
+            // extreme ratio of distance to velocity most of the latter are too short.
+            let ve = if shape == 0 { v0 } else { fe * vmax };
+            let limits = PtpLimits::new(vmax, amax, jmax);
+            // One in four: just above or below the direct ramp (cases 14–17 and the
+            // too-short boundary), where that distance is a float.
+            let direct = ramp_distance(v0, ve, amax, jmax);
+            let near = direct
+                * if above {
+                    1.0 + 10f64.powf(e)
+                } else {
+                    1.0 - 10f64.powf(e)
+                };
+            let x = if shape == 3 && v0 != ve && near.is_finite() && near > 0.0 {
+                near
+            } else {
+                x
+            };
+            PtpProblem::new(x, v0, ve, limits)
+        })
+}
+
+static SCALE_RUN: AtomicUsize = AtomicUsize::new(0);
+static SCALE_COMPARED: AtomicUsize = AtomicUsize::new(0);
+const SCALE_CASES: u32 = 20_000;
+
+static EDGE_OUTCOMES: [AtomicUsize; 5] = [const { AtomicUsize::new(0) }; 5];
+static EDGE_RUN: AtomicUsize = AtomicUsize::new(0);
+const EDGE_CASES: u32 = 20_000;
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: EDGE_CASES,
+        failure_persistence: None,
+        rng_seed: RngSeed::Fixed(0x6564_6765_735f_7074),
+        ..ProptestConfig::default()
+    })]
+
+    /// 20 000 problems with distance and limits log-uniform over the whole f64 range and
+    /// velocities as fractions of vmax: each is `Ok` and exact (end position to a few ulps,
+    /// end velocity ve, limits respected, all finite), or `TooShort` with a true claim, or
+    /// `NotRepresentable` confirmed by solving it in other units, or a distance or limit
+    /// refused for being within 2^-40 of f64::MAX. Never `NoConvergence`.
+    #[test]
+    fn any_magnitude_is_exact_or_refused(pb in any_problem()) {
+        let r = check_any(&pb);
+        let slot = match r {
+            Ok("ok") => 0,
+            Ok("too short") => 1,
+            Ok("not representable") => 2,
+            Ok(_) => 3,
+            Err(_) => 4,
+        };
+        EDGE_OUTCOMES[slot].fetch_add(1, Ordering::Relaxed);
+        if EDGE_RUN.fetch_add(1, Ordering::Relaxed) + 1 == EDGE_CASES as usize {
+            let c: Vec<usize> = EDGE_OUTCOMES.iter().map(|c| c.load(Ordering::Relaxed)).collect();
+            eprintln!(
+                "edges: {EDGE_CASES} cases; ok {}, too short {}, not representable {}, near f64::MAX {}",
+                c[0], c[1], c[2], c[3]
+            );
+        }
+        if let Err(msg) = r {
+            return Err(TestCaseError::fail(format!("{pb:?}: {msg}")));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: SCALE_CASES,
+        failure_persistence: None,
+        rng_seed: RngSeed::Fixed(0x7363_616c_6564_7074),
+        ..ProptestConfig::default()
+    })]
+
+    /// Scale invariance: an ordinary problem, with distance and time rescaled by even
+    /// powers of two far outside the f64 path's range, has the same profile in the new
+    /// units (τ scaled by the time unit, the same case, or the same refusal).
+    #[test]
+    fn rescaled_problems_have_the_rescaled_profile(
+        pb in problem(),
+        length in -480..480i32,
+        time in -150..150i32,
+    ) {
+        let (length, time) = (2 * length, 2 * time);
+        let scaled = rescaled(&pb, length, time);
+        if SCALE_RUN.fetch_add(1, Ordering::Relaxed) + 1 == SCALE_CASES as usize {
+            eprintln!(
+                "rescaled: {SCALE_CASES} cases, {} compared",
+                SCALE_COMPARED.load(Ordering::Relaxed) + usize::from(scaled.is_some())
+            );
+        }
+        let Some(scaled) = scaled else {
+            return Ok(());
+        };
+        SCALE_COMPARED.fetch_add(1, Ordering::Relaxed);
+        match (time_optimal(&pb), time_optimal(&scaled)) {
+            (Ok(p), Ok(q)) => {
+                check_exact(&scaled, &q).map_err(|m| TestCaseError::fail(format!("{scaled:?}: {m}")))?;
+                let unit = 2f64.powi(time / 2) * 2f64.powi(time - time / 2);
+                let t = p.duration();
+                for (a, b) in p.tau().iter().zip(q.tau()) {
+                    prop_assert!((b / unit - a).abs() <= 1e-13 * t, "{pb:?} → {scaled:?}: {:?} vs {:?}", p.tau(), q.tau());
+                }
+                prop_assert_eq!(p.case(), q.case());
+            }
+            (Err(PtpError::TooShort { reachable_ve: w, .. }), Err(PtpError::TooShort { reachable_ve: ws, .. })) => {
+                let unit = 2f64.powi((length - time) / 2) * 2f64.powi(length - time - (length - time) / 2);
+                prop_assert!((ws / unit - w).abs() <= 1e-9 * pb.limits.vmax, "{pb:?}: {w} vs {ws}");
+            }
+            (a, b) => prop_assert!(false, "{pb:?} → {scaled:?}: {a:?} vs {b:?}"),
+        }
+    }
+}
+
+/// `ramp_distance` at any magnitude: exact where the distance is a float (it used to give
+/// NaN for two velocities of 1e308, whose sum overflowed before the zero duration
+/// multiplied it, and 10⁵ times too much where `Δv·jmax` and `amax²` both underflowed),
+/// `+∞` where the distance exceeds `f64::MAX`.
+#[test]
+fn ramp_distance_at_any_magnitude() {
+    assert_eq!(ramp_distance(1e308, 1e308, 1.0, 1.0), 0.0);
+    // 1e308 → 1.5e308 at amax = jmax = 1e308: Δv = 5e307 is below amax²/jmax = 1e308, so
+    // the ramp lasts 2√(Δv/j) = √2 at a mean velocity of 1.25e308 (its sum 2.5e308 is not
+    // a float).
+    let d = ramp_distance(1e308, 1.5e308, 1e308, 1e308);
+    let expected = 1.25e308 * 2f64.sqrt();
+    assert!((d / expected - 1.0).abs() < 4.0 * f64::EPSILON, "{d:e}");
+    // A jerk-limited ramp (Δv = 1e-50 below amax²/jmax = 1e-40) whose test Δv·j ≥ amax²
+    // underflowed on both sides and took the constant-acceleration branch: 2√(Δv/j)·mean.
+    let (u, w, a, j) = (0.0, 1e-50, 1e-170, 1e-300);
+    let d = ramp_distance(u, w, a, j);
+    let expected = 0.5 * (u + w) * 2.0 * ((w - u) / j).sqrt();
+    assert!(
+        (d / expected - 1.0).abs() < 4.0 * f64::EPSILON,
+        "{d:e} vs {expected:e}"
+    );
+    assert_eq!(ramp_distance(0.0, 1e300, 1e-300, 1.0), f64::INFINITY);
+    // Ordinary values: the plain formula, bit for bit.
+    let (u, w, a, j) = (0.25, 1.5, 10.0, 100.0);
+    assert_eq!(
+        ramp_distance(u, w, a, j),
+        0.5 * (u + w) * (2.0 * (a / j) + ((w - u) / a - a / j))
+    );
+}

@@ -1,7 +1,7 @@
 //! The real root of the depressed cubic `s³ + p·s = q` (`p ≥ 0`, `q > 0`) by Cardano's
 //! formula, fast: exactly (to rounding) for the closed-form rest-to-rest peak (4.16); and a
 //! one-division estimate for the start of the peak-velocity root solve (module
-//! [`super::peak`]).
+//! `ptp::peak`).
 //!
 //! The root uses the cancellation-free form of Cardano's root
 //! `s = q / (r² + p/3 + k²)`, `r³ = q/2 + √(q²/4 + p³/27)`, `k = p/(3r)`
@@ -9,12 +9,40 @@
 //! loses all digits when `p³ ≫ q²`. The cube roots avoid the platform `cbrt` (correctly
 //! rounded and several times slower): a first guess from the exponent bits, then a few
 //! iterations.
+//!
+//! Both functions are generic over the scalar type ([`CubeRoot`]: `f64`, or the wide-exponent
+//! float of `ptp::wide`, which supplies its own cube root and `q^(2/3)`).
+
+use super::roots::Real;
+
+/// A [`Real`] with the two powers the cubic needs.
+pub(crate) trait CubeRoot: Real {
+    /// Cube root of `self > 0` to a few ulps.
+    fn cbrt_positive(self) -> Self;
+    /// `self^(2/3)` within 4.8 % (`self > 0`), or `None` where no cheap estimate exists.
+    fn two_thirds_power_guess(self) -> Option<Self>;
+}
+
+impl CubeRoot for f64 {
+    #[inline(always)]
+    fn cbrt_positive(self) -> f64 {
+        cbrt_positive(self)
+    }
+    /// From the exponent bits; `None` when `self` is subnormal, huge or not finite.
+    #[inline(always)]
+    fn two_thirds_power_guess(self) -> Option<f64> {
+        if !(f64::MIN_POSITIVE..=1e300).contains(&self) {
+            return None;
+        }
+        Some(f64::from_bits((self.to_bits() / 3) * 2 + TWO_THIRDS_MAGIC))
+    }
+}
 
 /// The root of `s³ + p·s = q` accurate to a few ulps (`p ≥ 0`, `q > 0`; 0 if the data
 /// overflow).
-pub(crate) fn depressed_cubic_root(p: f64, q: f64) -> f64 {
-    let r = cbrt_positive(cardano_radicand(p, q));
-    let k = p / (3.0 * r);
+pub(crate) fn depressed_cubic_root<R: CubeRoot>(p: R, q: R) -> R {
+    let r = cardano_radicand(p, q).cbrt_positive();
+    let k = p / (r * 3.0);
     finite_or_zero(q / (r * r + p / 3.0 + k * k))
 }
 
@@ -23,12 +51,9 @@ pub(crate) fn depressed_cubic_root(p: f64, q: f64) -> f64 {
 /// bits (within 4.8 %). With the exact `q^(2/3)` this is a lower bound of the root (the
 /// root `s` satisfies `s = q/(s² + p)` and `s ≤ q^(1/3)`), exact for `p = 0` and for
 /// `p ≫ q^(2/3)`, and at worst 27 % low (at `p ≈ q^(2/3)`). `None` when `q` is subnormal,
-/// huge or not finite.
-pub(crate) fn depressed_cubic_guess(p: f64, q: f64) -> Option<f64> {
-    if !(f64::MIN_POSITIVE..=1e300).contains(&q) {
-        return None;
-    }
-    let q23 = f64::from_bits((q.to_bits() / 3) * 2 + TWO_THIRDS_MAGIC);
+/// huge or not finite (in `f64`).
+pub(crate) fn depressed_cubic_guess<R: CubeRoot>(p: R, q: R) -> Option<R> {
+    let q23 = q.two_thirds_power_guess()?;
     Some(q / (q23 + p))
 }
 
@@ -39,13 +64,13 @@ const TWO_THIRDS_MAGIC: u64 = 0x154f_c72c_0000_0000;
 
 /// `q/2 + √(q²/4 + p³/27)`, the cube of Cardano's `r`.
 #[inline]
-fn cardano_radicand(p: f64, q: f64) -> f64 {
-    0.5 * q + (0.25 * q * q + p * p * p / 27.0).sqrt()
+fn cardano_radicand<R: Real>(p: R, q: R) -> R {
+    q * 0.5 + (q * 0.25 * q + p * p * p / 27.0).sqrt()
 }
 
 #[inline]
-fn finite_or_zero(s: f64) -> f64 {
-    if s.is_finite() { s } else { 0.0 }
+fn finite_or_zero<R: Real>(s: R) -> R {
+    if s.is_finite() { s } else { R::ZERO }
 }
 
 /// Halley steps of [`cbrt_positive`]: the first guess is within about 6 %, and each step

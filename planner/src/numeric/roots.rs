@@ -7,12 +7,107 @@
 //! * [`last_float_where`]: bisection down to adjacent floats, for a result that must itself
 //!   satisfy a predicate exactly (not only to a tolerance).
 //!
+//! The solvers are generic over the scalar type [`Real`]: `f64`, or a float with the same
+//! 53-bit significand and an unbounded exponent (the point-to-point planner's path for inputs
+//! of extreme magnitude, `ptp::wide`). Both round every operation correctly, so one algorithm
+//! serves both; `f64` compiles to the same code as a non-generic solver.
+//!
 //! The bracket always contains a sign change; every iterate that leaves the bracket, or
 //! that does not shrink the step fast enough, is replaced by a bisection step, so the
 //! bracket width at least halves every two iterations. The loop stops on a tolerance
 //! (a step, the bracket, or the predicted error, see [`HalleyTolerance`]), never on an
 //! iteration count: the iteration cap only turns a (practically impossible) failure into an
 //! error.
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// A real scalar type the solvers (and the point-to-point planner) compute in: `f64`, or a
+/// type with the same correctly rounded arithmetic on a 53-bit significand but a wider
+/// exponent range. Mixed operations with an `f64` constant on the right (`x * 0.5`) convert
+/// the constant exactly.
+pub(crate) trait Real:
+    Copy
+    + PartialOrd
+    + PartialOrd<f64>
+    + PartialEq<f64>
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+{
+    /// Zero.
+    const ZERO: Self;
+    /// One.
+    const ONE: Self;
+    /// NaN (an unknown derivative).
+    const NAN: Self;
+    /// The value of an `f64`, exactly.
+    fn from_f64(x: f64) -> Self;
+    /// The nearest `f64` (±∞ beyond its range, 0 or a subnormal below it).
+    fn to_f64(self) -> f64;
+    /// Correctly rounded square root (NaN for a negative argument).
+    fn sqrt(self) -> Self;
+    /// Absolute value.
+    fn abs(self) -> Self;
+    /// The smaller value, ignoring a NaN (as [`f64::min`]).
+    fn min(self, other: Self) -> Self;
+    /// The larger value, ignoring a NaN (as [`f64::max`]).
+    fn max(self, other: Self) -> Self;
+    /// `self` limited to `[lo, hi]` (`lo ≤ hi`; a NaN stays NaN).
+    fn clamp(self, lo: Self, hi: Self) -> Self;
+    /// Neither infinite nor NaN.
+    fn is_finite(self) -> bool;
+}
+
+impl Real for f64 {
+    const ZERO: f64 = 0.0;
+    const ONE: f64 = 1.0;
+    const NAN: f64 = f64::NAN;
+    #[inline(always)]
+    fn from_f64(x: f64) -> f64 {
+        x
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> f64 {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn min(self, other: f64) -> f64 {
+        f64::min(self, other)
+    }
+    #[inline(always)]
+    fn max(self, other: f64) -> f64 {
+        f64::max(self, other)
+    }
+    #[inline(always)]
+    fn clamp(self, lo: f64, hi: f64) -> f64 {
+        // Not `f64::clamp`, which panics when its bounds are out of order by rounding.
+        if self < lo {
+            lo
+        } else if self > hi {
+            hi
+        } else {
+            self
+        }
+    }
+    #[inline(always)]
+    fn is_finite(self) -> bool {
+        f64::is_finite(self)
+    }
+}
 
 /// Maximum number of iterations before giving up with an error. With the bisection
 /// safeguard this allows a bracket reduction far below `f64` resolution, so hitting it
@@ -26,9 +121,9 @@ pub(crate) enum RootError {
     NoConvergence,
 }
 
-/// Stopping tolerances of [`safeguarded_halley`].
+/// Stopping tolerances of [`safeguarded_halley`] (`xtol` and `ftol` in the solver's scalar type).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct HalleyTolerance {
+pub(crate) struct HalleyTolerance<R = f64> {
     /// Stop after a Halley step of at most `step_rtol·|s|` (cubic convergence: the error
     /// left is of the order of `step_rtol³`).
     pub step_rtol: f64,
@@ -37,9 +132,9 @@ pub(crate) struct HalleyTolerance {
     /// error constant at the iterate (needs `f‴`; a NaN third derivative disables it).
     pub predicted_rtol: f64,
     /// Stop when a step or the bracket is at most this wide (absolute).
-    pub xtol: f64,
+    pub xtol: R,
     /// Stop when `|f(s)|` is at most this (absolute; `0` stops only on an exact zero).
-    pub ftol: f64,
+    pub ftol: R,
 }
 
 /// Finds `s ∈ [lo, hi]` with `f(s) = 0` by Halley steps, where `f` returns
@@ -54,24 +149,25 @@ pub(crate) struct HalleyTolerance {
 /// Stops on the tolerances of [`HalleyTolerance`] or when `f` is exactly 0, never on an
 /// iteration count: the cap only turns a (practically impossible) failure into
 /// [`RootError::NoConvergence`].
-pub(crate) fn safeguarded_halley<F>(
+pub(crate) fn safeguarded_halley<R, F>(
     mut f: F,
-    lo: f64,
-    hi: f64,
+    lo: R,
+    hi: R,
     rising: bool,
-    start: f64,
-    tol: HalleyTolerance,
-) -> Result<f64, RootError>
+    start: R,
+    tol: HalleyTolerance<R>,
+) -> Result<R, RootError>
 where
-    F: FnMut(f64) -> [f64; 4],
+    R: Real,
+    F: FnMut(R) -> [R; 4],
 {
     let (mut neg, mut pos) = if rising { (lo, hi) } else { (hi, lo) };
-    let mut s = if (lo..=hi).contains(&start) {
+    let mut s = if lo <= start && start <= hi {
         start
     } else {
-        0.5 * (lo + hi)
+        (lo + hi) * 0.5
     };
-    let mut dx_old = 2.0 * (hi - lo).abs();
+    let mut dx_old = (hi - lo).abs() * 2.0;
     let mut dx = dx_old;
     for _ in 0..MAX_ITER {
         let [fs, d1, d2, d3] = f(s);
@@ -84,10 +180,9 @@ where
             pos = s;
         }
         let (a, b) = if neg < pos { (neg, pos) } else { (pos, neg) };
-        let accept = |next: f64| {
-            next.is_finite() && next > a && next < b && 2.0 * (next - s).abs() <= dx_old
-        };
-        let halley = s - 2.0 * fs * d1 / (2.0 * d1 * d1 - fs * d2);
+        let accept =
+            |next: R| next.is_finite() && next > a && next < b && (next - s).abs() * 2.0 <= dx_old;
+        let halley = s - fs * 2.0 * d1 / (d1 * 2.0 * d1 - fs * d2);
         let (next, cubic) = if accept(halley) {
             (halley, true)
         } else {
@@ -95,7 +190,7 @@ where
             let next = if accept(newton) {
                 newton
             } else {
-                0.5 * (a + b)
+                (a + b) * 0.5
             };
             (next, false)
         };
@@ -104,9 +199,9 @@ where
         s = next;
         if cubic {
             // |C|·dx³ ≤ rtol·|s| with C = (3f″² − 2f′f‴)/(12f′²), free of divisions.
-            let predicted = (3.0 * d2 * d2 - 2.0 * d1 * d3).abs() * (dx * dx * dx);
-            if dx <= tol.step_rtol * s.abs()
-                || predicted <= tol.predicted_rtol * s.abs() * 12.0 * d1 * d1
+            let predicted = (d2 * 3.0 * d2 - d1 * 2.0 * d3).abs() * (dx * dx * dx);
+            if dx <= s.abs() * tol.step_rtol
+                || predicted <= s.abs() * tol.predicted_rtol * 12.0 * d1 * d1
             {
                 return Ok(s);
             }
@@ -119,16 +214,17 @@ where
 }
 
 /// [`safeguarded_halley`] with Newton steps: `f` returns `(value, f′)`.
-pub(crate) fn safeguarded_newton<F>(
+pub(crate) fn safeguarded_newton<R, F>(
     mut f: F,
-    lo: f64,
-    hi: f64,
+    lo: R,
+    hi: R,
     rising: bool,
-    start: f64,
-    tol: HalleyTolerance,
-) -> Result<f64, RootError>
+    start: R,
+    tol: HalleyTolerance<R>,
+) -> Result<R, RootError>
 where
-    F: FnMut(f64) -> (f64, f64),
+    R: Real,
+    F: FnMut(R) -> (R, R),
 {
     let newton = HalleyTolerance {
         step_rtol: 0.0,
@@ -138,7 +234,7 @@ where
     safeguarded_halley(
         |s| {
             let (v, d) = f(s);
-            [v, d, 0.0, f64::NAN]
+            [v, d, R::ZERO, R::NAN]
         },
         lo,
         hi,

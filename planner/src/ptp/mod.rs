@@ -16,6 +16,17 @@
 //! `ve` is longer than `x`, [`PtpError::TooShort`] reports the reachable end velocity
 //! (used by LSwB, Sec. 4.3). Invalid input gives [`PtpError::InvalidParameter`].
 //!
+//! Any finite magnitude is served. The 1-D problem is scale-invariant (distance, time and
+//! therefore every limit can be rescaled), and floating point is scale-invariant under
+//! powers of two until a number leaves the `f64` range. Inputs within `[2^−64, 2^64]`
+//! (the ordinary case, checked by one range test) are computed in `f64`, where nothing
+//! can leave the range; all others run the same algorithm in a float with the `f64`
+//! significand and an unbounded exponent (module `wide`), which is that rescaling done
+//! per number, and only the profile's own numbers are rounded to `f64`. A profile that
+//! `f64` cannot hold to full precision (lasting longer than `f64::MAX` or less than
+//! `2^−1022` seconds, or with subnormal velocities or accelerations over phases long
+//! enough for their rounding to matter) is refused ([`PtpError::NotRepresentable`]).
+//!
 //! ```
 //! use trajgen::ptp::{time_optimal, PtpLimits, PtpProblem};
 //!
@@ -39,6 +50,7 @@ mod profile;
 mod ramp;
 mod step1;
 mod step2;
+mod wide;
 
 pub use cartesian::{CartesianPtp, CartesianPtpError, CartesianWaypoint, LineMotion, line_limits};
 pub use error::PtpError;

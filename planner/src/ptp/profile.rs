@@ -2,6 +2,7 @@
 //! case number of Figure E.1 and exact evaluation at any time.
 
 use super::error::PtpError;
+use crate::numeric::roots::Real;
 
 /// Relative threshold (with respect to the total duration) below which a time parameter
 /// counts as zero when the case number of Figure E.1 is determined. The time parameters
@@ -43,6 +44,85 @@ pub struct Profile {
     a: [f64; 8],
 }
 
+/// Start time, position, velocity and acceleration at the eight phase boundaries (index 7:
+/// the end), in the scalar type of the computation.
+pub(crate) struct Boundaries<R> {
+    pub(crate) t: [R; 8],
+    pub(crate) p: [R; 8],
+    pub(crate) v: [R; 8],
+    pub(crate) a: [R; 8],
+}
+
+impl<R: Real> Boundaries<R> {
+    /// The boundary states of the phases `tau` with jerk `+j, 0, −j, 0, −j, 0, +j`, from
+    /// rest in acceleration at velocity `v0` (see [`boundary_states`]).
+    pub(crate) fn new(tau: &[R; 7], jerk: R, v0: R) -> Self {
+        let mut b = Self {
+            t: [R::ZERO; 8],
+            p: [R::ZERO; 8],
+            v: [R::ZERO; 8],
+            a: [R::ZERO; 8],
+        };
+        boundary_states(tau, jerk, v0, &mut b.t, &mut b.p, &mut b.v, &mut b.a);
+        b
+    }
+
+    /// Each value rounded to `f64`.
+    pub(crate) fn to_f64(&self) -> Boundaries<f64> {
+        Boundaries {
+            t: self.t.map(R::to_f64),
+            p: self.p.map(R::to_f64),
+            v: self.v.map(R::to_f64),
+            a: self.a.map(R::to_f64),
+        }
+    }
+}
+
+/// Fills `t, p, v, a` (zero on entry) with the start time and state of each phase of
+/// `tau` (index 7: the end), jerk `+j, 0, −j, 0, −j, 0, +j`, starting at velocity `v0`
+/// with zero acceleration: each phase's polynomial evaluated at its end.
+#[inline(always)]
+fn boundary_states<R: Real>(
+    tau: &[R; 7],
+    jerk: R,
+    v0: R,
+    t: &mut [R; 8],
+    p: &mut [R; 8],
+    v: &mut [R; 8],
+    a: &mut [R; 8],
+) {
+    v[0] = v0;
+    // Phase k with jerk `jk`; the constant-acceleration phases (jerk 0: k = 1, 3, 5)
+    // drop the jerk terms, which are exactly zero there.
+    let mut phase = |k: usize, jk: Option<R>| {
+        let d = tau[k];
+        t[k + 1] = t[k] + d;
+        if let Some(jk) = jk {
+            p[k + 1] = p[k] + d * (v[k] + d * (a[k] * 0.5 + d * jk * (1.0 / 6.0)));
+            v[k + 1] = v[k] + d * (a[k] + d * 0.5 * jk);
+            a[k + 1] = a[k] + d * jk;
+        } else {
+            p[k + 1] = p[k] + d * (v[k] + d * (a[k] * 0.5));
+            v[k + 1] = v[k] + d * a[k];
+            a[k + 1] = a[k];
+        }
+    };
+    for (k, jk) in [
+        Some(jerk),
+        None,
+        Some(-jerk),
+        None,
+        Some(-jerk),
+        None,
+        Some(jerk),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        phase(k, jk);
+    }
+}
+
 impl Profile {
     /// Builds a profile from its time parameters; computes the phase-boundary states and
     /// the case number.
@@ -54,36 +134,36 @@ impl Profile {
         peak_velocity: f64,
     ) -> Result<Self, PtpError> {
         let (mut t, mut p, mut v, mut a) = ([0.0; 8], [0.0; 8], [0.0; 8], [0.0; 8]);
-        v[0] = v0;
-        // Phase k with jerk `jk`; the constant-acceleration phases (jerk 0: k = 1, 3, 5)
-        // drop the jerk terms, which are exactly zero there.
-        let mut phase = |k: usize, jk: Option<f64>| {
-            let d = tau[k];
-            t[k + 1] = t[k] + d;
-            if let Some(jk) = jk {
-                p[k + 1] = p[k] + d * (v[k] + d * (0.5 * a[k] + d * jk * (1.0 / 6.0)));
-                v[k + 1] = v[k] + d * (a[k] + 0.5 * d * jk);
-                a[k + 1] = a[k] + d * jk;
-            } else {
-                p[k + 1] = p[k] + d * (v[k] + d * (0.5 * a[k]));
-                v[k + 1] = v[k] + d * a[k];
-                a[k + 1] = a[k];
-            }
-        };
-        for (k, jk) in [
-            Some(jerk),
-            None,
-            Some(-jerk),
-            None,
-            Some(-jerk),
-            None,
-            Some(jerk),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            phase(k, jk);
-        }
+        boundary_states(&tau, jerk, v0, &mut t, &mut p, &mut v, &mut a);
+        let case = classify_with_total(&tau, t[7]).ok_or(PtpError::NoConvergence {
+            what: "case classification (empty profile)",
+        })?;
+        Ok(Self {
+            tau,
+            jerk,
+            v0,
+            ve,
+            peak_velocity,
+            case,
+            t,
+            p,
+            v,
+            a,
+        })
+    }
+
+    /// A profile from its time parameters and boundary states computed in a wider type
+    /// (module `wide`: for extreme magnitudes, where a product such as `τ³·j` may not fit
+    /// in `f64` although the position it contributes to does), rounded to `f64` once.
+    pub(crate) fn from_boundaries(
+        tau: [f64; 7],
+        jerk: f64,
+        v0: f64,
+        ve: f64,
+        peak_velocity: f64,
+        states: Boundaries<f64>,
+    ) -> Result<Self, PtpError> {
+        let Boundaries { t, p, v, a } = states;
         let case = classify_with_total(&tau, t[7]).ok_or(PtpError::NoConvergence {
             what: "case classification (empty profile)",
         })?;
