@@ -1,4 +1,5 @@
-//! `trajtui ptp`: one time-optimal 1-D point-to-point profile.
+//! `trajtui ptp`: one time-optimal 1-D point-to-point profile; a refusal of the planner is
+//! printed as `error: ...` with exit code 1.
 
 use std::io::Write;
 
@@ -24,7 +25,10 @@ pub fn run(args: &PtpArgs, out: &mut impl Write) -> Result<(), Failure> {
         args.ve,
         PtpLimits::new(args.vmax, args.amax, args.jmax),
     );
-    let profile = time_optimal(&problem).map_err(|e| Failure::Usage(e.to_string()))?;
+    // A refusal of the planner (an invalid or unsupported value, a distance too short, a
+    // profile f64 cannot hold) is not a malformed command line: exit code 1, as for a
+    // trajectory `check` rejects. Exit code 2 stays with clap's parse errors.
+    let profile = time_optimal(&problem).map_err(|e| Failure::File(e.to_string()))?;
     let output = PtpOutput {
         duration: profile.duration(),
         tau: profile.tau(),

@@ -1,5 +1,5 @@
-//! The `trajtui` binary end to end: `kin` output, its errors and exit codes, and the
-//! non-terminal session.
+//! The `trajtui` binary end to end: `kin` output, its errors and exit codes, the
+//! non-terminal session, and `ptp` at the edges of the f64 range.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -392,4 +392,69 @@ fn a_job_file_shows_its_robot() {
         "{out}"
     );
     assert!(out.contains("tool position"), "{out}");
+}
+
+/// The edges of the f64 range: the three inputs give exact profiles (the tiny
+/// distance used to come out 4× too long, the other two failed with an internal
+/// root-solver message); a profile longer than f64::MAX seconds and an invalid value are
+/// refusals, `error: ...` with exit code 1, naming the parameter; a missing limit or a
+/// value that is not a number is a command-line error, exit code 2.
+#[test]
+fn ptp_at_the_edges_is_exact_or_a_refusal() {
+    for (x, limit) in [("1e-162", "1"), ("5e-324", "1"), ("1e308", "1e308")] {
+        let o = trajtui(&[
+            "ptp", x, "--vmax", limit, "--amax", limit, "--jmax", limit, "--json",
+        ]);
+        assert!(o.status.success(), "{x}: {}", stderr(&o));
+        let v: Value = match serde_json::from_slice(&o.stdout) {
+            Ok(v) => v,
+            Err(e) => panic!("{x}: not JSON ({e}): {}", stdout(&o)),
+        };
+        assert_eq!(v["case"], 13, "{x}");
+        let tau: Vec<f64> = v["tau"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(Value::as_f64)
+            .collect();
+        // Rest to rest with neither vmax nor amax reached: x = 2·j·τ³ with τ = τ1 = τ3 =
+        // τ5 = τ7 (τ³ itself underflows for the subnormal distance, so compare τ).
+        let (x, j): (f64, f64) = match (x.parse(), limit.parse()) {
+            (Ok(x), Ok(j)) => (x, j),
+            _ => panic!("not numbers: {x} {limit}"),
+        };
+        assert_eq!(tau.len(), 7);
+        let expected = x.cbrt() * 0.5f64.cbrt() / j.cbrt();
+        assert!(
+            ((tau[0] - expected) / expected).abs() < 1e-15,
+            "{x:e}: tau {tau:?}"
+        );
+        let duration = v["duration"].as_f64().unwrap_or(f64::NAN);
+        assert!(
+            ((duration - 4.0 * tau[0]) / duration).abs() < 1e-15,
+            "{x:e}: {duration}"
+        );
+    }
+    for (args, needle) in [
+        (
+            &[
+                "ptp", "1e308", "--vmax", "1e-308", "--amax", "1", "--jmax", "1",
+            ][..],
+            "`vmax`",
+        ),
+        (
+            &["ptp", "-1", "--vmax", "1", "--amax", "1", "--jmax", "1"][..],
+            "`distance`",
+        ),
+    ] {
+        let err = failing(args, 1);
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!err.contains("converge"), "{err}");
+    }
+    for args in [
+        &["ptp", "1", "--amax", "1", "--jmax", "1"][..],
+        &["ptp", "1", "--vmax", "fast", "--amax", "1", "--jmax", "1"][..],
+    ] {
+        assert_eq!(trajtui(args).status.code(), Some(2), "{args:?}");
+    }
 }

@@ -166,10 +166,11 @@ fn ptp_prints_the_thesis_example() {
         .collect();
     assert_eq!(tau.len(), 7);
     assert!(tau[1] > 0.0 && tau[3] > 0.0 && tau[5] == 0.0);
+    // A planning refusal is exit code 1 (2 is for a malformed command line).
     let o = trajtui(&[
         "ptp", "0.001", "--vmax", "2", "--amax", "10", "--jmax", "100", "--ve", "1.5",
     ]);
-    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("too short"));
 }
 
