@@ -513,6 +513,16 @@ fn rpy_wrap_and_gimbal_lock_do_not_disturb_the_solve() {
     }
     let pitch = rotation_to_rpy(&rotation)[1];
     assert!((pitch - FRAC_PI_2).abs() < 1e-4, "pitch {pitch}");
+    // At the lock roll and yaw are separately ill conditioned (the entries of the computed
+    // rotation that vanish there are rounding noise), but together they rebuild the rotation.
+    let back = rpy_to_rotation(rotation_to_rpy(&rotation));
+    let off = (0..9).fold(0.0f64, |m, k| {
+        m.max((back[k / 3][k % 3] - rotation[k / 3][k % 3]).abs())
+    });
+    assert!(
+        off < 2e-15,
+        "roll-pitch-yaw at gimbal lock rebuild the rotation to {off:e}"
+    );
     eprintln!(
         "RPY path across roll ±π into gimbal lock: {} targets, largest joint change {largest:.4} rad",
         targets.len()

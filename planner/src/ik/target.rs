@@ -1,6 +1,8 @@
 //! [`IkTarget`]: what the tool is asked to reach, and the roll-pitch-yaw conversions of
 //! thesis App. D.
 
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
+
 use crate::TaskKind;
 
 use super::error::IkFailure;
@@ -107,79 +109,63 @@ impl IkTarget {
 /// The rotation `R = Rz(yaw)·Ry(pitch)·Rx(roll)` of roll-pitch-yaw angles (rotations about the
 /// fixed x, y, z axes in that order, thesis (D.1)); its transpose is the direction cosine matrix
 /// (D.2). Row-major. [`rotation_to_rpy`] inverts it, as does the task vector of a pose robot.
+///
+/// nalgebra's `Rotation3::from_euler_angles(roll, pitch, yaw)`, which is this product.
 pub fn rpy_to_rotation(rpy: [f64; 3]) -> [[f64; 3]; 3] {
-    let (sr, cr) = rpy[0].sin_cos();
-    let (sp, cp) = rpy[1].sin_cos();
-    let (sy, cy) = rpy[2].sin_cos();
-    [
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ]
+    rows(Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]).matrix())
 }
 
-/// Roll, pitch, yaw of a rotation (row-major), as the task vector of a pose robot computes them
-/// (`trajgen_kinematics::model`): roll = atan2(r₃₂, r₃₃), pitch = atan2(−r₃₁, √(r₁₁² + r₂₁²)),
-/// yaw = atan2(r₂₁, r₁₁). Pitch is in [−π/2, π/2], roll and yaw in (−π, π]; at pitch = ±π/2
-/// (gimbal lock) only roll ∓ yaw is determined.
+/// Roll, pitch, yaw of a rotation `R = Rz(yaw)·Ry(pitch)·Rx(roll)` (row-major): pitch in
+/// [−π/2, π/2], roll and yaw in [−π, π]; never NaN for a finite `r`.
+///
+/// Pitch = atan2(−r₃₁, √(r₁₁² + r₂₁²)) and yaw = atan2(r₂₁, r₁₁), as the task vector of a pose
+/// robot computes them (`trajgen_kinematics::model`). Roll is read from the second row of
+/// `Rz(yaw)ᵀ·R = Ry(pitch)·Rx(roll)`, `[0, cos roll, −sin roll]` (times cos pitch, which
+/// atan2 ignores): away from gimbal lock it equals the task vector's atan2(r₃₂, r₃₃) to
+/// rounding; near the lock, where roll and yaw are each ill conditioned, it is the roll that
+/// goes with the computed yaw, so the three angles rebuild `R` to rounding at every pitch.
+///
+/// At gimbal lock (`√(r₁₁² + r₂₁²) ≤ ε`: pitch = ±π/2 to rounding) only roll ∓ yaw is defined;
+/// then yaw = 0 and roll = atan2(−r₂₃, r₂₂) carries it all.
+///
+/// Hand-written rather than nalgebra's `Rotation3::euler_angles`, for accuracy near the lock.
+/// That one (like the task vector's formulas, which this function used before) takes roll and
+/// yaw each from entries that vanish at the lock, and pitch from asin(r₃₁); with the rounding
+/// of a computed rotation (`(R·Q)·Qᵀ`) its angles rebuild `R` only to about ε/d at a distance
+/// `d` from the lock. Worst of 1000 random rotations: at `d = 1e-4` off by 6.7e-16 with this
+/// function and 2.4e-12 with nalgebra's, at `d = 1e-8` by 5.8e-16 and 2.0e-8, at `d = 1e-12`
+/// by 5.6e-16 and 2.3e-4, at about the same cost (both ≈ 490 instructions); see
+/// `docs/benchmarks.md` (inverse kinematics).
 pub fn rotation_to_rpy(r: &[[f64; 3]; 3]) -> [f64; 3] {
-    let roll = r[2][1].atan2(r[2][2]);
-    let pitch = (-r[2][0]).atan2((r[0][0] * r[0][0] + r[1][0] * r[1][0]).sqrt());
-    let yaw = r[1][0].atan2(r[0][0]);
+    let cos_pitch = (r[0][0] * r[0][0] + r[1][0] * r[1][0]).sqrt();
+    let pitch = (-r[2][0]).atan2(cos_pitch);
+    // (sin yaw, cos yaw) · cos pitch.
+    let (yaw, s, c) = if cos_pitch <= f64::EPSILON {
+        (0.0, 0.0, 1.0)
+    } else {
+        (r[1][0].atan2(r[0][0]), r[1][0], r[0][0])
+    };
+    let roll = (s * r[0][2] - c * r[1][2]).atan2(c * r[1][1] - s * r[0][1]);
     [roll, pitch, yaw]
 }
 
 /// Rotation vector `ω = log(E)` of a rotation matrix `E` (row-major): `E = exp([ω]×)`,
 /// `|ω| ∈ [0, π]`.
 ///
-/// Goes through the unit quaternion (Shepperd's branch on the largest diagonal term) and
-/// `|ω| = 2·atan2(|v|, w)`, so it is accurate for tiny angles (no `acos` near 1) and well
-/// defined at π (no division by sin θ).
+/// nalgebra's `UnitQuaternion::from_rotation_matrix(E).scaled_axis()`: the unit quaternion by
+/// the branch on the trace or the largest diagonal entry, then `|ω| = 2·atan2(|v|, |w|)` along
+/// `v/|v|`, so it is accurate for tiny angles (no `acos` near 1) and well defined at π (no
+/// division by sin θ). (`Rotation3::scaled_axis` is neither: it takes the angle from
+/// `acos((trace − 1)/2)` and the axis from the antisymmetric part.)
 pub(crate) fn rotation_log(e: &[[f64; 3]; 3]) -> [f64; 3] {
-    let trace = e[0][0] + e[1][1] + e[2][2];
-    // Quaternion (w, x, y, z) up to scale: the branch with the largest of 4w², 4x², 4y², 4z².
-    let (w, v) = if trace >= e[0][0] && trace >= e[1][1] && trace >= e[2][2] {
-        let s = (1.0 + trace).max(0.0).sqrt() * 2.0; // 4w
-        (
-            0.25 * s,
-            [
-                (e[2][1] - e[1][2]) / s,
-                (e[0][2] - e[2][0]) / s,
-                (e[1][0] - e[0][1]) / s,
-            ],
-        )
-    } else if e[0][0] >= e[1][1] && e[0][0] >= e[2][2] {
-        let s = (1.0 + e[0][0] - e[1][1] - e[2][2]).max(0.0).sqrt() * 2.0; // 4x
-        (
-            (e[2][1] - e[1][2]) / s,
-            [0.25 * s, (e[0][1] + e[1][0]) / s, (e[0][2] + e[2][0]) / s],
-        )
-    } else if e[1][1] >= e[2][2] {
-        let s = (1.0 - e[0][0] + e[1][1] - e[2][2]).max(0.0).sqrt() * 2.0; // 4y
-        (
-            (e[0][2] - e[2][0]) / s,
-            [(e[0][1] + e[1][0]) / s, 0.25 * s, (e[1][2] + e[2][1]) / s],
-        )
-    } else {
-        let s = (1.0 - e[0][0] - e[1][1] + e[2][2]).max(0.0).sqrt() * 2.0; // 4z
-        (
-            (e[1][0] - e[0][1]) / s,
-            [(e[0][2] + e[2][0]) / s, (e[1][2] + e[2][1]) / s, 0.25 * s],
-        )
-    };
-    // The shortest rotation: w ≥ 0.
-    let (w, v) = if w < 0.0 {
-        (-w, [-v[0], -v[1], -v[2]])
-    } else {
-        (w, v)
-    };
-    let norm_v = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    if norm_v == 0.0 {
-        return [0.0; 3];
-    }
-    // θ = 2·atan2(|v|, w); ω = θ·v/|v| (scale of (w, v) cancels).
-    let factor = 2.0 * norm_v.atan2(w) / norm_v;
-    [factor * v[0], factor * v[1], factor * v[2]]
+    let matrix = Matrix3::from_fn(|i, j| e[i][j]);
+    let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(matrix));
+    q.scaled_axis().into()
+}
+
+/// A 3×3 matrix as rows.
+fn rows(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
 }
 
 #[cfg(test)]
@@ -234,6 +220,77 @@ mod tests {
             for k in 0..3 {
                 assert!((back[k] - rpy[k]).abs() < 1e-12, "{rpy:?} -> {back:?}");
             }
+        }
+    }
+
+    /// `Rz(yaw)·Ry(pitch)·Rx(roll)` as a product of axis rotations.
+    fn rz_ry_rx(rpy: [f64; 3]) -> [[f64; 3]; 3] {
+        let mul = |a: [[f64; 3]; 3], b: [[f64; 3]; 3]| {
+            std::array::from_fn(|i| {
+                std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum())
+            })
+        };
+        let rx = rot_axis([1.0, 0.0, 0.0], rpy[0]);
+        let ry = rot_axis([0.0, 1.0, 0.0], rpy[1]);
+        let rz = rot_axis([0.0, 0.0, 1.0], rpy[2]);
+        mul(rz, mul(ry, rx))
+    }
+
+    fn max_difference(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> f64 {
+        (0..9).fold(0.0, |m, k| m.max((a[k / 3][k % 3] - b[k / 3][k % 3]).abs()))
+    }
+
+    #[test]
+    fn rpy_to_rotation_is_rz_ry_rx() {
+        for rpy in [
+            [0.1, 0.2, 0.3],
+            [-3.0, 1.2, 2.9],
+            [2.5, -1.4, -0.7],
+            [0.3, -1.5, 3.1],
+        ] {
+            let d = max_difference(&rpy_to_rotation(rpy), &rz_ry_rx(rpy));
+            assert!(d < 1e-15, "{rpy:?}: {d}");
+        }
+    }
+
+    #[test]
+    fn rpy_rebuilds_the_rotation_near_and_at_gimbal_lock() {
+        use std::f64::consts::FRAC_PI_2;
+        let mul = |a: [[f64; 3]; 3], b: [[f64; 3]; 3]| -> [[f64; 3]; 3] {
+            std::array::from_fn(|i| {
+                std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum())
+            })
+        };
+        // (R·Q)·Qᵀ: the same rotation with the rounding of a computed one.
+        let q = rpy_to_rotation([0.7, -0.4, 1.9]);
+        let qt = std::array::from_fn(|i| std::array::from_fn(|j| q[j][i]));
+        for sign in [1.0, -1.0] {
+            for distance in [1e-3, 1e-6, 1e-8, 1e-10, 1e-12, 1e-14, 0.0] {
+                for (roll, yaw) in [(0.3, -0.2), (2.9, 3.0), (-1.0, 2.0)] {
+                    let exact = rpy_to_rotation([roll, sign * (FRAC_PI_2 - distance), yaw]);
+                    for r in [exact, mul(mul(exact, q), qt)] {
+                        let rpy = rotation_to_rpy(&r);
+                        assert!(rpy.iter().all(|x| x.is_finite()), "{rpy:?}");
+                        let d = max_difference(&rpy_to_rotation(rpy), &r);
+                        assert!(
+                            d <= 1e-15,
+                            "pitch {sign}·(π/2 − {distance}): {rpy:?} off by {d}"
+                        );
+                    }
+                }
+            }
+        }
+        // Exactly locked matrices (zeros where cos(pitch) multiplies): yaw = 0, roll = roll ∓ yaw.
+        let (s, c) = 0.5f64.sin_cos();
+        let up = [[0.0, s, c], [0.0, c, -s], [-1.0, 0.0, 0.0]];
+        let down = [[0.0, -s, -c], [0.0, c, -s], [1.0, 0.0, 0.0]];
+        for (r, pitch) in [(up, FRAC_PI_2), (down, -FRAC_PI_2)] {
+            let [roll, p, yaw] = rotation_to_rpy(&r);
+            assert!(
+                (roll - 0.5).abs() < 1e-15 && p == pitch && yaw == 0.0,
+                "{roll} {p} {yaw}"
+            );
+            assert!(max_difference(&rpy_to_rotation([roll, p, yaw]), &r) < 1e-15);
         }
     }
 
