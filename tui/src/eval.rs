@@ -2,6 +2,7 @@
 
 use nalgebra::{DMatrix, SVD};
 use serde::Serialize;
+use trajgen::ik::rotation_to_rpy;
 use trajgen::{Kinematics, PoseData, TaskDerivatives, TaskKind};
 
 /// Kinematics at one configuration, as nested arrays (rows first).
@@ -11,7 +12,8 @@ pub struct Evaluation {
     pub position: [f64; 3],
     /// Tool rotation matrix in the base frame, rows.
     pub rotation: [[f64; 3]; 3],
-    /// Roll, pitch, yaw of the rotation, `R = Rz(yaw)·Ry(pitch)·Rx(roll)`.
+    /// Roll, pitch, yaw of the rotation, `R = Rz(yaw)·Ry(pitch)·Rx(roll)`: the task vector's
+    /// for a pose task, else [`rotation_to_rpy`].
     pub rpy: [f64; 3],
     /// The task vector (m values).
     pub task_value: Vec<f64>,
@@ -28,14 +30,6 @@ pub struct Evaluation {
     pub third: Option<Vec<Vec<Vec<Vec<f64>>>>>,
 }
 
-/// Roll, pitch, yaw of a rotation matrix (rows), `R = Rz(yaw)·Ry(pitch)·Rx(roll)`.
-pub fn rpy_of(r: &[[f64; 3]; 3]) -> [f64; 3] {
-    let roll = r[2][1].atan2(r[2][2]);
-    let pitch = (-r[2][0]).atan2(r[0][0].hypot(r[1][0]));
-    let yaw = r[1][0].atan2(r[0][0]);
-    [roll, pitch, yaw]
-}
-
 impl Evaluation {
     /// Evaluate `robot` at `q` (of length `robot.dof()`) with task derivatives up to `order` (≤ 3).
     pub fn new<K: Kinematics + ?Sized>(robot: &K, q: &[f64], order: usize) -> Evaluation {
@@ -49,7 +43,7 @@ impl Evaluation {
         let task_value = td.value().to_vec();
         let rpy = match robot.task() {
             TaskKind::Pose => [task_value[3], task_value[4], task_value[5]],
-            TaskKind::Position => rpy_of(&rotation),
+            TaskKind::Position => rotation_to_rpy(&rotation),
         };
         let jacobian = (order >= 1).then(|| {
             (0..m)
@@ -123,7 +117,7 @@ mod tests {
     #[test]
     fn rpy_inverts_rz_ry_rx() {
         for rpy in [[0.1, -0.2, 0.3], [2.5, 1.2, -3.0], [-1.0, -1.4, 0.7]] {
-            let back = rpy_of(&rot(rpy));
+            let back = rotation_to_rpy(&rot(rpy));
             for (a, b) in back.iter().zip(rpy) {
                 assert!((a - b).abs() < 1e-12, "{back:?} != {rpy:?}");
             }
