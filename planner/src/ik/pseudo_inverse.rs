@@ -28,6 +28,11 @@
 //!   `m > n`), on fixed-size scratch: accurate for small singular values. Used when the
 //!   Cholesky solve would be too ill conditioned (exactly singular poses with a tiny residual),
 //!   and always on request.
+//!
+//! Both decompositions are hand-written rather than nalgebra's (0.35), for the reasons and
+//! figures in [`jacobi`] and [`Factor`] (`docs/benchmarks.md`, inverse kinematics): nalgebra's
+//! `SVD` returns wrong decompositions of some rank-deficient Jacobians, the very ones this
+//! fallback is for, and its `Cholesky` makes the whole UR5 solve about 12 % more work.
 
 /// Most Jacobi sweeps (convergence is quadratic; 6×6 takes about five from cold).
 const MAX_SWEEPS: usize = 30;
@@ -89,6 +94,12 @@ impl Damping {
 ///
 /// The matrix is padded with the identity beyond its dimension `k`, so every loop has the
 /// fixed length 6 and unrolls.
+///
+/// Hand-written rather than nalgebra's `Cholesky` (on a `Matrix6`, same padding), which is
+/// correct but costs more: counted by callgrind on the UR5 benchmark
+/// (`ik_solve/ur5/generated`), a factorisation takes 432 instructions with nalgebra's against
+/// 207 here, and a whole solve 28,050 against 24,970 (+12 %); see `docs/benchmarks.md`
+/// (inverse kinematics) for the times.
 #[derive(Debug, Clone)]
 struct Factor {
     /// `L` below the diagonal (the diagonal is 1).
@@ -658,6 +669,16 @@ fn gram_rows<const N: usize>(jac: &[f64], m: usize, g: &mut [[f64; MAX_TASK]; MA
 ///
 /// The common shapes (six rows of six or seven, three rows of three) run on fixed-size arrays,
 /// which the compiler unrolls; the arithmetic is the same for every shape.
+///
+/// Hand-written rather than nalgebra's `SVD` (0.35, Golub–Kahan bidiagonalisation and
+/// implicit-shift QR), which with singular vectors requested returns wrong decompositions of
+/// some matrices, more often of rank-deficient ones (open upstream: dimforge/nalgebra#1172).
+/// Over 6000 pseudo-random Jacobians per shape (full rank, one row or column repeated, one a
+/// combination of others; test `jacobi_svd_reconstructs_full_rank_and_rank_deficient_jacobians`),
+/// nalgebra's `U Σ Vᵀ` misses `J` by more than 1e-12 for 6 (6×6), 13 (6×7), 31 (3×3) up to
+/// 246 (3×7) of them, by as much as 0.46; this one stays within 3.7e-15 on all of them. It is
+/// also less work: the UR5 solve with every step by the SVD (`generated_svd_only`) counts
+/// 79,600 instructions with this one (warm-started) and 97,500 with nalgebra's (+23 %).
 fn jacobi(a: &mut [f64], k: usize, len: usize, w: &mut [f64]) {
     match (k, len) {
         (6, 6) => jacobi_fixed::<6, 6>(a, w),
@@ -920,6 +941,77 @@ mod tests {
     }
 
     #[test]
+    fn rank_deficient_jacobians_by_the_svd() {
+        // Two equal rows (m ≤ n) or columns (m > n): the Gram matrix is singular, so the
+        // undamped step and the null-space projection come from the SVD.
+        for (m, n) in [(6, 6), (6, 7), (3, 3), (3, 7), (6, 9), (3, 2), (6, 4)] {
+            for seed in 1..6u64 {
+                let mut jac = entries(seed * 17 + n as u64, m * n);
+                if m <= n {
+                    let (row0, row1) = jac.split_at_mut(n);
+                    row0.copy_from_slice(&row1[..n]);
+                } else {
+                    for r in 0..m {
+                        jac[r * n] = jac[r * n + 1];
+                    }
+                }
+                let e = entries(seed * 7 + 3, m);
+                let z = entries(seed * 11 + 5, n);
+                let what = format!("{m}x{n} seed {seed}");
+                let exact = Damping {
+                    threshold: 0.0,
+                    lambda2: 0.0,
+                    always_svd: false,
+                };
+                let svd = run(&jac, m, n, &e, &z, exact);
+                assert_eq!(svd.method, Method::Svd, "{what}");
+                // The null projection: J·null = 0, and z − null is orthogonal to it.
+                assert_close(&matvec(&jac, m, n, &svd.null), &vec![0.0; m], 1e-12, &what);
+                let rest: f64 = z.iter().zip(&svd.null).map(|(a, b)| (a - b) * b).sum();
+                assert!(rest.abs() < 1e-12, "{what}: {rest}");
+                if m <= n {
+                    // Same as the full-rank Jacobian without the repeated row, by Cholesky (e
+                    // split evenly between the two equal rows).
+                    let mut e_reduced = e[1..].to_vec();
+                    e_reduced[0] = 0.5 * (e[0] + e[1]);
+                    let reduced = run(&jac[n..], m - 1, n, &e_reduced, &z, exact);
+                    assert_eq!(reduced.method, Method::Cholesky, "{what}");
+                    assert_close(&svd.null, &reduced.null, 1e-10, &what);
+                    // The minimum-norm least-squares step.
+                    assert_close(&svd.step, &reduced.step, 1e-10, &what);
+                } else {
+                    // The null space is spanned by e₀ − e₁.
+                    let d = 0.5 * (z[0] - z[1]);
+                    let mut want = vec![0.0; n];
+                    want[0] = d;
+                    want[1] = -d;
+                    assert_close(&svd.null, &want, 1e-12, &what);
+                }
+                // Damped: Cholesky of the shifted Gram matrices and the SVD agree.
+                let damped = Damping {
+                    threshold: 0.05,
+                    lambda2: 1e-2,
+                    always_svd: false,
+                };
+                let fast = run(&jac, m, n, &e, &z, damped);
+                let svd = run(
+                    &jac,
+                    m,
+                    n,
+                    &e,
+                    &z,
+                    Damping {
+                        always_svd: true,
+                        ..damped
+                    },
+                );
+                assert_eq!(fast.method, Method::DampedCholesky, "{what}");
+                assert_close(&fast.step, &svd.step, 1e-8, &what);
+            }
+        }
+    }
+
+    #[test]
     fn singular_jacobians_get_bounded_damped_steps() {
         // Rank-1 2×2 Jacobian plus a tiny perturbation: the damped step stays bounded.
         for eps in [0.0, 1e-12, 1e-6, 1e-3] {
@@ -948,5 +1040,149 @@ mod tests {
         assert_close(&jv, &[0.0; 6], 1e-12, "J v_null");
         let norm: f64 = v.iter().map(|x| x * x).sum::<f64>().sqrt();
         assert!((norm - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn right_singular_vectors_of_every_shape() {
+        // Fixed-size path (padded up to 12×7) and DMatrix path (n > 7); full rank and with two
+        // equal columns.
+        for (m, n) in [
+            (6, 6),
+            (6, 7),
+            (3, 3),
+            (3, 2),
+            (3, 7),
+            (6, 4),
+            (2, 2),
+            (6, 9),
+            (3, 8),
+        ] {
+            for seed in 1..7u64 {
+                let mut jac = entries(seed * 13 + n as u64, m * n);
+                let duplicate = seed % 2 == 0;
+                if duplicate {
+                    for r in 0..m {
+                        jac[r * n] = jac[r * n + 1];
+                    }
+                }
+                let rank = m.min(n - usize::from(duplicate));
+                let mut rs = RightSingular::new(n);
+                rs.compute(&jac, m);
+                let what = format!("{m}x{n} seed {seed}");
+                let mut previous = 0.0;
+                for i in 0..n {
+                    let (sigma, v) = rs.smallest(i);
+                    assert!(sigma >= previous, "{what}: not ascending");
+                    previous = sigma;
+                    if i < n - rank {
+                        assert!(sigma < 1e-12, "{what}: σ{i} = {sigma} should be zero");
+                    } else {
+                        assert!(sigma > 1e-3, "{what}: σ{i} = {sigma}");
+                    }
+                    // ‖J v‖ = σ, and the vectors are orthonormal.
+                    let jv = matvec(&jac, m, n, v);
+                    let norm = jv.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    assert!(
+                        (norm - sigma).abs() < 1e-12,
+                        "{what}: ‖Jv{i}‖ {norm} vs {sigma}"
+                    );
+                    for j in 0..=i {
+                        let dot: f64 = v.iter().zip(rs.smallest(j).1).map(|(a, b)| a * b).sum();
+                        let want = if i == j { 1.0 } else { 0.0 };
+                        assert!((dot - want).abs() < 1e-12, "{what}: v{i}·v{j} = {dot}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// Largest entry of `U Σ Vᵀ − J` of the Jacobi SVD of `jac` (the `rows` case: `W·J =
+    /// vecs`, so `J = Wᵀ·vecs`; the columns case the same with `Jᵀ`).
+    fn jacobi_reconstruction_error(jac: &[f64], m: usize, n: usize) -> f64 {
+        let mut pinv = PseudoInverse::new(n);
+        let damping = Damping {
+            threshold: 0.0,
+            lambda2: 0.0,
+            always_svd: true,
+        };
+        pinv.factor(jac, m, n, damping);
+        let (k, len) = (pinv.k, pinv.len);
+        let mut worst = 0.0f64;
+        for i in 0..k {
+            for c in 0..len {
+                let a: f64 = (0..k)
+                    .map(|p| pinv.rot[p * k + i] * pinv.vecs[p * len + c])
+                    .sum();
+                let want = if pinv.rows {
+                    jac[i * n + c]
+                } else {
+                    jac[c * n + i]
+                };
+                worst = worst.max((a - want).abs());
+            }
+        }
+        worst
+    }
+
+    /// Largest entry of `U Σ Vᵀ − J` of nalgebra's SVD of `jac`.
+    fn nalgebra_reconstruction_error(jac: &[f64], m: usize, n: usize) -> f64 {
+        let a = nalgebra::DMatrix::from_row_slice(m, n, jac);
+        let svd = nalgebra::SVD::new(a.clone(), true, true);
+        match (svd.u, svd.v_t) {
+            (Some(u), Some(v_t)) => {
+                let sigma = nalgebra::DMatrix::from_diagonal(&svd.singular_values);
+                (u * sigma * v_t - a).abs().max()
+            }
+            _ => f64::INFINITY,
+        }
+    }
+
+    /// The SVD fallback is there for (nearly) rank-deficient Jacobians. Over 2000 pseudo-random
+    /// Jacobians per shape, full rank, with one row (or column) repeated, and with one a
+    /// combination of two others, the Jacobi SVD reconstructs every one to 1e-14. For the
+    /// record it also counts how many nalgebra's SVD (0.35, `SVD::new`) misses by more than
+    /// 1e-12 (dimforge/nalgebra#1172): run with `--nocapture`.
+    #[test]
+    fn jacobi_svd_reconstructs_full_rank_and_rank_deficient_jacobians() {
+        let trials = 2000u64;
+        for (m, n) in [
+            (6, 6),
+            (6, 7),
+            (3, 3),
+            (3, 7),
+            (6, 9),
+            (3, 2),
+            (6, 4),
+            (3, 6),
+        ] {
+            let (mut ours, mut missed, mut theirs) = (0.0f64, 0, 0.0f64);
+            for seed in 0..trials {
+                let full = entries(seed * 7919 + 13, m * n);
+                let (mut repeated, mut combined) = (full.clone(), full.clone());
+                if m <= n {
+                    for c in 0..n {
+                        repeated[c] = full[n + c];
+                        combined[c] = 0.5 * full[n + c] - 0.25 * full[2 * n + c];
+                    }
+                } else {
+                    for r in 0..m {
+                        repeated[r * n] = full[r * n + 1];
+                        combined[r * n] = 0.5 * full[r * n + 1];
+                    }
+                }
+                for jac in [&full, &repeated, &combined] {
+                    ours = ours.max(jacobi_reconstruction_error(jac, m, n));
+                    let e = nalgebra_reconstruction_error(jac, m, n);
+                    theirs = theirs.max(e);
+                    missed += usize::from(e > 1e-12);
+                }
+            }
+            eprintln!(
+                "{m}x{n}: {} Jacobians, Jacobi SVD off by at most {ours:.1e}; nalgebra's SVD off \
+                 by more than 1e-12 for {missed}, at most {theirs:.1e}",
+                3 * trials
+            );
+            assert!(ours < 1e-14, "{m}x{n}: {ours}");
+        }
     }
 }
