@@ -1,4 +1,4 @@
 // The robot file does not exist.
-trajgen::robot!(pub struct Ghost from "../../../../tests/ui/robots/does_not_exist.toml");
+trajgen::robot!(pub struct Ghost from "robots/does_not_exist.toml");
 
 fn main() {}

@@ -1,4 +1,4 @@
 // Joint 2 of the DH table is of type "revolut".
-trajgen::robot!(pub struct Typo from "../../../../tests/ui/robots/unknown_joint_type.toml");
+trajgen::robot!(pub struct Typo from "robots/unknown_joint_type.toml");
 
 fn main() {}

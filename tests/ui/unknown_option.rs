@@ -1,4 +1,4 @@
 // `tool` is not an option (`tip` is).
-trajgen::robot!(pub struct Arm from "../../../../tests/ui/robots/good_chain.urdf", tool = "tool");
+trajgen::robot!(pub struct Arm from "robots/good_chain.urdf", tool = "tool");
 
 fn main() {}

@@ -1,4 +1,4 @@
 // Links "a" and "b" are each other's child.
-trajgen::robot!(pub struct Loop from "../../../../tests/ui/robots/cycle.urdf");
+trajgen::robot!(pub struct Loop from "robots/cycle.urdf");
 
 fn main() {}

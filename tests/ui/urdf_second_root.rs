@@ -1,4 +1,4 @@
 // Link "floating" is attached to nothing.
-trajgen::robot!(pub struct TwoTrees from "../../../../tests/ui/robots/second_root.urdf");
+trajgen::robot!(pub struct TwoTrees from "robots/second_root.urdf");
 
 fn main() {}

@@ -1,4 +1,4 @@
 // The task is "position" or "pose".
-trajgen::robot!(pub struct Arm from "../../../../tests/ui/robots/good_3r.toml", task = "orientation");
+trajgen::robot!(pub struct Arm from "robots/good_3r.toml", task = "orientation");
 
 fn main() {}

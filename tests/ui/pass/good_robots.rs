@@ -1,8 +1,8 @@
 // A good DH table and a good URDF compile, and the generated types work.
 use trajgen::{Kinematics, TaskKind};
 
-trajgen::robot!(pub struct Good3R from "../../../../tests/ui/robots/good_3r.toml");
-trajgen::robot!(pub struct GoodChain from "../../../../tests/ui/robots/good_chain.urdf", tip = "tool", task = "position", max_order = 1);
+trajgen::robot!(pub struct Good3R from "robots/good_3r.toml");
+trajgen::robot!(pub struct GoodChain from "robots/good_chain.urdf", tip = "tool", task = "position", max_order = 1);
 
 fn main() {
     assert_eq!(Good3R::NAME, "Good 3R");
