@@ -170,3 +170,181 @@ fn a_stop_on_the_stretched_point_is_a_clear_error() -> TestResult {
     }
     Ok(())
 }
+
+/// The samples of a plan, or a test failure.
+fn samples<'a, K: Kinematics + ?Sized>(
+    p: &'a Plan<'_, K>,
+) -> Result<&'a trajgen::trajectory::Samples, String> {
+    p.samples().ok_or_else(|| "no samples kept".to_string())
+}
+
+/// The joint that stays at its start value through the whole motion, if exactly one does.
+fn held_joint(s: &trajgen::trajectory::Samples) -> Vec<usize> {
+    let n = s.q(0).len();
+    (0..n)
+        .filter(|&j| (0..s.len()).all(|k| s.q(k)[j] == s.q(0)[j] && s.qd(k)[j] == 0.0))
+        .collect()
+}
+
+/// The redundant iiwa (7 joints, pose task): Cartesian LSwB and Cartesian PTP through roll
+/// ±π. One joint is held at its start value (an extended task), so q is a function of the
+/// tool's path alone and q̇, q̈, q⃛ are its exact derivatives: the checker's derivative
+/// consistency (finite differences of q against q̇, q̈, q⃛ at every sample) passes, and every
+/// limit holds. Rolls near ±π turn the short way: no joint moves by anything like 2π.
+#[test]
+fn redundant_arm_motions_are_consistent_derivatives_of_one_joint_path() -> TestResult {
+    for planner in ["lswb", "ptp"] {
+        let path = job(
+            &format!("iiwa-{planner}"),
+            "iiwa7.toml",
+            &format!(
+                "planner = \"{planner}\"\nstart_joints = [0.0, 0.5, 0.0, -1.2, 0.0, 0.8, 0.0]\n\
+                 [limits.cartesian]\nvelocity = [0.3, 0.3, 0.3, 0.8, 0.8, 0.8]\n\
+                 acceleration = [1.0, 1.0, 1.0, 2.0, 2.0, 2.0]\njerk = [10.0, 10.0, 10.0, 20.0, 20.0, 20.0]\n\
+                 [[waypoints]]\nposition = [0.673432, 0.0, 0.576103]\nrpy = [3.141593, 0.641593, 3.141593]\n\
+                 [[waypoints]]\nposition = [0.6, 0.15, 0.5]\nrpy = [3.0, 0.5, -3.0]\nblend = 0.05\n\
+                 [[waypoints]]\nposition = [0.55, -0.1, 0.65]\nrpy = [-3.1, 0.7, 3.1]\n"
+            ),
+        )?;
+        let (job, robot) = plan_file(&path)?;
+        let p = plan(&job, &robot, &PlanOptions::default())?;
+        eprintln!(
+            "iiwa {planner}: {:.4} s: {} ({:?})",
+            p.duration, p.report, p.notes
+        );
+        assert_within_limits(&p);
+        let s = samples(&p)?;
+        assert_eq!(held_joint(s).len(), 1, "{planner}: one joint held");
+        assert!(
+            p.notes.iter().any(|n| n.contains("it holds")),
+            "{planner}: {:?}",
+            p.notes
+        );
+        let mut largest = 0.0f64;
+        for k in 1..s.len() {
+            for (a, b) in s.q(k).iter().zip(s.q(k - 1)) {
+                largest = largest.max((a - b).abs());
+            }
+        }
+        assert!(largest < 0.05, "{planner}: a joint stepped {largest} rad");
+        // The same job with the held joint named: the motion holds that one.
+        let mut asked = job.clone();
+        asked.hold_joints = Some(vec!["a3".to_string()]);
+        let p = plan(&asked, &robot, &PlanOptions::default())?;
+        assert_within_limits(&p);
+        assert_eq!(held_joint(samples(&p)?), vec![2], "{planner}");
+        assert!(
+            p.notes.iter().any(|n| n.contains("(hold_joints)")),
+            "{:?}",
+            p.notes
+        );
+    }
+    Ok(())
+}
+
+/// Roll from −3.14159 to 3.1 is 0.04 rad the short way: a quick motion with no 2π swing of a
+/// joint (it used to take 12.8 s the long way round with joint 4 jumping by 2π).
+#[test]
+fn roll_across_pi_turns_the_short_way() -> TestResult {
+    let q0 = [0.3, -1.4, 1.6, -1.8, -1.5, 0.2];
+    let robot = RuntimeRobot::from_file(&robots().join("ur5.toml"), &Default::default())?;
+    let mut td = trajgen::TaskDerivatives::for_robot(&robot, 0);
+    robot.evaluate(&q0, &mut td);
+    let x = td.value().to_vec();
+    for (planner, roll) in [("ptp", [-3.14159, 3.1]), ("lswb", [-3.14159, 3.1])] {
+        let path = job(
+            &format!("roll-{planner}"),
+            "ur5.toml",
+            &format!(
+                "planner = \"{planner}\"\nstart_joints = {q0:?}\n[limits.cartesian]\n\
+                 velocity = [0.3, 0.3, 0.3, 0.5, 0.5, 0.5]\nacceleration = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]\n\
+                 jerk = [10.0, 10.0, 10.0, 10.0, 10.0, 10.0]\n\
+                 [[waypoints]]\nposition = [{}, {}, {}]\nrpy = [{}, {}, {}]\n\
+                 [[waypoints]]\nposition = [{}, {}, {}]\nrpy = [{}, {}, {}]\n",
+                x[0],
+                x[1],
+                x[2],
+                roll[0],
+                x[4],
+                x[5],
+                x[0],
+                x[1] + 0.02,
+                x[2],
+                roll[1],
+                x[4],
+                x[5]
+            ),
+        )?;
+        let (job, robot) = plan_file(&path)?;
+        let p = plan(&job, &robot, &PlanOptions::default())?;
+        eprintln!(
+            "roll across pi, {planner}: {:.4} s: {}",
+            p.duration, p.report
+        );
+        assert_within_limits(&p);
+        assert!(p.duration < 2.0, "{planner}: {} s", p.duration);
+        let s = samples(&p)?;
+        let (first, last) = (s.q(0), s.q(s.len() - 1));
+        for (j, (a, b)) in first.iter().zip(last).enumerate() {
+            assert!((a - b).abs() < 0.5, "{planner}: joint {j} moved {a} -> {b}");
+        }
+    }
+    Ok(())
+}
+
+/// A pose move through pitch = π/2 (gimbal lock): the roll and yaw rates the job limits are
+/// unbounded there, so the plan is a clear error naming where — never NaN samples or `null`
+/// ratios for limits that are set.
+#[test]
+fn pitch_at_gimbal_lock_is_an_error_naming_where() -> TestResult {
+    let robot = RuntimeRobot::from_file(&robots().join("ur5.toml"), &Default::default())?;
+    let q0 = [0.3, -1.4, 1.6, -1.8, -1.5, 0.2];
+    let mut td = trajgen::TaskDerivatives::for_robot(&robot, 0);
+    robot.evaluate(&q0, &mut td);
+    let x = td.value().to_vec();
+    for planner in ["ptp", "lswb"] {
+        let path = job(
+            &format!("gimbal-{planner}"),
+            "ur5.toml",
+            &format!(
+                "planner = \"{planner}\"\nstart_joints = {q0:?}\n[limits.cartesian]\n\
+                 velocity = [0.3, 0.3, 0.3, 0.5, 0.5, 0.5]\nacceleration = 1.0\njerk = 10.0\n\
+                 [[waypoints]]\nposition = [{}, {}, {}]\nrpy = [{}, 1.2, {}]\n\
+                 [[waypoints]]\nposition = [{}, {}, {}]\nrpy = [{}, {}, {}]\n",
+                x[0],
+                x[1],
+                x[2],
+                x[3],
+                x[5],
+                x[0],
+                x[1],
+                x[2],
+                x[3],
+                std::f64::consts::FRAC_PI_2,
+                x[5]
+            ),
+        )?;
+        let (job, robot) = plan_file(&path)?;
+        match plan(&job, &robot, &PlanOptions::default()) {
+            Err(e) => {
+                eprintln!("gimbal lock, {planner}: {e}");
+                assert!(e.key.starts_with("waypoints["), "{e}");
+                assert!(e.message.contains("gimbal"), "{e}");
+            }
+            Ok(p) => {
+                // A motion that stops short of the lock would have to be valid everywhere.
+                eprintln!(
+                    "gimbal lock, {planner}: planned {:.4} s: {}",
+                    p.duration, p.report
+                );
+                assert_within_limits(&p);
+                let r = p.report.max_ratio;
+                assert!(
+                    r.cartesian_velocity.is_some() && r.cartesian_jerk.is_some(),
+                    "{r:?}"
+                );
+            }
+        }
+    }
+    Ok(())
+}

@@ -877,3 +877,57 @@ fn tolerance_below_rounding_ends_with_the_closest_configuration() {
         }
     }
 }
+
+/// The branch guard on a planar 2R arm (equal links, a singular pose at the base): a line
+/// passing at `δ` from the base turns the shoulder by nearly π within a few `δ`. Down to
+/// δ = 1e-4 m the grid follows it on its elbow (the end equals the closed-form IK of the end on
+/// the start's elbow, no extra turn); closer, the turn happens within one finest interval, and
+/// the grid reports a branch flip at the pass (u = 0.5) instead of landing a whole turn or
+/// another elbow away (δ = 1e-6 once ended with the shoulder wound by 62 rad, elbow flipped).
+#[test]
+fn branch_guard_follows_a_fast_turn_or_names_where_it_would_flip()
+-> Result<(), Box<dyn std::error::Error>> {
+    use trajgen::ik::{GridError, JointGrid};
+    use trajgen::path::{Line, TaskPath};
+    let robot = RuntimeRobot::from_file(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/planar2r.toml"),
+        &LoadOptions::default(),
+    )?;
+    // Elbow-up closed-form IK of (x, y) for unit links.
+    let ik = |x: f64, y: f64| {
+        let q2 = ((x * x + y * y - 2.0) / 2.0f64).acos();
+        [y.atan2(x) - q2.sin().atan2(1.0 + q2.cos()), q2]
+    };
+    for delta in [1e-1, 1e-3, 1e-4, 1e-6, 1e-8] {
+        let line = Line::new([0.5, delta, 0.0], [-0.5, delta, 0.0])?;
+        let path = TaskPath::for_task(robot.task(), line, None)?;
+        let start = ik(0.5, delta);
+        let grid = JointGrid::along(
+            &robot,
+            &path,
+            (0.0, 1.0),
+            64,
+            &start,
+            &[false, false],
+            IkSettings::default(),
+        );
+        match grid {
+            Ok(g) if delta >= 1e-4 => {
+                let want = ik(-0.5, delta);
+                for (got, want) in g.end().iter().zip(want) {
+                    assert!(
+                        (got - want).abs() < 1e-8,
+                        "δ = {delta}: end {:?}, want {want}",
+                        g.end()
+                    );
+                }
+            }
+            Err(GridError::BranchFlip { u, .. }) if delta < 1e-4 => {
+                assert!((u - 0.5).abs() < 1e-3, "δ = {delta}: flip at u = {u}");
+            }
+            Ok(g) => panic!("δ = {delta}: followed to {:?}", g.end()),
+            Err(e) => panic!("δ = {delta}: {e}"),
+        }
+    }
+    Ok(())
+}

@@ -102,7 +102,8 @@ struct Stencil {
     /// Jerk excursion between the samples beyond monotone, estimated from the sampled jerk's
     /// curvature at the ends.
     excursion: f64,
-    /// Largest |qddd| of the window (the jerk bound of a joint without a jerk limit).
+    /// Largest |qddd| of the window, and of each side's trend extrapolated across the interval
+    /// (the jerk bound of a joint without a jerk limit).
     local_jerk: f64,
 }
 
@@ -200,9 +201,24 @@ impl Joint {
         }
         let first = a.saturating_sub(1);
         let last = (b + 1).min(w.len() - 1);
-        let local_jerk = (first..=last)
+        // The interval may hold a phase switch: the jerk on it then runs from one end's value
+        // on towards the other side's limit, which no sample holds. The linear extrapolation
+        // of each side's trend (rows a−1, a forward; b + 1, b backward) to the far end bounds
+        // it to second order.
+        let extrapolated = |near: usize, far: usize| {
+            let (jn, jf) = (w.get(near, cqddd), w.get(far, cqddd));
+            let slope = (jn - jf) / (w.t(near) - w.t(far));
+            (jn + slope * (if near == a { h } else { -h })).abs()
+        };
+        let mut local_jerk = (first..=last)
             .map(|i| w.get(i, cqddd).abs())
             .fold(0.0, f64::max);
+        if a >= 1 {
+            local_jerk = local_jerk.max(extrapolated(a, a - 1));
+        }
+        if b + 1 < w.len() {
+            local_jerk = local_jerk.max(extrapolated(b, b + 1));
+        }
         let mut mag = [[0.0; 2]; 4];
         for (m, (col, scale)) in mag.iter_mut().zip(self.cols.into_iter().zip(self.scales)) {
             *m = pair(col).map(|v| v.abs().max(scale));

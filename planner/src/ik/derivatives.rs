@@ -86,7 +86,7 @@ pub enum PathIkError {
     /// passes pitch = ±π/2, where roll and yaw are not functions of the rotation and their rates
     /// are unbounded.
     #[error(
-        "at path parameter s = {s}: the task's rates are unbounded there (a pose task's orientation at pitch = ±90°, where roll-pitch-yaw rates have no bound: keep the tool's x axis off the vertical, or turn it there on the spot)"
+        "at path parameter s = {s}: the task's rates are unbounded there (gimbal lock: the orientation reaches pitch = ±90°, where the roll and yaw rates the limits bound have no bound; keep the pitch off ±90°)"
     )]
     TaskRates {
         /// The path parameter.

@@ -12,9 +12,10 @@
 //!    over the interval (the corrected trapezoid `q₀ + ½(q_u,0 + q_u,1)h + (q_uu,0 − q_uu,1)h²/12`,
 //!    exact to `O(h⁵)`) within 1 % of the joint step plus 1e-9; an interval that does not is
 //!    solved again in halves, down to [`BRANCH_DEPTH`] halvings. Where at the finest interval a
-//!    joint still lands further from the integral than half of what `q_u` carries it (plus
-//!    1e-6) and moved further than that — a jump, not a derivative growing without end next to
-//!    a singular pose — the solve stops
+//!    joint still disagrees with the integral and either moved more than 0.1 rad (or m) or
+//!    lands further from the integral than half of what `q_u` carries it (plus 1e-6) and moved
+//!    further than that — a jump, not a derivative growing without end next to a singular
+//!    pose — the solve stops
 //!    with [`GridError::BranchFlip`] naming the parameter. Continuation therefore never flips
 //!    branch silently (a solution a whole turn away, another elbow, a wrist flip).
 //!
@@ -41,6 +42,13 @@ const BRANCH_RELATIVE: f64 = 1e-2;
 
 /// Absolute part of the branch guard, rad or m.
 const BRANCH_ABSOLUTE: f64 = 1e-9;
+
+/// At the finest interval a joint that moved further than this (rad or m) while disagreeing
+/// with the integrated `q_u` has jumped, however large `q_u` is: the interval is 1/256 of a
+/// knot interval, and a joint turning that fast (a curve passing within micrometres of a
+/// singular pose, the base axis say) cannot be followed — continuation there lands a whole
+/// turn or another elbow away.
+const BRANCH_FINEST_STEP: f64 = 0.1;
 
 /// A knot whose Jacobian has a smallest singular value below this share of its largest is a
 /// singular pose ([`GridError::Path`] with [`PathIkError::Singular`]): a curve through the
@@ -351,7 +359,9 @@ impl Guard {
     /// without end, the joint itself hardly moves.)
     fn jumps(&self) -> bool {
         let beyond = |x: f64, bound: f64| x.is_nan() || x > bound;
-        beyond(self.mismatch, 0.5 * self.carried + 1e-6) && beyond(self.moved, self.carried)
+        beyond(self.moved, BRANCH_FINEST_STEP)
+            || (beyond(self.mismatch, 0.5 * self.carried + 1e-6)
+                && beyond(self.moved, self.carried))
     }
 }
 

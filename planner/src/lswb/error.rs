@@ -167,7 +167,13 @@ impl LswbError {
             | LswbError::InvalidRadius { waypoint, .. }
             | LswbError::BlendSpeed { waypoint, .. } => Some(*waypoint),
             LswbError::Segment { to, .. } => Some(*to),
-            // A segment's trouble is named at the waypoint it runs to.
+            // A segment whose very start cannot be reached is its first waypoint's trouble.
+            LswbError::Geometry {
+                kind: PieceKind::Segment,
+                waypoint,
+                error,
+            } if error.parameter() == 0.0 => Some(*waypoint),
+            // Otherwise a segment's trouble is named at the waypoint it runs to.
             LswbError::Geometry { kind, waypoint, .. }
             | LswbError::Unfittable { kind, waypoint, .. }
             | LswbError::Endless { kind, waypoint, .. } => Some(match kind {

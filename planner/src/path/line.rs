@@ -49,6 +49,17 @@ impl Line {
         Ok(Line { start, delta })
     }
 
+    /// The line of zero length standing at `point`: `P(s) = point`, `P_s = 0`. The position of
+    /// a pure change of orientation (a pose robot turning its tool in place); [`Line::new`]
+    /// refuses coinciding ends, as a path of the position alone would have no length.
+    pub fn standing(point: [f64; 3]) -> Result<Line, PathError> {
+        finite3("line start", point)?;
+        Ok(Line {
+            start: point,
+            delta: [0.0; 3],
+        })
+    }
+
     /// Thesis (6.2), the Scorbot straight line: `P(s) = [0.4, 0.3s − 0.1, 0.2s + 0.3]` (m).
     pub fn thesis_6_2() -> Line {
         Line {

@@ -521,9 +521,40 @@ fn ptp_error(job: &Job, prepared: &Prepared, e: CartesianPtpError) -> PlanError 
         CartesianPtpError::MissingLimit { .. } => PlanErrorKind::MissingLimit,
         _ => PlanErrorKind::Invalid,
     };
+    // Unbounded orientation rates are the orientation's doing: name the nearer end's `rpy`.
+    let key = match &e {
+        CartesianPtpError::Geometry { error, .. }
+            if matches!(
+                **error,
+                GridError::Path {
+                    error: PathIkError::TaskRates { .. },
+                    ..
+                }
+            ) =>
+        {
+            let end = if error.parameter() < 0.5 { from } else { to };
+            format!("waypoints[{end}].rpy")
+        }
+        _ => waypoint_key(job, to),
+    };
     PlanError::new(kind, e.describe(from, to))
         .caused_by(e)
-        .at_key(waypoint_key(job, to))
+        .at_key(key)
+}
+
+/// An LSwB failure at unbounded orientation rates (pitch = ±π/2).
+fn is_gimbal_lock(e: &LswbError) -> bool {
+    matches!(
+        e,
+        LswbError::Geometry { error, .. }
+            if matches!(
+                **error,
+                GridError::Path {
+                    error: PathIkError::TaskRates { .. },
+                    ..
+                }
+            )
+    )
 }
 
 /// The plan error kind of a joint-grid failure.
@@ -626,7 +657,13 @@ fn lswb_error(job: &Job, prepared: &Prepared, e: LswbError) -> PlanError {
     let job_index = |i: usize| prepared.kept.get(i).copied().unwrap_or(i);
     let key = e.waypoint().map_or_else(
         || "waypoints".to_string(),
-        |w| waypoint_key(job, job_index(w)),
+        |w| {
+            if is_gimbal_lock(&e) {
+                format!("waypoints[{}].rpy", job_index(w))
+            } else {
+                waypoint_key(job, job_index(w))
+            }
+        },
     );
     let e = e.remapped(job_index);
     let kind = match &e {

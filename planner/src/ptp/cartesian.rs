@@ -42,7 +42,8 @@ pub enum CartesianPtpError {
         /// `"velocity"`, `"acceleration"` or `"jerk"`.
         what: &'static str,
     },
-    /// Two consecutive waypoints have the same position.
+    /// Two consecutive waypoints have the same position (and, for a pose task, the same
+    /// orientation).
     ZeroLength {
         /// Segment index, 0-based.
         segment: usize,
@@ -127,7 +128,7 @@ impl CartesianPtpError {
                 "Cartesian point-to-point needs a Cartesian {what} limit ([limits.cartesian] {what})"
             ),
             CartesianPtpError::ZeroLength { .. } => format!(
-                "waypoints[{from}] and waypoints[{to}] have the same position: a zero-length line \
+                "waypoints[{from}] and waypoints[{to}] are the same target: a zero-length line \
                  (remove one of them)"
             ),
             CartesianPtpError::MissingOrientation { waypoint } => {
@@ -436,12 +437,7 @@ impl<'k, K: Kinematics + ?Sized> CartesianPtp<'k, K> {
             for (d, (pb, pa)) in delta.iter_mut().zip(b.position.iter().zip(&a.position)) {
                 *d = pb - pa;
             }
-            let length = delta.iter().map(|d| d * d).sum::<f64>().sqrt();
-            if length == 0.0 {
-                return Err(CartesianPtpError::ZeroLength { segment });
-            }
-            let line = Line::new(a.position, b.position)
-                .map_err(|error| CartesianPtpError::Path { segment, error })?;
+            let mut length = delta.iter().map(|d| d * d).sum::<f64>().sqrt();
             let orientation = match (rpy(segment)?, rpy(segment + 1)?) {
                 (Some(ra), Some(rb)) => {
                     let o = Orientation::geodesic(ra, rb)
@@ -462,6 +458,17 @@ impl<'k, K: Kinematics + ?Sized> CartesianPtp<'k, K> {
                 }
                 _ => None,
             };
+            // A pure change of orientation: the tool turns in place and `r` is the angle turned.
+            let turn = orientation.map_or(0.0, |o| o.angle());
+            let line = if length == 0.0 && turn > 0.0 {
+                length = turn;
+                Line::standing(a.position)
+            } else if length == 0.0 {
+                return Err(CartesianPtpError::ZeroLength { segment });
+            } else {
+                Line::new(a.position, b.position)
+            }
+            .map_err(|error| CartesianPtpError::Path { segment, error })?;
             let path = TaskPath::for_task(task, line, orientation)
                 .map_err(|error| CartesianPtpError::Path { segment, error })?;
             let base = line_limits(&delta, length, cartesian)?;
