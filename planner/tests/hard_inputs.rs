@@ -251,7 +251,10 @@ fn roll_across_pi_turns_the_short_way() -> TestResult {
     let mut td = trajgen::TaskDerivatives::for_robot(&robot, 0);
     robot.evaluate(&q0, &mut td);
     let x = td.value().to_vec();
-    for (planner, roll) in [("ptp", [-3.14159, 3.1]), ("lswb", [-3.14159, 3.1])] {
+    // The figures: −3.14159 is the roll as a user types it, not π.
+    #[allow(clippy::approx_constant)]
+    let roll = [-3.14159, 3.1];
+    for planner in ["ptp", "lswb"] {
         let path = job(
             &format!("roll-{planner}"),
             "ur5.toml",
