@@ -188,7 +188,7 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
         }
         for e in summary.events {
             t.push_str(&format!(
-                "\nevent {} (waypoint {}): t = {:.6} s, sample {}",
+                "\nevent {} (waypoints[{}]): t = {:.6} s, sample {}",
                 e.name, e.waypoint, e.time, e.sample
             ));
         }

@@ -71,8 +71,13 @@
 //! seed = 1                    # integer >= 0 for planners with randomness (default 0)
 //! start_joints = [0.0, 0.5, -1.0]  # Cartesian jobs: the joint configuration inverse kinematics
 //!                             # starts from, which picks the arm's branch (elbow up or down);
-//!                             # one value per joint inside the position limits (default: every
-//!                             # joint at 0, moved into its limits)
+//!                             # one value per joint inside the position limits (default: the
+//!                             # robot file's `home`, else the first non-singular configuration
+//!                             # of a fixed list: every joint at 0 moved into its limits, then
+//!                             # that with joints turned by ±0.5 rad; see `plan::start`)
+//! hold_joints = ["a3"]        # Cartesian jobs on redundant arms (more joints than task axes):
+//!                             # the n − m joints held at their start value, by name (default:
+//!                             # chosen where the arm is best conditioned at the start, noted)
 //!
 //! [limits.cartesian]          # optional process limits (5.4): a scalar (every task axis) or one
 //! velocity = 0.37             # positive value per task axis (3 for position robots, 6 for pose)
@@ -90,6 +95,8 @@
 //! # cylindrical = [0.45, -2.03, 0.15] # r (m), phi (rad), z (m); or, with space = "joint",
 //! # joints = [0.0, -0.5, 1.0]        # one value per joint (rad or m), inside the position limits
 //! rpy = [3.14159, 0.0, 0.0]   # pose robots (required there, refused otherwise): roll, pitch, yaw
+//!                             # (R = Rz(yaw)·Ry(pitch)·Rx(roll)); the orientation turns the short
+//!                             # way between waypoints, and the limits are on these angles' rates
 //! blend = 0.0                 # blend sphere radius (m), >= 0 (default 0 = stop here)
 //! transition = "normal"       # "normal" | "special" (Sec. 4.3; default "normal")
 //! events = [{ name = "laser_on" }, { name = "valve", fraction = 0.5 }]
