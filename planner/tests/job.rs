@@ -6,8 +6,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use trajgen::io::job::{
-    CartesianLimits, Event, EventAt, Job, JobError, JobErrorKind, JointLimitOverrides, PathShape,
-    PathSpec, PlannerKind, Space, Target, Transition, Waypoint,
+    CartesianLimits, Event, EventAt, Job, JobError, JobErrorKind, JointLimitOverrides,
+    PathGeometry, PathShape, PathSpec, PlannerKind, Space, Target, Transition, Waypoint,
 };
 use trajgen::plan::plan;
 use trajgen::{Kinematics, LoadOptions, RuntimeRobot};
@@ -226,7 +226,7 @@ fn relative_robot_path_is_resolved_against_the_job() -> TestResult {
     // joints in a cartesian job: still an error, but the path logic is tested below
     assert!(job.is_err());
     let job = Job::parse_str(
-        "robot = \"../scorbot.toml\"\nplanner = \"pcm\"\n[path]\nshape = \"helix\"\nradius = 0.25\n",
+        "robot = \"../scorbot.toml\"\nplanner = \"pcm\"\n[path]\nshape = \"helix\"\ncentre = [0.0, 0.0, 0.15]\nradius = 0.25\nrise = 0.2\n",
         Path::new("/a/jobs/x.toml"),
     )?;
     assert_eq!(
@@ -234,13 +234,12 @@ fn relative_robot_path_is_resolved_against_the_job() -> TestResult {
         Some(Path::new("/a/jobs/../scorbot.toml"))
     );
     let path = job.path.ok_or("no path")?;
-    assert_eq!(path.shape, PathShape::Helix);
+    assert_eq!(path.shape(), PathShape::Helix);
     assert_eq!(path.line, 3);
     assert_eq!(
-        path.params.get("radius").and_then(|v| v.as_float()),
-        Some(0.25)
+        path.geometry,
+        PathGeometry::helix([0.0, 0.0, 0.15], 0.25, 0.2)
     );
-    assert!(path.params.get("shape").is_none());
     Ok(())
 }
 
@@ -640,7 +639,7 @@ fn targets_must_match_the_space() {
     );
     expect(
         &format!(
-            "robot = '{}'\nplanner = \"pcm\"\nspace = \"joint\"\n[path]\nshape = \"line\"\n",
+            "robot = '{}'\nplanner = \"pcm\"\nspace = \"joint\"\n[path]\nshape = \"line\"\nstart = [0.4, -0.1, 0.3]\nend = [0.4, 0.2, 0.5]\n",
             scorbot()
         ),
         JobErrorKind::Value,
@@ -913,7 +912,18 @@ fn without_file(job: &Job) -> Job {
         b = b.cartesian_limits(c.clone());
     }
     if let Some(p) = &job.path {
-        b = b.path(PathSpec::new(p.shape, p.params.clone()));
+        b = b.path(PathSpec {
+            line: 0,
+            events: p
+                .events
+                .iter()
+                .map(|e| trajgen::io::job::PathEvent {
+                    line: 0,
+                    ..e.clone()
+                })
+                .collect(),
+            ..p.clone()
+        });
     }
     match b.build() {
         Ok(job) => job,
@@ -1029,10 +1039,10 @@ cylindrical = [0.5, 1.5, 0.2]
         .build()?;
     assert_eq!(pose.waypoints[1].rpy, Some([3.1, 0.0, 0.2]));
     let pcm = Job::builder(PlannerKind::Pcm)
-        .path(PathSpec::new(PathShape::Helix, toml::Table::new()))
+        .path(PathSpec::new(PathGeometry::helix([0.0, 0.0, 0.15], 0.25, 0.2)))
         .build()?;
     assert_eq!(
-        pcm.path.map(|p| (p.shape, p.line)),
+        pcm.path.map(|p| (p.shape(), p.line)),
         Some((PathShape::Helix, 0))
     );
     Ok(())
@@ -1129,15 +1139,15 @@ fn a_built_job_is_checked_like_a_file() {
         (
             Job::builder(PlannerKind::Pcm)
                 .space(Space::Joint)
-                .path(PathSpec::new(PathShape::Line, toml::Table::new()))
+                .path(PathSpec::new(PathGeometry::line([0.4, -0.1, 0.3], [0.4, 0.2, 0.5])))
                 .build(),
-            "planner = \"pcm\"\nspace = \"joint\"\n[path]\nshape = \"line\"\n",
+            "planner = \"pcm\"\nspace = \"joint\"\n[path]\nshape = \"line\"\nstart = [0.4, -0.1, 0.3]\nend = [0.4, 0.2, 0.5]\n",
             "space",
         ),
         (
             two()
                 .waypoint(wp(0.1))
-                .path(PathSpec::new(PathShape::Line, toml::Table::new()))
+                .path(PathSpec::new(PathGeometry::line([0.4, -0.1, 0.3], [0.4, 0.2, 0.5])))
                 .build(),
             "planner = \"lswb\"\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\n[path]\nshape = \"line\"\n",
             "path",
@@ -1318,14 +1328,8 @@ fn assert_job_says(job: &Job, text: &str, path: &Path) {
     match (&job.path, t.get("path").and_then(toml::Value::as_table)) {
         (None, None) => {}
         (Some(p), Some(table)) => {
-            let mut params = table.clone();
-            let shape = params.remove("shape");
-            let name = PathShape::ALL
-                .iter()
-                .find(|(_, s)| *s == p.shape)
-                .map(|(n, _)| *n);
-            assert_eq!(shape.as_ref().and_then(toml::Value::as_str), name, "{text}");
-            assert_eq!(params, p.params, "{text}");
+            let name = table.get("shape").and_then(toml::Value::as_str);
+            assert_eq!(name, Some(p.shape().as_str()), "{text}");
         }
         (p, table) => panic!("path {p:?} vs {table:?}: {text}"),
     }

@@ -17,6 +17,10 @@
 //! yields the task target and its derivatives as the flat m-vector (m = 3 or 6) of the
 //! [`Kinematics`](crate::Kinematics) task.
 //!
+//! A path described by its numbers, as a job file's `[path]` table gives it, is a
+//! [`PathGeometry`] with a [`PathOrientation`]; [`task_path`] builds its [`TaskPath`] over
+//! [`AnyPath`], the shapes chosen at run time.
+//!
 //! Constructors validate their input and return [`PathError`] naming what is wrong; evaluation
 //! never panics and never allocates. **Outside `[0, 1]`** every shape extrapolates
 //! analytically (its formula holds for all real `s`; a spline continues its end cubics),
@@ -32,6 +36,7 @@
 //! assert!((helix.length() - (0.5 * std::f64::consts::PI).hypot(0.2085)).abs() < 1e-15);
 //! ```
 
+mod any;
 mod arclength;
 mod circle;
 mod coords;
@@ -41,11 +46,13 @@ mod line;
 pub(crate) mod orientation;
 mod plane;
 mod polar;
+mod spec;
 mod spiral;
-mod spline;
+pub(crate) mod spline;
 mod task;
 mod vec3;
 
+pub use any::AnyPath;
 pub use arclength::{ArcLength, arc_length};
 pub use circle::Circle;
 pub use coords::{Point, cartesian_to_cylindrical, cylindrical_to_cartesian, to_cartesian_all};
@@ -54,6 +61,10 @@ pub use helix::Helix;
 pub use line::Line;
 pub use orientation::{Orientation, OrientationPoint};
 pub use plane::Plane;
+pub use spec::{
+    DEFAULT_NORMAL, DEFAULT_START_ANGLE, DEFAULT_TURNS, PathGeometry, PathOrientation, PathShape,
+    WAYPOINT_SPLINE_ENDS, task_path,
+};
 pub use spiral::Spiral;
 pub use spline::{Spline, SplineEnds};
 pub use task::{MAX_TASK_DIM, TaskPath, TaskPathPoint};

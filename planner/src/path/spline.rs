@@ -9,6 +9,14 @@ use super::{Path, PathPoint};
 /// coordinates (or 1 m, whichever is larger).
 const MIN_RELATIVE_CHORD: f64 = 1e-12;
 
+/// Whether the consecutive points `a` and `b` coincide for [`Spline::new`]: their chord is
+/// not finite or at most 1e-12 times the size of their coordinates (or 1e-12 m).
+pub(crate) fn chord_too_short(a: V3, b: V3) -> bool {
+    let c = norm(sub(b, a));
+    let size = max_abs(a).max(max_abs(b)).max(1.0);
+    !c.is_finite() || c <= MIN_RELATIVE_CHORD * size
+}
+
 /// The end conditions of a [`Spline`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SplineEnds {
@@ -71,8 +79,7 @@ impl Spline {
         let mut chords = Vec::with_capacity(n - 1);
         for i in 0..n - 1 {
             let c = norm(sub(points[i + 1], points[i]));
-            let size = max_abs(points[i]).max(max_abs(points[i + 1])).max(1.0);
-            if !c.is_finite() || c <= MIN_RELATIVE_CHORD * size {
+            if chord_too_short(points[i], points[i + 1]) {
                 return Err(PathError::Degenerate {
                     what: "cubic spline".into(),
                     reason: format!(

@@ -166,6 +166,15 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
         return Err(cancelled());
     }
     options.report(Stage::Planning, 0.0);
+    if job.planner == PlannerKind::Pcm {
+        // Before the waypoints are prepared: a pcm job follows its [path], and may have none.
+        return Err(PlanError::new(
+            PlanErrorKind::Unsupported,
+            "planner \"pcm\" is not available yet (its [path] is read and checked, \
+             Job::task_path builds it; the path-constrained planner is still to come)",
+        )
+        .at_key("planner"));
+    }
     let limits = job.limits(robot);
     let prepared = prepare(job)?;
     let mut notes = prepared.notes.clone();

@@ -112,7 +112,8 @@ impl JobBuilder {
         self
     }
 
-    /// `[path]`: the PCM path.
+    /// `[path]`: the path a `planner = "pcm"` job follows ([`PathSpec::new`] with its geometry,
+    /// then [`PathSpec::rpy`] or [`PathSpec::rpy_turn`] for pose robots and [`PathSpec::event`]).
     pub fn path(mut self, path: PathSpec) -> JobBuilder {
         self.job.path = Some(path);
         self

@@ -1,7 +1,11 @@
 //! The checks of a job's values that need no robot, shared by job files and jobs built in code:
 //! the same rules give the same errors, with the file and line where the job has them.
 
-use super::{EventAt, Job, JobError, JobErrorKind, PlannerKind, Space, Target};
+use super::{
+    EventAt, Job, JobError, JobErrorKind, PathGeometry, PathOrientation, PathSpec, PlannerKind,
+    Space, Target,
+};
+use crate::path::{Line, Plane, spline::chord_too_short};
 
 /// The key of value `i` of a list at `key`: the key itself for a single value (a scalar limit),
 /// `key[i]` otherwise.
@@ -11,6 +15,14 @@ fn item_key(key: &str, len: usize, i: usize) -> String {
     } else {
         format!("{key}[{i}]")
     }
+}
+
+/// Why `[path]` is refused for `planner` (any but pcm).
+pub(super) fn path_refused(planner: PlannerKind) -> String {
+    format!(
+        "[path] is for planner = \"pcm\" only (this job uses \"{}\")",
+        planner.as_str()
+    )
 }
 
 impl Job {
@@ -116,11 +128,11 @@ impl Job {
             return Err(self.error(
                 "path",
                 JobErrorKind::Unknown,
-                format!(
-                    "[path] is for planner = \"pcm\" only (this job uses \"{}\")",
-                    self.planner.as_str()
-                ),
+                path_refused(self.planner),
             ));
+        }
+        if let Some(spec) = &self.path {
+            self.check_path(spec)?;
         }
         let count = self.waypoints.len();
         match self.planner {
@@ -247,6 +259,199 @@ impl Job {
                     ),
                 ));
             }
+        }
+        Ok(())
+    }
+}
+
+impl Job {
+    /// A finite number.
+    fn check_finite(&self, value: f64, key: &str, what: &str) -> Result<(), JobError> {
+        if value.is_finite() {
+            Ok(())
+        } else {
+            Err(self.error(
+                key,
+                JobErrorKind::Value,
+                format!("{what} must be a finite number, got {value}"),
+            ))
+        }
+    }
+
+    /// A finite non-zero number of turns.
+    fn check_turns(&self, turns: f64) -> Result<(), JobError> {
+        self.check_finite(turns, "path.turns", "the number of turns")?;
+        if turns == 0.0 {
+            return Err(self.error(
+                "path.turns",
+                JobErrorKind::Value,
+                "the number of turns must be non-zero (signed: negative turns wind clockwise \
+                 about the normal)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// A finite radius `> 0` (`positive`) or `>= 0` at `key`.
+    fn check_radius(&self, radius: f64, key: &str, positive: bool) -> Result<(), JobError> {
+        let ok = radius.is_finite() && (radius > 0.0 || (!positive && radius == 0.0));
+        if ok {
+            return Ok(());
+        }
+        let range = if positive { "> 0" } else { ">= 0" };
+        Err(self.error(
+            key,
+            JobErrorKind::Value,
+            format!("the radius must be a finite number {range} (m), got {radius}"),
+        ))
+    }
+
+    /// The centre, normal and start angle of a planar shape.
+    fn check_plane(
+        &self,
+        centre: &[f64; 3],
+        normal: &[f64; 3],
+        start_angle: f64,
+    ) -> Result<(), JobError> {
+        self.check_numbers(centre, "path.centre", Some(3), "[x, y, z]")?;
+        self.check_numbers(normal, "path.normal", Some(3), "[x, y, z]")?;
+        if let Err(e) = Plane::from_normal(*centre, *normal) {
+            return Err(self.error(
+                "path.normal",
+                JobErrorKind::Value,
+                format!("the normal must be a non-zero vector: {e}"),
+            ));
+        }
+        self.check_finite(start_angle, "path.start_angle", "the start angle (rad)")
+    }
+
+    /// `[path]`: every number of its shape, its orientation and its events; then the path is
+    /// built, so that a checked job's path always builds.
+    fn check_path(&self, spec: &PathSpec) -> Result<(), JobError> {
+        match &spec.geometry {
+            PathGeometry::Line { start, end } => {
+                self.check_numbers(start, "path.start", Some(3), "[x, y, z]")?;
+                self.check_numbers(end, "path.end", Some(3), "[x, y, z]")?;
+                if let Err(e) = Line::new(*start, *end) {
+                    return Err(self.error("path.end", JobErrorKind::Value, e.to_string()));
+                }
+            }
+            PathGeometry::Circle {
+                centre,
+                radius,
+                normal,
+                start_angle,
+                turns,
+            } => {
+                self.check_plane(centre, normal, *start_angle)?;
+                self.check_radius(*radius, "path.radius", true)?;
+                self.check_turns(*turns)?;
+            }
+            PathGeometry::Helix {
+                centre,
+                radius,
+                normal,
+                start_angle,
+                turns,
+                rise,
+            } => {
+                self.check_plane(centre, normal, *start_angle)?;
+                self.check_radius(*radius, "path.radius", true)?;
+                self.check_turns(*turns)?;
+                self.check_finite(*rise, "path.rise", "the rise (m)")?;
+            }
+            PathGeometry::Spiral {
+                centre,
+                normal,
+                start_radius,
+                end_radius,
+                start_angle,
+                turns,
+            } => {
+                self.check_plane(centre, normal, *start_angle)?;
+                self.check_radius(*start_radius, "path.start_radius", false)?;
+                self.check_radius(*end_radius, "path.end_radius", false)?;
+                if *start_radius == 0.0 && *end_radius == 0.0 {
+                    return Err(self.error(
+                        "path.end_radius",
+                        JobErrorKind::Value,
+                        "start_radius and end_radius are both 0: the spiral is a single point",
+                    ));
+                }
+                self.check_turns(*turns)?;
+            }
+            PathGeometry::Waypoints { points } => {
+                if points.len() < 2 {
+                    return Err(self.error(
+                        "path.points",
+                        JobErrorKind::Count,
+                        format!(
+                            "a waypoints path needs at least 2 points, got {}",
+                            points.len()
+                        ),
+                    ));
+                }
+                for (i, p) in points.iter().enumerate() {
+                    let key = format!("path.points[{i}]");
+                    self.check_numbers(p, &key, Some(3), "[x, y, z]")?;
+                    if i > 0 && chord_too_short(points[i - 1], *p) {
+                        return Err(self.error(
+                            &key,
+                            JobErrorKind::Value,
+                            format!(
+                                "points {} and {i} coincide ({p:?}): consecutive points must be \
+                                 distinct",
+                                i - 1
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
+        let hint = "[roll, pitch, yaw]";
+        match &spec.orientation {
+            PathOrientation::None => {}
+            PathOrientation::Fixed(rpy) => self.check_numbers(rpy, "path.rpy", Some(3), hint)?,
+            PathOrientation::Turn { start, end } => {
+                self.check_numbers(start, "path.rpy_start", Some(3), hint)?;
+                self.check_numbers(end, "path.rpy_end", Some(3), hint)?;
+            }
+        }
+        for (k, e) in spec.events.iter().enumerate() {
+            let key = format!("path.events[{k}]");
+            if e.name.trim().is_empty() {
+                return Err(self.error(
+                    &format!("{key}.name"),
+                    JobErrorKind::Value,
+                    "the event name is empty",
+                ));
+            }
+            if !(0.0..=1.0).contains(&e.at) {
+                return Err(self.error(
+                    &format!("{key}.at"),
+                    JobErrorKind::Value,
+                    format!(
+                        "at is the fraction of the path's length where the event fires: it \
+                         must be in [0, 1], got {}",
+                        e.at
+                    ),
+                ));
+            }
+        }
+        // Whatever the checks above let through (e.g. 2π·turns overflowing) is refused here.
+        if let Err(e) = spec.geometry.path() {
+            return Err(self.error(
+                "path",
+                JobErrorKind::Value,
+                format!("the path cannot be built: {e}"),
+            ));
+        }
+        if let Err(e) = spec.orientation.orientation() {
+            return Err(self.error(
+                "path",
+                JobErrorKind::Value,
+                format!("the orientation cannot be built: {e}"),
+            ));
         }
         Ok(())
     }

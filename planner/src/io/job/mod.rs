@@ -90,7 +90,8 @@
 //! acceleration = [2.0, 2.0, 2.0]
 //! jerk = [10.0, 10.0, 10.0]
 //!
-//! [[waypoints]]               # ptp / lswb: at least 2; pcm: optional
+//! [[waypoints]]               # ptp / lswb: at least 2; pcm: optional (checked, not followed:
+//!                             # pcm follows [path])
 //! position = [-0.20, -0.40, 0.15]   # space = "cartesian": x, y, z (m); or
 //! # cylindrical = [0.45, -2.03, 0.15] # r (m), phi (rad), z (m); or, with space = "joint",
 //! # joints = [0.0, -0.5, 1.0]        # one value per joint (rad or m), inside the position limits
@@ -104,9 +105,37 @@
 //!                             # waypoint; with fraction in [0, 1] at that fraction of the segment
 //!                             # leaving it (not on the last waypoint). Names must be non-empty.
 //!
-//! [path]                      # pcm only, and required there: the path P(s), s in [0, 1]
-//! shape = "helix"             # "line" | "circle" | "helix" | "spiral" | "waypoints"
-//! # ... further shape parameters, kept as a table for the PCM planner
+//! [path]                      # pcm only, and required there: the path P(s), s in [0, 1],
+//!                             # travelled rest to rest from its start (s = 0) to its end (s = 1)
+//! shape = "helix"             # required: "line" | "circle" | "helix" | "spiral" | "waypoints"
+//! # shape = "line":
+//! #   start = [0.4, -0.1, 0.3]  # required: P(0), x, y, z (m)
+//! #   end = [0.4, 0.2, 0.5]     # required: P(1) (m), distinct from start
+//! # shape = "circle" (and "helix"):
+//! centre = [0.0, 0.0, 0.15]   # required: the centre (of the base circle for a helix) (m)
+//! radius = 0.25               # required: > 0 (m)
+//! normal = [0.0, 0.0, 1.0]    # the plane's normal, the helix's axis; non-zero (default +z)
+//! start_angle = 0.0           # rad from the plane's u axis towards v (default 0); u is the
+//!                             # world axis most nearly perpendicular to the normal, projected
+//!                             # into the plane (+x for a normal along +z), v = normal x u
+//! turns = 1.0                 # signed, non-zero, may be fractional (default 1); positive
+//!                             # turns wind counter-clockwise about the normal
+//! # shape = "helix" only:
+//! rise = 0.2085               # required: along the unit normal over the whole path (m)
+//! # shape = "spiral" (Archimedean, in a plane): centre, normal, start_angle, turns as above, and
+//! #   start_radius = 0.0        # required: radius at s = 0 (m), >= 0
+//! #   end_radius = 0.05         # required: radius at s = 1 (m), >= 0, not both zero
+//! # shape = "waypoints": the C2 cubic spline (natural ends, chord-length parameter) through
+//! #   points = [[0.4, -0.1, 0.3], [0.45, 0.0, 0.35], [0.4, 0.1, 0.3]]
+//! #                           # required: at least 2 points, consecutive points distinct (m)
+//! # Pose robots (required there, refused for position robots), one of:
+//! # rpy = [3.14159, 0.0, 0.0]       # a constant orientation: roll, pitch, yaw (rad), or
+//! # rpy_start = [3.14159, 0.0, 0.0] # the orientation at the start and
+//! # rpy_end = [3.14159, 0.0, 0.5]   # at the end, turned the short way at a constant rate in s
+//! events = [{ name = "laser_on", at = 0.0 }, { name = "laser_off", at = 1.0 }]
+//!                             # I/O events: name (non-empty) and at, required, in [0, 1]: the
+//!                             # fraction of the path's length where the event fires
+//!                             # A key of another shape (rise on a circle) is refused, naming it.
 //! ```
 //!
 //! When `space = "joint"`, every joint needs a positive velocity, acceleration and jerk limit,
@@ -115,6 +144,7 @@
 mod builder;
 mod check;
 mod error;
+mod path;
 mod read;
 mod validate;
 
@@ -123,11 +153,13 @@ use std::path::{Path, PathBuf};
 
 pub use builder::JobBuilder;
 pub use error::{JobError, JobErrorKind};
+pub use path::{PathEvent, PathSpec};
 
 use trajgen_kinematics::description::{JointLimits, LoadOptions};
 
 pub use crate::limits::CartesianLimits;
 pub use crate::lswb::Transition;
+pub use crate::path::{PathGeometry, PathOrientation, PathShape};
 
 /// Which planner a job asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -333,54 +365,6 @@ impl Waypoint {
     pub fn event(mut self, event: Event) -> Waypoint {
         self.events.push(event);
         self
-    }
-}
-
-/// The shape of a PCM path.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PathShape {
-    /// A straight line.
-    Line,
-    /// A circle.
-    Circle,
-    /// A helix.
-    Helix,
-    /// A spiral.
-    Spiral,
-    /// Through the job's waypoints.
-    Waypoints,
-}
-
-impl PathShape {
-    /// Every shape, with its name in job files.
-    pub const ALL: [(&'static str, PathShape); 5] = [
-        ("line", PathShape::Line),
-        ("circle", PathShape::Circle),
-        ("helix", PathShape::Helix),
-        ("spiral", PathShape::Spiral),
-        ("waypoints", PathShape::Waypoints),
-    ];
-}
-
-/// `[path]`: a fully specified path for the PCM planner.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PathSpec {
-    /// The shape.
-    pub shape: PathShape,
-    /// The other keys of `[path]` (shape parameters), unchecked for now.
-    pub params: toml::Table,
-    /// 1-based line of `[path]` (0 for a job built in code).
-    pub line: usize,
-}
-
-impl PathSpec {
-    /// A path of `shape` with its parameters.
-    pub fn new(shape: PathShape, params: toml::Table) -> PathSpec {
-        PathSpec {
-            shape,
-            params,
-            line: 0,
-        }
     }
 }
 

@@ -14,9 +14,72 @@ use trajgen_kinematics::description::toml_read::{
 
 use super::error::{JobError, JobErrorKind, line_of};
 use super::{
-    CartesianLimits, Event, EventAt, Job, JointLimitOverrides, PathShape, PathSpec, PlannerKind,
-    Space, Target, Transition, Waypoint,
+    CartesianLimits, Event, EventAt, Job, JointLimitOverrides, PathEvent, PathGeometry,
+    PathOrientation, PathShape, PathSpec, PlannerKind, Space, Target, Transition, Waypoint,
 };
+use crate::path::{DEFAULT_NORMAL, DEFAULT_START_ANGLE, DEFAULT_TURNS};
+
+/// The keys of `[path]` for `shape`: `shape`, the shape's parameters, then the orientation
+/// and the events (every shape takes those).
+fn path_keys(shape: PathShape) -> &'static [&'static str] {
+    match shape {
+        PathShape::Line => &[
+            "shape",
+            "start",
+            "end",
+            "rpy",
+            "rpy_start",
+            "rpy_end",
+            "events",
+        ],
+        PathShape::Circle => &[
+            "shape",
+            "centre",
+            "radius",
+            "normal",
+            "start_angle",
+            "turns",
+            "rpy",
+            "rpy_start",
+            "rpy_end",
+            "events",
+        ],
+        PathShape::Helix => &[
+            "shape",
+            "centre",
+            "radius",
+            "normal",
+            "start_angle",
+            "turns",
+            "rise",
+            "rpy",
+            "rpy_start",
+            "rpy_end",
+            "events",
+        ],
+        PathShape::Spiral => &[
+            "shape",
+            "centre",
+            "normal",
+            "start_radius",
+            "end_radius",
+            "start_angle",
+            "turns",
+            "rpy",
+            "rpy_start",
+            "rpy_end",
+            "events",
+        ],
+        PathShape::Waypoints => &[
+            "shape",
+            "points",
+            "rpy",
+            "rpy_start",
+            "rpy_end",
+            "events",
+        ],
+    }
+}
 
 /// The top-level keys of a job file.
 const JOB_KEYS: [&str; 11] = [
@@ -305,8 +368,218 @@ impl Reader<'_> {
         })
     }
 
-    /// `[path]`: its shape (errors at the table, as `[path]` is one unit) and the other keys as
-    /// they are.
+    /// A number under `key` of `t`: its value, else `default`, else a missing-key error at the
+    /// table (`needs` says what to give).
+    fn number_key(
+        &mut self,
+        t: &Table,
+        key: &str,
+        default: Option<f64>,
+        needs: &str,
+    ) -> Result<f64, JobError> {
+        match (t.get(key), default) {
+            (Some(v), _) => self.number(&v),
+            (None, Some(d)) => Ok(d),
+            (None, None) => Err(self.fail(t.missing(key, needs))),
+        }
+    }
+
+    /// Three numbers under `key` of `t` (`hint` names them): its value, else `default`, else a
+    /// missing-key error at the table (`needs` says what to give).
+    fn vec3_key(
+        &mut self,
+        t: &Table,
+        key: &str,
+        hint: &str,
+        default: Option<[f64; 3]>,
+        needs: &str,
+    ) -> Result<[f64; 3], JobError> {
+        match (t.get(key), default) {
+            (Some(v), _) => self.vec3(&v, hint),
+            (None, Some(d)) => Ok(d),
+            (None, None) => Err(self.fail(t.missing(key, needs))),
+        }
+    }
+
+    /// Refuse every key of `[path]` its shape does not take: a key of another shape names the
+    /// shapes it belongs to, any other key is unknown; both list the keys the shape takes.
+    fn path_keys(&self, t: &Table, shape: PathShape) -> Result<(), JobError> {
+        let keys = path_keys(shape);
+        for (name, value) in t.entries() {
+            if keys.contains(&name) {
+                continue;
+            }
+            let owners: Vec<String> = PathShape::ALL
+                .iter()
+                .filter(|(_, s)| path_keys(*s).contains(&name))
+                .map(|(n, _)| format!("\"{n}\""))
+                .collect();
+            if owners.is_empty() {
+                return self.deny_unknown(t, keys);
+            }
+            let accepted: Vec<String> = keys.iter().map(|k| format!("`{k}`")).collect();
+            return Err(self.err(
+                Some(&value.span()),
+                value.path(),
+                JobErrorKind::Unknown,
+                format!(
+                    "`{name}` is not a key of shape = \"{}\" (it is for shape = {}); this shape \
+                     takes {}",
+                    shape.as_str(),
+                    owners.join(" | "),
+                    accepted.join(", ")
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The shape's parameters in `[path]`, with the defaults of [`crate::path`].
+    fn path_geometry(&mut self, t: &Table, shape: PathShape) -> Result<PathGeometry, JobError> {
+        let name = shape.as_str();
+        let needs = |key: &str, what: &str| format!("shape = \"{name}\" needs {key} = {what}");
+        let point = "[x, y, z]";
+        Ok(match shape {
+            PathShape::Line => PathGeometry::Line {
+                start: self.vec3_key(t, "start", point, None, &needs("start", point))?,
+                end: self.vec3_key(t, "end", point, None, &needs("end", point))?,
+            },
+            PathShape::Circle | PathShape::Helix => {
+                let centre = self.vec3_key(t, "centre", point, None, &needs("centre", point))?;
+                let radius = self.number_key(t, "radius", None, &needs("radius", "r (m)"))?;
+                let normal = self.vec3_key(t, "normal", point, Some(DEFAULT_NORMAL), "")?;
+                let start_angle =
+                    self.number_key(t, "start_angle", Some(DEFAULT_START_ANGLE), "")?;
+                let turns = self.number_key(t, "turns", Some(DEFAULT_TURNS), "")?;
+                if shape == PathShape::Circle {
+                    PathGeometry::Circle {
+                        centre,
+                        radius,
+                        normal,
+                        start_angle,
+                        turns,
+                    }
+                } else {
+                    let rise = self.number_key(
+                        t,
+                        "rise",
+                        None,
+                        &needs("rise", "h (m along the normal over the whole path)"),
+                    )?;
+                    PathGeometry::Helix {
+                        centre,
+                        radius,
+                        normal,
+                        start_angle,
+                        turns,
+                        rise,
+                    }
+                }
+            }
+            PathShape::Spiral => PathGeometry::Spiral {
+                centre: self.vec3_key(t, "centre", point, None, &needs("centre", point))?,
+                normal: self.vec3_key(t, "normal", point, Some(DEFAULT_NORMAL), "")?,
+                start_radius: self.number_key(
+                    t,
+                    "start_radius",
+                    None,
+                    &needs("start_radius", "r0 (m, >= 0)"),
+                )?,
+                end_radius: self.number_key(
+                    t,
+                    "end_radius",
+                    None,
+                    &needs("end_radius", "r1 (m, >= 0)"),
+                )?,
+                start_angle: self.number_key(t, "start_angle", Some(DEFAULT_START_ANGLE), "")?,
+                turns: self.number_key(t, "turns", Some(DEFAULT_TURNS), "")?,
+            },
+            PathShape::Waypoints => {
+                let Some(list) = t.get("points") else {
+                    return Err(self.fail(t.missing(
+                        "points",
+                        needs("points", "[[x, y, z], ...] (at least 2 points)"),
+                    )));
+                };
+                self.note(&list);
+                let items = list.array().map_err(|e| self.fail(e))?;
+                let mut points = Vec::with_capacity(items.len());
+                for item in &items {
+                    points.push(self.vec3(item, point)?);
+                }
+                PathGeometry::Waypoints { points }
+            }
+        })
+    }
+
+    /// `rpy`, or `rpy_start` with `rpy_end`, in `[path]`.
+    fn path_orientation(&mut self, t: &Table) -> Result<PathOrientation, JobError> {
+        let hint = "[roll, pitch, yaw]";
+        let mut get = |key: &str| match t.get(key) {
+            Some(v) => self.vec3(&v, hint).map(|r| Some((r, v))),
+            None => Ok(None),
+        };
+        let rpy = get("rpy")?;
+        let start = get("rpy_start")?;
+        let end = get("rpy_end")?;
+        match (rpy, start, end) {
+            (None, None, None) => Ok(PathOrientation::None),
+            (Some((r, _)), None, None) => Ok(PathOrientation::Fixed(r)),
+            (None, Some((start, _)), Some((end, _))) => Ok(PathOrientation::Turn { start, end }),
+            (Some((_, v)), _, _) => Err(self.err(
+                Some(&v.span()),
+                v.path(),
+                JobErrorKind::Value,
+                "give either rpy (a constant orientation) or rpy_start and rpy_end (turned \
+                 along the path), not both",
+            )),
+            (None, Some(_), None) => Err(self.fail(t.missing(
+                "rpy_end",
+                "rpy_start needs rpy_end = [roll, pitch, yaw], the orientation at the end \
+                 (or give a constant rpy instead)",
+            ))),
+            (None, None, Some(_)) => Err(self.fail(t.missing(
+                "rpy_start",
+                "rpy_end needs rpy_start = [roll, pitch, yaw], the orientation at the start \
+                 (or give a constant rpy instead)",
+            ))),
+        }
+    }
+
+    /// One of `[path]`'s `events`: `{ name = "...", at = fraction }`.
+    fn path_event(&mut self, value: &Value) -> Result<PathEvent, JobError> {
+        let t = self.table(value)?;
+        self.deny_unknown(&t, &["name", "at"])?;
+        let example = "e.g. { name = \"laser_on\", at = 0.0 }";
+        let name = match t.get("name") {
+            Some(n) => self.string(&n)?,
+            None => {
+                return Err(self.fail(
+                    t.missing("name", format!("a path event needs a name, {example}")),
+                ));
+            }
+        };
+        let at = match t.get("at") {
+            Some(a) => self.number(&a)?,
+            None => {
+                return Err(self.fail(t.missing(
+                    "at",
+                    format!(
+                        "a path event needs at = the fraction of the path's length in [0, 1] \
+                         where it fires, {example}"
+                    ),
+                )));
+            }
+        };
+        Ok(PathEvent {
+            name,
+            at,
+            line: self.line(&value.span()),
+        })
+    }
+
+    /// `[path]`: its shape (errors at the table, as `[path]` is one unit), the shape's keys,
+    /// the orientation and the events.
     fn path_spec(&mut self, value: &Value) -> Result<PathSpec, JobError> {
         let t = self.table(value)?;
         let span = value.span();
@@ -336,11 +609,20 @@ impl Reader<'_> {
                 }
             }
         };
-        let mut params = t.to_toml().map_err(|e| self.fail(e))?;
-        params.remove("shape");
+        self.path_keys(&t, shape)?;
+        let geometry = self.path_geometry(&t, shape)?;
+        let orientation = self.path_orientation(&t)?;
+        let mut events = Vec::new();
+        if let Some(list) = t.get("events") {
+            self.note(&list);
+            for e in list.array().map_err(|e| self.fail(e))? {
+                events.push(self.path_event(&e)?);
+            }
+        }
         Ok(PathSpec {
-            shape,
-            params,
+            geometry,
+            orientation,
+            events,
             line: self.line(&span),
         })
     }
@@ -435,6 +717,15 @@ impl Reader<'_> {
             }
         }
         let path = match root.get("path") {
+            // Refused before its keys are read: they mean nothing to this planner.
+            Some(p) if planner != PlannerKind::Pcm => {
+                return Err(self.err(
+                    Some(&p.span()),
+                    "path",
+                    JobErrorKind::Unknown,
+                    super::check::path_refused(planner),
+                ));
+            }
             Some(p) => Some(self.path_spec(&p)?),
             None => None,
         };

@@ -3,7 +3,7 @@
 use trajgen_kinematics::description::{JointLimits, TaskKind};
 use trajgen_kinematics::{Kinematics, RuntimeRobot};
 
-use super::{Job, JobError, JobErrorKind, Space, Target};
+use super::{Job, JobError, JobErrorKind, PathOrientation, Space, Target};
 use crate::limits::{Limits, cartesian_value};
 
 impl Job {
@@ -152,6 +152,9 @@ impl Job {
                 },
             }
         }
+        if let Some(spec) = &self.path {
+            self.validate_path_orientation(&spec.orientation, task)?;
+        }
 
         if self.space == Space::Joint {
             let effective = self.effective_joint_limits(limits);
@@ -183,6 +186,35 @@ impl Job {
             }
         }
         Ok(())
+    }
+
+    /// `[path]`'s orientation against the robot's task: required for a pose robot, refused for
+    /// a position robot (as a waypoint's `rpy`).
+    fn validate_path_orientation(
+        &self,
+        orientation: &PathOrientation,
+        task: TaskKind,
+    ) -> Result<(), JobError> {
+        match (task, orientation) {
+            (TaskKind::Pose, PathOrientation::None) => Err(self.error(
+                "path",
+                JobErrorKind::Missing,
+                "the robot's task is a pose: give the tool orientation in [path] as well, \
+                 rpy = [roll, pitch, yaw] (constant) or rpy_start and rpy_end (turned the short \
+                 way along the path)",
+            )),
+            (TaskKind::Position, PathOrientation::Fixed(_)) => Err(self.error(
+                "path.rpy",
+                JobErrorKind::Value,
+                "the robot's task is a position only: rpy is for pose robots",
+            )),
+            (TaskKind::Position, PathOrientation::Turn { .. }) => Err(self.error(
+                "path.rpy_start",
+                JobErrorKind::Value,
+                "the robot's task is a position only: rpy_start and rpy_end are for pose robots",
+            )),
+            _ => Ok(()),
+        }
     }
 
     /// The joint limits to plan with: the job's `[limits.joint]` where given, else the robot's.
