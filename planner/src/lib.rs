@@ -29,6 +29,7 @@ pub mod io;
 pub mod limits;
 pub mod lswb;
 pub mod path;
+pub mod pcm;
 pub mod plan;
 pub mod ptp;
 pub mod trajectory;
