@@ -1039,7 +1039,11 @@ cylindrical = [0.5, 1.5, 0.2]
         .build()?;
     assert_eq!(pose.waypoints[1].rpy, Some([3.1, 0.0, 0.2]));
     let pcm = Job::builder(PlannerKind::Pcm)
-        .path(PathSpec::new(PathGeometry::helix([0.0, 0.0, 0.15], 0.25, 0.2)))
+        .path(PathSpec::new(PathGeometry::helix(
+            [0.0, 0.0, 0.15],
+            0.25,
+            0.2,
+        )))
         .build()?;
     assert_eq!(
         pcm.path.map(|p| (p.shape(), p.line)),
@@ -1139,7 +1143,10 @@ fn a_built_job_is_checked_like_a_file() {
         (
             Job::builder(PlannerKind::Pcm)
                 .space(Space::Joint)
-                .path(PathSpec::new(PathGeometry::line([0.4, -0.1, 0.3], [0.4, 0.2, 0.5])))
+                .path(PathSpec::new(PathGeometry::line(
+                    [0.4, -0.1, 0.3],
+                    [0.4, 0.2, 0.5],
+                )))
                 .build(),
             "planner = \"pcm\"\nspace = \"joint\"\n[path]\nshape = \"line\"\nstart = [0.4, -0.1, 0.3]\nend = [0.4, 0.2, 0.5]\n",
             "space",
@@ -1147,7 +1154,10 @@ fn a_built_job_is_checked_like_a_file() {
         (
             two()
                 .waypoint(wp(0.1))
-                .path(PathSpec::new(PathGeometry::line([0.4, -0.1, 0.3], [0.4, 0.2, 0.5])))
+                .path(PathSpec::new(PathGeometry::line(
+                    [0.4, -0.1, 0.3],
+                    [0.4, 0.2, 0.5],
+                )))
                 .build(),
             "planner = \"lswb\"\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\n[path]\nshape = \"line\"\n",
             "path",

@@ -125,7 +125,11 @@ fn a_helix_rises_by_rise_along_its_normal() -> TestResult {
          rise = 0.1\n",
     ))?;
     let (a, b) = ends(&job)?;
-    close([b[0] - a[0], b[1] - a[1], b[2] - a[2]], [0.0, 0.06, 0.08], 1e-15);
+    close(
+        [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+        [0.0, 0.06, 0.08],
+        1e-15,
+    );
     Ok(())
 }
 
@@ -214,7 +218,11 @@ fn a_pose_robot_path_turns_from_rpy_start_to_rpy_end() -> TestResult {
     path.eval(0.0, &mut p);
     assert_eq!(p.value(), &[0.4, 0.1, 0.4, 3.1, 0.0, 0.0]);
     path.eval(1.0, &mut p);
-    close([p.value()[0], p.value()[1], p.value()[2]], [0.4, 0.2, 0.4], 1e-16);
+    close(
+        [p.value()[0], p.value()[1], p.value()[2]],
+        [0.4, 0.2, 0.4],
+        1e-16,
+    );
     // The end rotation is the one given (roll −3.1 the short way from 3.1: 0.08 rad, not 6.2).
     let o = path.orientation().ok_or("no orientation")?;
     assert!(o.angle() < 0.35, "{}", o.angle());
@@ -251,7 +259,10 @@ fn expect<T: std::fmt::Debug>(
     };
     let text = err.to_string();
     let head = format!("{FILE}:{line}: {key}: ");
-    assert!(text.starts_with(&head), "`{text}` does not start with `{head}`");
+    assert!(
+        text.starts_with(&head),
+        "`{text}` does not start with `{head}`"
+    );
     assert!(text.contains(words), "`{text}` does not say `{words}`");
     assert_eq!(err.kind, kind, "{text}");
 }
@@ -262,51 +273,165 @@ const HELIX: &str = "shape = \"helix\"\ncentre = [0.0, 0.0, 0.15]\nradius = 0.25
 #[test]
 fn missing_keys_name_the_key_at_the_path_table() {
     let cases = [
-        ("shape = \"line\"\nend = [0.4, 0.2, 0.5]\n", "path.start", "start = [x, y, z]"),
-        ("shape = \"circle\"\ncentre = [0.0, 0.0, 0.15]\n", "path.radius", "radius"),
-        ("shape = \"helix\"\ncentre = [0.0, 0.0, 0.15]\nradius = 0.25\n", "path.rise", "rise"),
-        ("shape = \"circle\"\nradius = 0.25\n", "path.centre", "centre = [x, y, z]"),
-        ("shape = \"spiral\"\ncentre = [0.0, 0.0, 0.0]\nend_radius = 0.05\n", "path.start_radius", "start_radius"),
-        ("shape = \"waypoints\"\n", "path.points", "at least 2 points"),
-        (&format!("{LINE}rpy_start = [0.0, 0.0, 0.0]\n"), "path.rpy_end", "rpy_end"),
-        (&format!("{LINE}rpy_end = [0.0, 0.0, 0.0]\n"), "path.rpy_start", "rpy_start"),
+        (
+            "shape = \"line\"\nend = [0.4, 0.2, 0.5]\n",
+            "path.start",
+            "start = [x, y, z]",
+        ),
+        (
+            "shape = \"circle\"\ncentre = [0.0, 0.0, 0.15]\n",
+            "path.radius",
+            "radius",
+        ),
+        (
+            "shape = \"helix\"\ncentre = [0.0, 0.0, 0.15]\nradius = 0.25\n",
+            "path.rise",
+            "rise",
+        ),
+        (
+            "shape = \"circle\"\nradius = 0.25\n",
+            "path.centre",
+            "centre = [x, y, z]",
+        ),
+        (
+            "shape = \"spiral\"\ncentre = [0.0, 0.0, 0.0]\nend_radius = 0.05\n",
+            "path.start_radius",
+            "start_radius",
+        ),
+        (
+            "shape = \"waypoints\"\n",
+            "path.points",
+            "at least 2 points",
+        ),
+        (
+            &format!("{LINE}rpy_start = [0.0, 0.0, 0.0]\n"),
+            "path.rpy_end",
+            "rpy_end",
+        ),
+        (
+            &format!("{LINE}rpy_end = [0.0, 0.0, 0.0]\n"),
+            "path.rpy_start",
+            "rpy_start",
+        ),
     ];
     for (body, key, words) in cases {
-        expect(parse(&scorbot_path(body)), JobErrorKind::Missing, 3, key, words);
+        expect(
+            parse(&scorbot_path(body)),
+            JobErrorKind::Missing,
+            3,
+            key,
+            words,
+        );
     }
     // An event's missing keys: at the event's own line.
     expect(
-        parse(&scorbot_path(&format!("{LINE}events = [{{ name = \"x\" }}]\n"))),
+        parse(&scorbot_path(&format!(
+            "{LINE}events = [{{ name = \"x\" }}]\n"
+        ))),
         JobErrorKind::Missing,
         7,
         "path.events[0].at",
         "fraction of the path's length",
     );
     expect(
-        parse(&scorbot_path(&format!("{LINE}events = [\n  {{ at = 0.5 }},\n]\n"))),
+        parse(&scorbot_path(&format!(
+            "{LINE}events = [\n  {{ at = 0.5 }},\n]\n"
+        ))),
         JobErrorKind::Missing,
         8,
         "path.events[0].name",
         "needs a name",
     );
     // The shape itself, and the table for pcm.
-    expect(parse(&scorbot_path("radius = 0.25\n")), JobErrorKind::Missing, 3, "path.shape", "helix");
+    expect(
+        parse(&scorbot_path("radius = 0.25\n")),
+        JobErrorKind::Missing,
+        3,
+        "path.shape",
+        "helix",
+    );
 }
 
 #[test]
 fn wrong_types_and_lengths_name_the_key_and_its_line() {
     let cases = [
-        (format!("{LINE}events = 3\n"), JobErrorKind::Type, 7, "path.events", "an array"),
-        ("shape = \"circle\"\ncentre = [0.0, 0.0, 0.15]\nradius = \"big\"\n".into(), JobErrorKind::Type, 6, "path.radius", "a number"),
-        ("shape = \"helix\"\ncentre = [0.0, \"y\", 0.15]\nradius = 0.25\nrise = 0.2\n".into(), JobErrorKind::Type, 5, "path.centre[1]", "a number"),
-        ("shape = \"helix\"\ncentre = [0.0, 0.15]\nradius = 0.25\nrise = 0.2\n".into(), JobErrorKind::Count, 5, "path.centre", "got 2 values"),
-        (format!("{HELIX}normal = [0.0, 0.0, 1.0, 0.0]\n"), JobErrorKind::Count, 8, "path.normal", "got 4 values"),
-        ("shape = \"waypoints\"\npoints = [\n  [0.4, -0.1, 0.3],\n  [0.45, 0.0],\n]\n".into(), JobErrorKind::Count, 7, "path.points[1]", "[x, y, z], got 2 values"),
-        ("shape = \"waypoints\"\npoints = [0.4, -0.1, 0.3]\n".into(), JobErrorKind::Type, 5, "path.points[0]", "an array"),
-        (format!("{LINE}rpy = [0.0, 0.0]\n"), JobErrorKind::Count, 7, "path.rpy", "[roll, pitch, yaw]"),
-        (format!("{LINE}events = [{{ name = 3, at = 0.0 }}]\n"), JobErrorKind::Type, 7, "path.events[0].name", "a string"),
-        (format!("{LINE}events = [{{ name = \"x\", at = \"start\" }}]\n"), JobErrorKind::Type, 7, "path.events[0].at", "a number"),
-        ("shape = 3\n".into(), JobErrorKind::Type, 3, "path.shape", "a string"),
+        (
+            format!("{LINE}events = 3\n"),
+            JobErrorKind::Type,
+            7,
+            "path.events",
+            "an array",
+        ),
+        (
+            "shape = \"circle\"\ncentre = [0.0, 0.0, 0.15]\nradius = \"big\"\n".into(),
+            JobErrorKind::Type,
+            6,
+            "path.radius",
+            "a number",
+        ),
+        (
+            "shape = \"helix\"\ncentre = [0.0, \"y\", 0.15]\nradius = 0.25\nrise = 0.2\n".into(),
+            JobErrorKind::Type,
+            5,
+            "path.centre[1]",
+            "a number",
+        ),
+        (
+            "shape = \"helix\"\ncentre = [0.0, 0.15]\nradius = 0.25\nrise = 0.2\n".into(),
+            JobErrorKind::Count,
+            5,
+            "path.centre",
+            "got 2 values",
+        ),
+        (
+            format!("{HELIX}normal = [0.0, 0.0, 1.0, 0.0]\n"),
+            JobErrorKind::Count,
+            8,
+            "path.normal",
+            "got 4 values",
+        ),
+        (
+            "shape = \"waypoints\"\npoints = [\n  [0.4, -0.1, 0.3],\n  [0.45, 0.0],\n]\n".into(),
+            JobErrorKind::Count,
+            7,
+            "path.points[1]",
+            "[x, y, z], got 2 values",
+        ),
+        (
+            "shape = \"waypoints\"\npoints = [0.4, -0.1, 0.3]\n".into(),
+            JobErrorKind::Type,
+            5,
+            "path.points[0]",
+            "an array",
+        ),
+        (
+            format!("{LINE}rpy = [0.0, 0.0]\n"),
+            JobErrorKind::Count,
+            7,
+            "path.rpy",
+            "[roll, pitch, yaw]",
+        ),
+        (
+            format!("{LINE}events = [{{ name = 3, at = 0.0 }}]\n"),
+            JobErrorKind::Type,
+            7,
+            "path.events[0].name",
+            "a string",
+        ),
+        (
+            format!("{LINE}events = [{{ name = \"x\", at = \"start\" }}]\n"),
+            JobErrorKind::Type,
+            7,
+            "path.events[0].at",
+            "a number",
+        ),
+        (
+            "shape = 3\n".into(),
+            JobErrorKind::Type,
+            3,
+            "path.shape",
+            "a string",
+        ),
     ];
     for (body, kind, line, key, words) in cases {
         expect(parse(&scorbot_path(&body)), kind, line, key, words);
@@ -361,7 +486,13 @@ fn bad_values_name_the_key_and_its_line() {
         ("shape = \"zigzag\"\n".into(), 3, "path.shape", "\"line\", \"circle\", \"helix\", \"spiral\", \"waypoints\""),
     ];
     for (body, line, key, words) in cases {
-        expect(parse(&scorbot_path(&body)), JobErrorKind::Value, line, key, words);
+        expect(
+            parse(&scorbot_path(&body)),
+            JobErrorKind::Value,
+            line,
+            key,
+            words,
+        );
     }
 }
 
@@ -393,7 +524,9 @@ fn unknown_keys_and_keys_of_another_shape_are_named_with_the_accepted_ones() {
         "(it is for shape = \"circle\" | \"helix\")",
     );
     expect(
-        parse(&scorbot_path(&format!("{LINE}points = [[0.0, 0.0, 0.0]]\n"))),
+        parse(&scorbot_path(&format!(
+            "{LINE}points = [[0.0, 0.0, 0.0]]\n"
+        ))),
         JobErrorKind::Unknown,
         7,
         "path.points",
@@ -415,7 +548,11 @@ fn path_is_required_for_pcm_and_refused_for_the_others() {
     let err = parse("robot = \"../scorbot.toml\"\nplanner = \"pcm\"\n");
     match err {
         Err(e) => {
-            assert_eq!((e.kind, e.key.as_str()), (JobErrorKind::Missing, "path"), "{e}");
+            assert_eq!(
+                (e.kind, e.key.as_str()),
+                (JobErrorKind::Missing, "path"),
+                "{e}"
+            );
             assert!(e.to_string().contains("[path]"), "{e}");
         }
         Ok(job) => panic!("accepted {job:?}"),
@@ -426,7 +563,13 @@ fn path_is_required_for_pcm_and_refused_for_the_others() {
              position = [0.4, -0.1, 0.3]\n[[waypoints]]\nposition = [0.4, 0.1, 0.3]\n[path]\n\
              shape = \"helix\"\n"
         );
-        expect(parse(&text), JobErrorKind::Unknown, 7, "path", "for planner = \"pcm\" only");
+        expect(
+            parse(&text),
+            JobErrorKind::Unknown,
+            7,
+            "path",
+            "for planner = \"pcm\" only",
+        );
     }
     // Waypoints are optional with pcm, and checked as ever when given.
     let with_waypoints = scorbot_path(LINE).replace(
@@ -523,7 +666,10 @@ fn a_built_path_equals_its_file_and_is_checked_the_same() -> TestResult {
     assert_eq!(a, b);
     // A constant orientation in code.
     let fixed = Job::builder(PlannerKind::Pcm)
-        .path(PathSpec::new(PathGeometry::line([0.4, 0.1, 0.4], [0.4, 0.2, 0.4])).rpy([3.1, 0.0, 0.0]))
+        .path(
+            PathSpec::new(PathGeometry::line([0.4, 0.1, 0.4], [0.4, 0.2, 0.4]))
+                .rpy([3.1, 0.0, 0.0]),
+        )
         .build()?;
     fixed.validate(&ur5)?;
 
@@ -540,7 +686,8 @@ fn a_built_path_equals_its_file_and_is_checked_the_same() -> TestResult {
             "path.points",
         ),
         (
-            PathSpec::new(PathGeometry::spiral([0.0; 3], 0.0, 0.05)).event(PathEvent::new("x", 2.0)),
+            PathSpec::new(PathGeometry::spiral([0.0; 3], 0.0, 0.05))
+                .event(PathEvent::new("x", 2.0)),
             "shape = \"spiral\"\ncentre = [0.0, 0.0, 0.0]\nstart_radius = 0.0\nend_radius = 0.05\nevents = [{ name = \"x\", at = 2.0 }]\n",
             "path.events[0].at",
         ),
@@ -567,7 +714,12 @@ fn a_built_path_equals_its_file_and_is_checked_the_same() -> TestResult {
             Err(e) => e,
         };
         assert_eq!(
-            (built.kind, built.key.as_str(), built.message.as_str(), built.line),
+            (
+                built.kind,
+                built.key.as_str(),
+                built.message.as_str(),
+                built.line
+            ),
             (file.kind, key, file.message.as_str(), None),
             "built {built} / file {file}"
         );
@@ -614,7 +766,10 @@ fn bundled_pcm_jobs_load_validate_and_are_reachable() -> TestResult {
             Ok(_) => panic!("{name}: pcm planned"),
             Err(e) => e,
         };
-        assert!(err.to_string().contains("not available yet"), "{name}: {err}");
+        assert!(
+            err.to_string().contains("not available yet"),
+            "{name}: {err}"
+        );
     }
     Ok(())
 }
@@ -631,7 +786,11 @@ fn bundled_pcm_jobs_are_the_thesis_paths() -> TestResult {
         for (x, y) in [(a.p, b.p), (a.ps, b.ps), (a.pss, b.pss), (a.psss, b.psss)] {
             close(x, y, 1e-12);
         }
-        close(line.path().position(s), Line::thesis_6_2().position(s), 1e-15);
+        close(
+            line.path().position(s),
+            Line::thesis_6_2().position(s),
+            1e-15,
+        );
         let (a, b) = (spiral.path().point(s), Spiral::thesis_6_5().point(s));
         for (x, y) in [(a.p, b.p), (a.ps, b.ps), (a.pss, b.pss), (a.psss, b.psss)] {
             close(x, y, 1e-12);

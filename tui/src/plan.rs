@@ -34,6 +34,38 @@ struct Summary<'a> {
     events: &'a [EventTime],
     /// What the planner changed (LSwB waypoint adjustments, slowed pieces).
     notes: &'a [String],
+    /// A `pcm` job: the acceleration-limited bound on the duration (s).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    acceleration_limited_duration: Option<f64>,
+    /// A `pcm` job: the bound on twice the knots, and its change.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    acceleration_limited_refinement: Option<Refinement>,
+    /// A `pcm` job: the method, knots and stage times.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pcm: Option<PcmSummary>,
+}
+
+/// The acceleration-limited bound on `2N` knot intervals.
+#[derive(Debug, Serialize)]
+struct Refinement {
+    /// `2N`.
+    knots: usize,
+    /// The bound there, s.
+    duration: f64,
+    /// Its relative change from `N` knot intervals.
+    relative_change: f64,
+}
+
+/// `"pcm"` of `plan --json`.
+#[derive(Debug, Serialize)]
+struct PcmSummary {
+    method: &'static str,
+    knots: usize,
+    /// The constant bounds on ṡ, |s̈|, |s⃛| of the motion.
+    bounds: [f64; 3],
+    /// The time factor the check between knots slowed the motion by.
+    slowed: f64,
+    timings_ms: trajgen::pcm::PcmTimings,
 }
 
 /// A failure while streaming the samples into the CSV.
@@ -132,7 +164,7 @@ fn write_outputs<K: Kinematics + ?Sized>(
         format_f64(&mut time, e.time);
         let fields = [
             e.name.clone(),
-            e.waypoint.to_string(),
+            e.waypoint.map(|w| w.to_string()).unwrap_or_default(),
             time.clone(),
             e.sample.to_string(),
         ];
@@ -167,6 +199,20 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
         feasible: result.report.feasible,
         events: &result.events,
         notes: &result.notes,
+        acceleration_limited_duration: result.pcm.as_ref().map(|p| p.acceleration_limited.duration),
+        acceleration_limited_refinement: result.pcm.as_ref().map(|p| Refinement {
+            knots: 2 * p.knots,
+            duration: p.refined_duration,
+            relative_change: (p.refined_duration - p.acceleration_limited.duration)
+                / p.acceleration_limited.duration,
+        }),
+        pcm: result.pcm.as_ref().map(|p| PcmSummary {
+            method: p.method,
+            knots: p.knots,
+            bounds: [p.bounds.velocity, p.bounds.acceleration, p.bounds.jerk],
+            slowed: p.slowed,
+            timings_ms: p.timings,
+        }),
     };
     let text = if args.json {
         serde_json::to_string(&summary).map_err(|e| Failure::File(e.to_string()))?
@@ -183,13 +229,32 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
                 format!("INFEASIBLE: {}", result.report)
             }
         );
+        if let Some(p) = &result.pcm {
+            t.push_str(&format!(
+                "\nacceleration-limited bound {:.6} s on {} knot intervals ({:.6} s on {}); \
+                 motion by {} (ṡ ≤ {:.6}, |s̈| ≤ {:.6}, |s⃛| ≤ {:.6})",
+                p.acceleration_limited.duration,
+                p.knots,
+                p.refined_duration,
+                2 * p.knots,
+                p.method,
+                p.bounds.velocity,
+                p.bounds.acceleration,
+                p.bounds.jerk
+            ));
+        }
         for n in summary.notes {
             t.push_str(&format!("\nnote: {n}"));
         }
         for e in summary.events {
+            let at = match (e.waypoint, e.at) {
+                (Some(w), _) => format!("waypoints[{w}]"),
+                (None, Some(f)) => format!("path at {f} of its length"),
+                (None, None) => "path".to_string(),
+            };
             t.push_str(&format!(
-                "\nevent {} (waypoints[{}]): t = {:.6} s, sample {}",
-                e.name, e.waypoint, e.time, e.sample
+                "\nevent {} ({at}): t = {:.6} s, sample {}",
+                e.name, e.time, e.sample
             ));
         }
         t

@@ -1,6 +1,76 @@
-//! Path-constrained motion (thesis Ch. 5).
+//! Path-constrained motion (thesis Ch. 5): the fastest motion along a given path `P(s)`,
+//! `s ∈ [0, 1]`, rest to rest, under joint and task velocity, acceleration and jerk limits.
+//!
+//! The method, in steps (the pipeline reads off the modules, as TOPP-RA's does):
+//!
+//! 1. **Grid** ([`crate::ik::JointGrid`] over the task path): knots `s_k`, the joint path
+//!    `q(s)` by continuation inverse kinematics on one branch, and its exact derivatives `q_s`,
+//!    `q_ss`, `q_sss` with the task path's `P_s`, `P_ss`, `P_sss` (thesis Sec. 5.2).
+//! 2. **Constraints** ([`constraint`], one module per kind): every limit at every knot as rows
+//!    in `x = ṡ²` and `u = s̈` ([`KnotRows`], thesis (5.9)–(5.46)): velocity rows bound `x`,
+//!    acceleration rows are linear in `(x, u)` or second-order cones (magnitude limits), jerk
+//!    rows keep their coefficients.
+//! 3. **Per-knot solvers** ([`solver`]): a closed-form two-variable LP (Seidel) for linear
+//!    rows, Clarabel for cones and as its cross-check.
+//! 4. **The acceleration-limited optimum** ([`reachability`]): maximum velocity curve,
+//!    backward controllable sets, forward pass — the lower bound on the duration of every
+//!    jerk-limited motion along the path, reported with its change from `N` to `2N` knots.
+//! 5. **A jerk-limited motion** ([`constant_bounds`]): the 1-D time-optimal profile of `s`
+//!    under constant bounds on `ṡ`, `|s̈|`, `|s⃛|` that hold every knot's rows with the coupling
+//!    terms bounded; the planner checks it between the knots and slows it where needed.
+//!
+//! The planner ([`crate::plan`]) maps the motion `s(t)` to the joints by continuation inverse
+//! kinematics and checks it independently like every other motion.
 
+pub mod constant_bounds;
+pub mod constraint;
+pub mod reachability;
 pub mod rows;
 pub mod solver;
 
+pub use constant_bounds::{BoundsError, ConstantBounds, constant_bounds};
+pub use constraint::{Constraint, Constraints, Knot};
+pub use reachability::{AccelerationLimited, ReachError, acceleration_limited};
 pub use rows::{ConeRow, JerkConeRow, JerkRow, KnotRows, LinearRow, RowSource};
+
+/// Knot intervals along the path when the job gives no `[pcm] knots`.
+pub const DEFAULT_KNOTS: usize = 200;
+
+/// The name of the jerk-limited method of [`constant_bounds`] in reports.
+pub const CONSTANT_BOUNDS: &str = "constant-bounds";
+
+/// Wall time of each stage of a path-constrained plan, ms.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct PcmTimings {
+    /// The grid: inverse kinematics and derivatives at every knot (step 1).
+    pub grid: f64,
+    /// The rows of every knot (step 2).
+    pub constraints: f64,
+    /// The acceleration-limited optimum on `N` and `2N` knots (step 4).
+    pub bound: f64,
+    /// The jerk-limited motion, its joint trajectory, and any slowing after a check (step 5).
+    pub motion: f64,
+    /// Evaluating the trajectory on the verification rows.
+    pub sampling: f64,
+    /// Checking them.
+    pub check: f64,
+}
+
+/// What the path-constrained planner found, beside the motion itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PcmReport {
+    /// The jerk-limited method ([`CONSTANT_BOUNDS`]).
+    pub method: &'static str,
+    /// Knot intervals `N`.
+    pub knots: usize,
+    /// The acceleration-limited optimum on `N` knot intervals (curves kept for plots).
+    pub acceleration_limited: AccelerationLimited,
+    /// Its duration on `2N` intervals, s.
+    pub refined_duration: f64,
+    /// The constant bounds of the motion (after any slowing).
+    pub bounds: ConstantBounds,
+    /// The time factor the check between knots slowed the motion by (1: not slowed).
+    pub slowed: f64,
+    /// Wall time per stage.
+    pub timings: PcmTimings,
+}

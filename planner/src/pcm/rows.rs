@@ -20,6 +20,8 @@ pub enum RowSource {
     TaskAxis(usize),
     /// The magnitude of the task position (x, y, z).
     TaskNorm,
+    /// The next knot's controllable set (reachability analysis), not a limit of the job.
+    NextKnot,
 }
 
 /// `lo ≤ a·u + b·x ≤ hi`.

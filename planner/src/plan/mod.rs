@@ -35,6 +35,7 @@ mod error;
 mod events;
 mod motion;
 mod options;
+mod pcm;
 mod start;
 mod task;
 mod verify;
@@ -45,6 +46,7 @@ pub use error::{PlanError, PlanErrorKind};
 pub use events::EventTime;
 pub use motion::{Motion, MotionScratch};
 pub use options::{PlanOptions, Progress, ProgressFn, Stage};
+pub use pcm::PcmTrajectory;
 pub use start::BRANCH_SEEDS;
 pub use verify::{MIN_ROWS, SHORTEST_PHASE};
 
@@ -69,6 +71,10 @@ pub struct Timings {
     pub planning_ms: f64,
     /// Evaluating and checking it (step 3).
     pub verifying_ms: f64,
+}
+
+fn ms(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
 }
 
 /// A planned and verified job.
@@ -100,6 +106,9 @@ pub struct Plan<'k, K: Kinematics + ?Sized> {
     /// sentence each (merged waypoints, LSwB's waypoint adjustments of Sec. 4.3, pieces slowed
     /// to keep the joint limits, keys the planner does not use).
     pub notes: Vec<String>,
+    /// What the path-constrained planner found (a `pcm` job only): its acceleration-limited
+    /// bound, the constant bounds of the motion, the time per stage.
+    pub pcm: Option<crate::pcm::PcmReport>,
     samples: Option<Samples>,
 }
 
@@ -168,12 +177,7 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
     options.report(Stage::Planning, 0.0);
     if job.planner == PlannerKind::Pcm {
         // Before the waypoints are prepared: a pcm job follows its [path], and may have none.
-        return Err(PlanError::new(
-            PlanErrorKind::Unsupported,
-            "planner \"pcm\" is not available yet (its [path] is read and checked, \
-             Job::task_path builds it; the path-constrained planner is still to come)",
-        )
-        .at_key("planner"));
+        return plan_pcm(job, robot, options, started);
     }
     let limits = job.limits(robot);
     let prepared = prepare(job)?;
@@ -204,7 +208,7 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
             fit = Some(f);
             Motion::CartesianLswb(Box::new(traj))
         }
-        (planner, _) => {
+        (planner @ PlannerKind::Pcm, _) => {
             return Err(PlanError::new(
                 PlanErrorKind::Unsupported,
                 format!("planner \"{}\" is not available yet", planner.as_str()),
@@ -308,12 +312,111 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
         verified_rows: verified.rows,
         events,
         notes,
+        pcm: None,
         samples: verified.samples,
     })
 }
 
 /// Most rounds of slowing a fitted Cartesian motion further after its verification.
 const MAX_REFITS: usize = 4;
+
+/// Most rounds of slowing a path-constrained motion after its verification.
+const MAX_SLOWINGS: usize = 8;
+
+/// The time factor that brings every limit violation of `report` within its limit: a
+/// violation of ratio `r` in derivative order `d` needs `r^(1/d)` (a time factor `λ` scales
+/// the order-`d` derivatives of a path motion by `λ^-d`), with a margin of 1e-3; `None` when
+/// there is no limit violation to fix that way.
+fn slowing_factor(report: &CheckReport) -> Option<f64> {
+    let lambda = report
+        .violations
+        .iter()
+        .filter(|v| v.kind == ViolationKind::Limit && v.severity.is_finite() && v.severity > 1.0)
+        .map(|v| {
+            let order = derivative_order(&v.column).clamp(1, 3) as f64;
+            v.severity.powf(1.0 / order)
+        })
+        .fold(None, |best: Option<f64>, l| {
+            Some(best.map_or(l, |b| b.max(l)))
+        })?;
+    Some(lambda * (1.0 + 1e-3))
+}
+
+/// A `pcm` job (module `pcm`): the motion, verified, slowed until the check between the knots
+/// accepts it.
+fn plan_pcm<'k, K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &'k K,
+    options: &PlanOptions,
+    started: Instant,
+) -> Result<Plan<'k, K>, PlanError> {
+    let limits = job.limits(robot);
+    let mut planned = pcm::pcm_motion(job, robot, &limits, options)?;
+    let mut planning_ms = ms(started);
+    options.report(Stage::Planning, 1.0);
+    let mut verifying_ms = 0.0;
+    let mut rounds = 0;
+    let verified = loop {
+        if options.cancelled() {
+            return Err(PlanError::new(
+                PlanErrorKind::Cancelled,
+                "planning was cancelled",
+            ));
+        }
+        let t = Instant::now();
+        let verified = verify::verify(
+            &planned.trajectory,
+            robot,
+            job.sample_rate,
+            &limits,
+            options,
+        )?;
+        verifying_ms += ms(t);
+        planned.report.timings.sampling += verified.sampling_ms;
+        planned.report.timings.check += verified.check_ms;
+        if verified.report.feasible || rounds >= MAX_SLOWINGS {
+            break verified;
+        }
+        let Some(lambda) = slowing_factor(&verified.report) else {
+            break verified;
+        };
+        let t = Instant::now();
+        planned.slow(lambda)?;
+        planning_ms += ms(t);
+        rounds += 1;
+    };
+    let mut notes = planned.notes.clone();
+    if planned.report.slowed > 1.0 {
+        notes.push(format!(
+            "the motion along the path is slowed by the time factor {:.6} to keep the limits \
+             between the knots (found by the check of the sampled motion)",
+            planned.report.slowed
+        ));
+    }
+    let duration = planned.trajectory.duration();
+    let grid = SampleGrid::new(duration, job.sample_rate)
+        .map_err(|e| PlanError::new(PlanErrorKind::Sampling, e.to_string()))?;
+    let events = events::path_event_times(job, &planned.trajectory, &grid)?;
+    Ok(Plan {
+        planner: job.planner,
+        duration,
+        motion: Motion::Pcm(Box::new(planned.trajectory)),
+        robot,
+        sample_rate: job.sample_rate,
+        compute_ms: ms(started),
+        timings: Timings {
+            planning_ms,
+            verifying_ms,
+        },
+        report: verified.report,
+        sample_count: verified.grid_len,
+        verified_rows: verified.rows,
+        events,
+        notes,
+        pcm: Some(planned.report),
+        samples: verified.samples,
+    })
+}
 
 /// The derivative order of a checker column: the number of `d`s before its joint number
 /// (`qdd2`: 2) or at its end (`xddd`, `|xyz|d`: 3, 1).
@@ -495,7 +598,8 @@ fn cartesian_ptp<'k, K: Kinematics + ?Sized>(
 ) -> Result<(CartesianPtp<'k, K>, Vec<String>), PlanError> {
     let waypoints = cartesian_targets(job, robot, prepared)?;
     let cartesian = required_cartesian(limits, robot.task().dim())?;
-    on_a_branch(job, robot, prepared, options, |start, fixed| {
+    let (target, name) = first_waypoint(&waypoints, prepared);
+    on_a_branch(job, robot, (&target, &name), options, |start, fixed| {
         CartesianPtp::within(
             robot,
             &waypoints,
@@ -586,13 +690,23 @@ fn grid_kind(e: &GridError) -> PlanErrorKind {
     }
 }
 
+/// The IK target of the first kept waypoint and its name (`waypoints[i]`).
+fn first_waypoint(targets: &[CartesianWaypoint], prepared: &Prepared) -> (IkTarget, String) {
+    let w = &targets[0];
+    let target = match w.rpy {
+        Some(rpy) => IkTarget::pose_rpy(w.position, rpy),
+        None => IkTarget::position(w.position),
+    };
+    (target, format!("waypoints[{}]", prepared.kept[0]))
+}
+
 /// Build a Cartesian motion from the job's start (module `start`): on the branch continued
 /// from it, or — where that branch cannot hold the task inside the joint ranges — on the
 /// nearest other branch of the first waypoint that can. Returns the motion and the notes.
 fn on_a_branch<K: Kinematics + ?Sized, T>(
     job: &Job,
     robot: &K,
-    prepared: &Prepared,
+    (target, first_name): (&IkTarget, &str),
     options: &PlanOptions,
     build: impl Fn(&[f64], &[bool]) -> Result<T, PlanError>,
 ) -> Result<(T, Vec<String>), PlanError> {
@@ -611,13 +725,7 @@ fn on_a_branch<K: Kinematics + ?Sized, T>(
         }
         Err(e) => return Err(e),
     };
-    let targets = cartesian_targets(job, robot, prepared)?;
-    let w = &targets[0];
-    let target = match w.rpy {
-        Some(rpy) => IkTarget::pose_rpy(w.position, rpy),
-        None => IkTarget::position(w.position),
-    };
-    let seeds = start::branch_seeds(robot, &target, &start, &fixed);
+    let seeds = start::branch_seeds(robot, target, &start, &fixed);
     let count = seeds.len();
     for seed in seeds {
         if options.cancelled() {
@@ -630,11 +738,10 @@ fn on_a_branch<K: Kinematics + ?Sized, T>(
             let q: Vec<String> = seed.iter().map(|v| format!("{v:.4}")).collect();
             notes.push(format!(
                 "the branch continued from the start configuration cannot hold the task ({}: \
-                 {}); planned instead on the nearest of {count} other branches of waypoints[{}] \
+                 {}); planned instead on the nearest of {count} other branches of {first_name} \
                  that can, starting at joints [{}]",
                 first.key,
                 first.message,
-                prepared.kept[0],
                 q.join(", ")
             ));
             return Ok((t, notes));
@@ -716,9 +823,10 @@ fn cartesian_fit<'k, K: Kinematics + ?Sized>(
             p
         })
         .collect();
+    let (target, name) = first_waypoint(&targets, prepared);
     let waypoints = lswb_waypoints(job, prepared, points);
     let cartesian = required_cartesian(limits, robot.task().dim())?;
-    on_a_branch(job, robot, prepared, options, |start, fixed| {
+    on_a_branch(job, robot, (&target, &name), options, |start, fixed| {
         CartesianFit::new(
             robot,
             &waypoints,

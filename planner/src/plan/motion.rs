@@ -1,5 +1,6 @@
 //! [`Motion`]: the trajectory of whichever planner a job asked for, as one type.
 
+use super::PcmTrajectory;
 use crate::Kinematics;
 use crate::lswb::{CartesianLswb, JointLswb};
 use crate::ptp::{CartesianPtp, JointPath};
@@ -17,6 +18,8 @@ pub enum Motion<'k, K: Kinematics + ?Sized> {
     CartesianPtp(Box<CartesianPtp<'k, K>>),
     /// Linear segments with blends in Cartesian space.
     CartesianLswb(Box<IkTrajectory<'k, K, CartesianLswb>>),
+    /// Path-constrained motion along the job's `[path]`.
+    Pcm(Box<PcmTrajectory<'k, K>>),
 }
 
 /// The scratch of a [`Motion`]'s evaluations.
@@ -41,6 +44,7 @@ impl<K: Kinematics + ?Sized> Motion<'_, K> {
                 .map(|k| path.arrival_time(k))
                 .collect(),
             Motion::CartesianLswb(traj) => traj.motion().lswb().arrival_times().to_vec(),
+            Motion::Pcm(traj) => vec![0.0, traj.duration()],
         }
     }
 }
@@ -54,6 +58,7 @@ impl<'k, K: Kinematics + ?Sized> Trajectory for Motion<'k, K> {
             Motion::JointLswb(m) => m.duration(),
             Motion::CartesianPtp(m) => m.duration(),
             Motion::CartesianLswb(m) => m.duration(),
+            Motion::Pcm(m) => m.duration(),
         }
     }
 
@@ -63,6 +68,7 @@ impl<'k, K: Kinematics + ?Sized> Trajectory for Motion<'k, K> {
             Motion::JointLswb(m) => m.dof(),
             Motion::CartesianPtp(m) => m.dof(),
             Motion::CartesianLswb(m) => m.dof(),
+            Motion::Pcm(m) => m.dof(),
         }
     }
 
@@ -71,6 +77,7 @@ impl<'k, K: Kinematics + ?Sized> Trajectory for Motion<'k, K> {
             Motion::JointPtp(_) | Motion::JointLswb(_) => MotionScratch::None,
             Motion::CartesianPtp(m) => MotionScratch::Ik(Box::new(m.scratch())),
             Motion::CartesianLswb(m) => MotionScratch::Ik(Box::new(m.scratch())),
+            Motion::Pcm(m) => MotionScratch::Ik(Box::new(m.scratch())),
         }
     }
 
@@ -85,6 +92,7 @@ impl<'k, K: Kinematics + ?Sized> Trajectory for Motion<'k, K> {
             (Motion::JointLswb(m), _) => m.joint_state(t, &mut (), out),
             (Motion::CartesianPtp(m), MotionScratch::Ik(sc)) => m.joint_state(t, sc, out),
             (Motion::CartesianLswb(m), MotionScratch::Ik(sc)) => m.joint_state(t, sc, out),
+            (Motion::Pcm(m), MotionScratch::Ik(sc)) => m.joint_state(t, sc, out),
             (m, sc) => {
                 *sc = m.scratch();
                 m.joint_state(t, sc, out)
@@ -103,6 +111,7 @@ impl<'k, K: Kinematics + ?Sized> Trajectory for Motion<'k, K> {
             (Motion::JointLswb(m), _) => m.joint_states(times, &mut (), out),
             (Motion::CartesianPtp(m), MotionScratch::Ik(sc)) => m.joint_states(times, sc, out),
             (Motion::CartesianLswb(m), MotionScratch::Ik(sc)) => m.joint_states(times, sc, out),
+            (Motion::Pcm(m), MotionScratch::Ik(sc)) => m.joint_states(times, sc, out),
             (m, sc) => {
                 *sc = m.scratch();
                 m.joint_states(times, sc, out)
@@ -116,6 +125,7 @@ impl<'k, K: Kinematics + ?Sized> Trajectory for Motion<'k, K> {
             Motion::JointLswb(m) => m.phase_times(out),
             Motion::CartesianPtp(m) => m.phase_times(out),
             Motion::CartesianLswb(m) => m.phase_times(out),
+            Motion::Pcm(m) => m.phase_times(out),
         }
     }
 }

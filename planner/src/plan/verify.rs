@@ -15,6 +15,8 @@
 //! evaluated and checked block by block; the exported samples are kept only up to
 //! [`PlanOptions::keep_samples`].
 
+use std::time::Instant;
+
 use crate::Kinematics;
 use crate::check::{CheckReport, Checker};
 use crate::io::csv::task_column_names;
@@ -45,6 +47,10 @@ pub(crate) struct Verified {
     pub grid_len: usize,
     /// Number of rows checked.
     pub rows: usize,
+    /// Wall time evaluating the rows, ms.
+    pub sampling_ms: f64,
+    /// Wall time checking them, ms.
+    pub check_ms: f64,
 }
 
 /// A time to evaluate, and whether it is on the job's grid (exported).
@@ -145,6 +151,7 @@ where
     let mut checker = Checker::new(dof, task_column_names(task), limits, &options.check);
     let mut row = Vec::with_capacity(1 + 4 * dof + task.dim());
     let blocks = rows.len().div_ceil(ROWS_PER_BLOCK).max(1);
+    let (mut sampling_ms, mut check_ms) = (0.0, 0.0);
     for (b, block) in rows.chunks(ROWS_PER_BLOCK).enumerate() {
         if options.cancelled() {
             return Err(PlanError::new(
@@ -153,11 +160,15 @@ where
             ));
         }
         let times: Vec<f64> = block.iter().map(|r| r.t).collect();
+        let t = Instant::now();
         let samples = sample_at(traj, robot, times).map_err(sampling)?;
+        sampling_ms += t.elapsed().as_secs_f64() * 1e3;
+        let t = Instant::now();
         for k in 0..samples.len() {
             samples.row_into(k, &mut row);
             checker.push(&row);
         }
+        check_ms += t.elapsed().as_secs_f64() * 1e3;
         if let Some(kept) = &mut kept {
             kept.append(
                 &samples,
@@ -175,6 +186,8 @@ where
         samples: kept,
         grid_len: grid.len(),
         rows: rows.len(),
+        sampling_ms,
+        check_ms,
     })
 }
 

@@ -4,7 +4,8 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use super::{
-    CartesianLimits, Job, JobError, JointLimitOverrides, PathSpec, PlannerKind, Space, Waypoint,
+    CartesianLimits, Job, JobError, JointLimitOverrides, PathSpec, PcmOptions, PlannerKind, Space,
+    Waypoint,
 };
 
 /// Builds a [`Job`] in code; start with [`Job::builder`], end with [`JobBuilder::build`].
@@ -36,6 +37,7 @@ impl JobBuilder {
                 joint: JointLimitOverrides::default(),
                 waypoints: Vec::new(),
                 path: None,
+                pcm: PcmOptions::default(),
                 lines: BTreeMap::new(),
             },
         }
@@ -109,6 +111,12 @@ impl JobBuilder {
     /// More waypoints, in order.
     pub fn waypoints(mut self, waypoints: impl IntoIterator<Item = Waypoint>) -> JobBuilder {
         self.job.waypoints.extend(waypoints);
+        self
+    }
+
+    /// `[pcm] knots`: the number of knot intervals of the path-constrained planner.
+    pub fn pcm_knots(mut self, knots: usize) -> JobBuilder {
+        self.job.pcm.knots = Some(knots);
         self
     }
 

@@ -2,8 +2,8 @@
 //! the same rules give the same errors, with the file and line where the job has them.
 
 use super::{
-    EventAt, Job, JobError, JobErrorKind, PathGeometry, PathOrientation, PathSpec, PlannerKind,
-    Space, Target,
+    EventAt, Job, JobError, JobErrorKind, MAX_PCM_KNOTS, MIN_PCM_KNOTS, PathGeometry,
+    PathOrientation, PathSpec, PlannerKind, Space, Target,
 };
 use crate::path::{Line, Plane, spline::chord_too_short};
 
@@ -85,6 +85,28 @@ impl Job {
         {
             return Err(self.error("tip", JobErrorKind::Value, "the tip link name is empty"));
         }
+        if let Some(knots) = self.pcm.knots {
+            if self.planner != PlannerKind::Pcm {
+                return Err(self.error(
+                    "pcm.knots",
+                    JobErrorKind::Unknown,
+                    format!(
+                        "[pcm] is for planner = \"pcm\" only (this job uses \"{}\")",
+                        self.planner.as_str()
+                    ),
+                ));
+            }
+            if !(MIN_PCM_KNOTS..=MAX_PCM_KNOTS).contains(&knots) {
+                return Err(self.error(
+                    "pcm.knots",
+                    JobErrorKind::Value,
+                    format!(
+                        "knots is the number of knot intervals along the path: it must be in \
+                         {MIN_PCM_KNOTS}..={MAX_PCM_KNOTS}, got {knots}"
+                    ),
+                ));
+            }
+        }
         if self.planner == PlannerKind::Pcm && self.space == Space::Joint {
             return Err(self.error(
                 "space",
@@ -125,11 +147,7 @@ impl Job {
         self.check_waypoints()?;
 
         if self.path.is_some() && self.planner != PlannerKind::Pcm {
-            return Err(self.error(
-                "path",
-                JobErrorKind::Unknown,
-                path_refused(self.planner),
-            ));
+            return Err(self.error("path", JobErrorKind::Unknown, path_refused(self.planner)));
         }
         if let Some(spec) = &self.path {
             self.check_path(spec)?;

@@ -368,6 +368,21 @@ impl Waypoint {
     }
 }
 
+/// `[pcm]`: options of the path-constrained planner (`planner = "pcm"` only).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PcmOptions {
+    /// `knots`: the number of knot intervals along the path, at least
+    /// [`MIN_PCM_KNOTS`] and at most [`MAX_PCM_KNOTS`] (default
+    /// [`crate::pcm::DEFAULT_KNOTS`]).
+    pub knots: Option<usize>,
+}
+
+/// Fewest knot intervals `[pcm] knots` accepts.
+pub const MIN_PCM_KNOTS: usize = 4;
+
+/// Most knot intervals `[pcm] knots` accepts.
+pub const MAX_PCM_KNOTS: usize = 100_000;
+
 /// A parsed and checked job.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Job {
@@ -400,6 +415,8 @@ pub struct Job {
     pub waypoints: Vec<Waypoint>,
     /// The PCM path.
     pub path: Option<PathSpec>,
+    /// `[pcm]`: options of the path-constrained planner.
+    pub pcm: PcmOptions,
     /// 1-based line of every key and array element read, by dotted key (empty for a job built
     /// in code).
     lines: BTreeMap<String, usize>,

@@ -15,7 +15,8 @@ use trajgen_kinematics::description::toml_read::{
 use super::error::{JobError, JobErrorKind, line_of};
 use super::{
     CartesianLimits, Event, EventAt, Job, JointLimitOverrides, PathEvent, PathGeometry,
-    PathOrientation, PathShape, PathSpec, PlannerKind, Space, Target, Transition, Waypoint,
+    PathOrientation, PathShape, PathSpec, PcmOptions, PlannerKind, Space, Target, Transition,
+    Waypoint,
 };
 use crate::path::{DEFAULT_NORMAL, DEFAULT_START_ANGLE, DEFAULT_TURNS};
 
@@ -70,19 +71,12 @@ fn path_keys(shape: PathShape) -> &'static [&'static str] {
             "rpy_end",
             "events",
         ],
-        PathShape::Waypoints => &[
-            "shape",
-            "points",
-            "rpy",
-            "rpy_start",
-            "rpy_end",
-            "events",
-        ],
+        PathShape::Waypoints => &["shape", "points", "rpy", "rpy_start", "rpy_end", "events"],
     }
 }
 
 /// The top-level keys of a job file.
-const JOB_KEYS: [&str; 11] = [
+const JOB_KEYS: [&str; 12] = [
     "robot",
     "tip",
     "planner",
@@ -94,6 +88,7 @@ const JOB_KEYS: [&str; 11] = [
     "limits",
     "waypoints",
     "path",
+    "pcm",
 ];
 
 /// Reads one file: builds errors with its path and records the line of every key read.
@@ -554,9 +549,9 @@ impl Reader<'_> {
         let name = match t.get("name") {
             Some(n) => self.string(&n)?,
             None => {
-                return Err(self.fail(
-                    t.missing("name", format!("a path event needs a name, {example}")),
-                ));
+                return Err(
+                    self.fail(t.missing("name", format!("a path event needs a name, {example}")))
+                );
             }
         };
         let at = match t.get("at") {
@@ -729,6 +724,31 @@ impl Reader<'_> {
             Some(p) => Some(self.path_spec(&p)?),
             None => None,
         };
+        let pcm = match root.get("pcm") {
+            Some(p) if planner != PlannerKind::Pcm => {
+                return Err(self.err(
+                    Some(&p.span()),
+                    "pcm",
+                    JobErrorKind::Unknown,
+                    format!(
+                        "[pcm] is for planner = \"pcm\" only (this job uses \"{}\")",
+                        planner.as_str()
+                    ),
+                ));
+            }
+            Some(p) => {
+                let t = self.table(&p)?;
+                self.deny_unknown(&t, &["knots"])?;
+                let mut options = PcmOptions::default();
+                if let Some(k) = t.get("knots") {
+                    self.note(&k);
+                    let knots = k.u64().map_err(|e| self.fail(e))?;
+                    options.knots = Some(usize::try_from(knots).unwrap_or(usize::MAX));
+                }
+                options
+            }
+            None => PcmOptions::default(),
+        };
         Ok(Job {
             file: Some(self.path.to_path_buf()),
             robot: Some(robot),
@@ -743,6 +763,7 @@ impl Reader<'_> {
             joint,
             waypoints,
             path,
+            pcm,
             lines: std::mem::take(&mut self.lines),
         })
     }

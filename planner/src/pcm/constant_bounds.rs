@@ -1,0 +1,276 @@
+//! A first jerk-limited motion along the path, simple and always valid: the 1-D time-optimal
+//! rest-to-rest profile of `s` from 0 to 1 under **constant** bounds `ṡ ≤ V`, `|s̈| ≤ A`,
+//! `|s⃛| ≤ J` (the thesis's point-to-point profile, Sec. 4.1, in the path parameter).
+//!
+//! In steps:
+//!
+//! 1. **Coupling bounds.** While `0 ≤ ṡ ≤ V`, `|s̈| ≤ A`, `|s⃛| ≤ J`, every row of every knot
+//!    holds if
+//!    * velocity: `V² ≤ x_max`;
+//!    * acceleration: `|y_s| A + |y_ss| V² ≤ a` (a cone: `‖P_s‖ A + ‖P_ss‖ V² ≤ a`, by the
+//!      triangle inequality);
+//!    * jerk: `|y_s| J + 3|y_ss| V A + |y_sss| V³ ≤ j` (the same on a magnitude),
+//!
+//!    the coupling terms bounded by their largest values. A row with bounds `lo < 0 < hi`
+//!    that are not symmetric uses `min(hi, −lo)`.
+//! 2. **The largest V**: where `A` and `J` go to zero, `V` is bounded by every knot's
+//!    `x_max`, `a/|y_ss|` and `j/|y_sss|`; no positive `V` is [`BoundsError::NoSpeed`]
+//!    naming the knot.
+//! 3. **Choose V and A** (then `J` is the largest the jerk rows allow) to minimise the
+//!    profile's duration: a 20 × 20 scan of `V = α V_max`, `A = β A_max(V)` over `α, β ∈ (0, 1)`,
+//!    then a pattern search with halving steps from the best point.
+//! 4. Between the knots the limits are checked on the sampled motion by the planner, which
+//!    scales the bounds down ([`ConstantBounds::slowed`]) until the checker accepts it.
+
+use thiserror::Error;
+
+use super::rows::KnotRows;
+use crate::ptp::{Profile, PtpLimits, PtpProblem, time_optimal};
+
+/// Why no constant-bounds motion exists.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum BoundsError {
+    /// The limits at `s` allow no positive path speed.
+    #[error("the limits allow no positive path speed at s = {s}")]
+    NoSpeed {
+        /// The knot's path parameter.
+        s: f64,
+    },
+    /// No jerk row bounds `s⃛` (the job has no jerk limit that the path moves).
+    #[error("no jerk limit bounds the motion along the path: give jerk limits")]
+    NoJerkLimit,
+    /// No row bounds `s̈` (the job has no acceleration limit that the path moves).
+    #[error("no acceleration limit bounds the motion along the path: give acceleration limits")]
+    NoAccelerationLimit,
+    /// The 1-D profile could not be built.
+    #[error("the profile along the path failed: {0}")]
+    Profile(String),
+}
+
+/// The constant bounds and the profile they give.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConstantBounds {
+    /// `V`, the bound on `ṡ` (1/s).
+    pub velocity: f64,
+    /// `A`, the bound on `|s̈|` (1/s²).
+    pub acceleration: f64,
+    /// `J`, the bound on `|s⃛|` (1/s³).
+    pub jerk: f64,
+    /// The time-optimal rest-to-rest profile of `s` from 0 to 1 under them.
+    pub profile: Profile,
+}
+
+impl ConstantBounds {
+    /// The motion's duration, s.
+    pub fn duration(&self) -> f64 {
+        self.profile.duration()
+    }
+
+    /// The same path travelled slower by the time factor `lambda > 1`: `V/λ`, `A/λ²`, `J/λ³`
+    /// (every velocity, acceleration and jerk along the path scales by `1/λ`, `1/λ²`, `1/λ³`).
+    ///
+    /// # Errors
+    /// [`BoundsError::Profile`] when the profile cannot be built.
+    pub fn slowed(&self, lambda: f64) -> Result<ConstantBounds, BoundsError> {
+        let (v, a, j) = (
+            self.velocity / lambda,
+            self.acceleration / (lambda * lambda),
+            self.jerk / (lambda * lambda * lambda),
+        );
+        Ok(ConstantBounds {
+            velocity: v,
+            acceleration: a,
+            jerk: j,
+            profile: profile(v, a, j).map_err(BoundsError::Profile)?,
+        })
+    }
+}
+
+/// The rest-to-rest profile of `s` from 0 to 1.
+fn profile(v: f64, a: f64, j: f64) -> Result<Profile, String> {
+    time_optimal(&PtpProblem::new(1.0, 0.0, 0.0, PtpLimits::new(v, a, j)))
+        .map_err(|e| e.to_string())
+}
+
+/// The rows of all knots folded into the few numbers the bounds need (step 1).
+struct Coupling {
+    /// `(|a|, |b|, limit)` of every acceleration row and cone (norms for cones).
+    acceleration: Vec<[f64; 3]>,
+    /// `(|y_s|, |3 y_ss|, |y_sss|, limit)` of every jerk row and jerk cone.
+    jerk: Vec<[f64; 4]>,
+    /// The largest `V` (step 2) and where it is smallest.
+    v_max: f64,
+    v_max_s: f64,
+}
+
+fn norm(v: &[f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+impl Coupling {
+    fn new(rows: &[KnotRows]) -> Coupling {
+        let mut c = Coupling {
+            acceleration: Vec::new(),
+            jerk: Vec::new(),
+            v_max: f64::INFINITY,
+            v_max_s: rows.first().map_or(0.0, |r| r.s),
+        };
+        for r in rows {
+            let mut v = r.x_max.max(0.0).sqrt();
+            for row in &r.linear {
+                let limit = row.hi.min(-row.lo).max(0.0);
+                c.acceleration.push([row.a.abs(), row.b.abs(), limit]);
+            }
+            for cone in &r.cones {
+                c.acceleration
+                    .push([norm(&cone.a), norm(&cone.b), cone.limit.max(0.0)]);
+            }
+            for row in &r.jerk {
+                c.jerk.push([
+                    row.s.abs(),
+                    row.ss3.abs(),
+                    row.sss.abs(),
+                    row.limit.max(0.0),
+                ]);
+            }
+            for cone in &r.jerk_cones {
+                c.jerk.push([
+                    norm(&cone.s),
+                    norm(&cone.ss3),
+                    norm(&cone.sss),
+                    cone.limit.max(0.0),
+                ]);
+            }
+            let first_acc = c.acceleration.len() - r.linear.len() - r.cones.len();
+            for &[_, b, limit] in &c.acceleration[first_acc..] {
+                if b > 0.0 {
+                    v = v.min((limit / b).sqrt());
+                }
+            }
+            let first_jerk = c.jerk.len() - r.jerk.len() - r.jerk_cones.len();
+            for &[_, _, sss, limit] in &c.jerk[first_jerk..] {
+                if sss > 0.0 {
+                    v = v.min((limit / sss).cbrt());
+                }
+            }
+            if v < c.v_max {
+                c.v_max = v;
+                c.v_max_s = r.s;
+            }
+        }
+        c
+    }
+
+    /// The largest `A` at speed bound `v`: every acceleration row, and every jerk row's
+    /// coupling term `3|y_ss| v A` below its limit.
+    fn a_max(&self, v: f64) -> f64 {
+        let mut a = f64::INFINITY;
+        for &[ca, cb, limit] in &self.acceleration {
+            if ca > 0.0 {
+                a = a.min((limit - cb * v * v) / ca);
+            }
+        }
+        for &[_, ss3, sss, limit] in &self.jerk {
+            if ss3 > 0.0 && v > 0.0 {
+                a = a.min((limit - sss * v * v * v) / (ss3 * v));
+            }
+        }
+        a
+    }
+
+    /// The largest `J` at bounds `v`, `a`.
+    fn j_max(&self, v: f64, a: f64) -> f64 {
+        let mut j = f64::INFINITY;
+        for &[s, ss3, sss, limit] in &self.jerk {
+            if s > 0.0 {
+                j = j.min((limit - ss3 * v * a - sss * v * v * v) / s);
+            }
+        }
+        j
+    }
+
+    /// The bounds at the fractions `(α, β)` (step 3), or `None` where they are not all
+    /// positive and finite.
+    fn bounds(&self, alpha: f64, beta: f64) -> Option<(f64, f64, f64)> {
+        let v = alpha * self.v_max;
+        let a = beta * self.a_max(v);
+        let j = self.j_max(v, a);
+        let ok = |x: f64| x.is_finite() && x > 0.0;
+        (ok(v) && ok(a) && ok(j)).then_some((v, a, j))
+    }
+
+    /// The profile's duration at `(α, β)`, `+∞` where there is none.
+    fn duration(&self, alpha: f64, beta: f64) -> f64 {
+        self.bounds(alpha, beta)
+            .and_then(|(v, a, j)| profile(v, a, j).ok())
+            .map_or(f64::INFINITY, |p| p.duration())
+    }
+}
+
+/// Points of the first scan per axis (step 3).
+const SCAN: usize = 20;
+
+/// Halvings of the pattern search's step (step 3).
+const REFINE: usize = 24;
+
+/// The constant bounds with the shortest profile (see the module docs).
+///
+/// # Errors
+/// [`BoundsError`]: no positive speed (naming the knot), no acceleration or jerk limit that
+/// bounds the path's motion.
+pub fn constant_bounds(rows: &[KnotRows]) -> Result<ConstantBounds, BoundsError> {
+    let c = Coupling::new(rows);
+    if !(c.v_max.is_finite() && c.v_max > 0.0) {
+        if c.v_max.is_infinite() {
+            return Err(BoundsError::NoAccelerationLimit);
+        }
+        return Err(BoundsError::NoSpeed { s: c.v_max_s });
+    }
+    if !c.a_max(0.0).is_finite() {
+        return Err(BoundsError::NoAccelerationLimit);
+    }
+    if !c.j_max(0.0, 0.0).is_finite() {
+        return Err(BoundsError::NoJerkLimit);
+    }
+    let mut best = (f64::INFINITY, 0.5, 0.5);
+    for i in 1..=SCAN {
+        for k in 1..=SCAN {
+            let (alpha, beta) = (i as f64 / (SCAN + 1) as f64, k as f64 / (SCAN + 1) as f64);
+            let t = c.duration(alpha, beta);
+            if t < best.0 {
+                best = (t, alpha, beta);
+            }
+        }
+    }
+    if !best.0.is_finite() {
+        return Err(BoundsError::NoSpeed { s: c.v_max_s });
+    }
+    let mut step = 0.5 / (SCAN + 1) as f64;
+    for _ in 0..REFINE {
+        let mut moved = false;
+        for (da, db) in [(step, 0.0), (-step, 0.0), (0.0, step), (0.0, -step)] {
+            let (alpha, beta) = (best.1 + da, best.2 + db);
+            if !(alpha > 0.0 && alpha < 1.0 && beta > 0.0 && beta < 1.0) {
+                continue;
+            }
+            let t = c.duration(alpha, beta);
+            if t < best.0 {
+                best = (t, alpha, beta);
+                moved = true;
+            }
+        }
+        if !moved {
+            step *= 0.5;
+        }
+    }
+    let Some((v, a, j)) = c.bounds(best.1, best.2) else {
+        return Err(BoundsError::NoSpeed { s: c.v_max_s });
+    };
+    Ok(ConstantBounds {
+        velocity: v,
+        acceleration: a,
+        jerk: j,
+        profile: profile(v, a, j).map_err(BoundsError::Profile)?,
+    })
+}

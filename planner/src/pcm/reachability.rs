@@ -1,0 +1,298 @@
+//! The acceleration-limited time-optimal motion along the path (jerk unbounded), by
+//! reachability analysis on the knots (Pham and Pham's TOPP-RA; the thesis's Sec. 5.4 finds
+//! the same optimum by integrating switching curves).
+//!
+//! With `x = ṡ²` at knot `k` and `u = s̈` constant on the interval to knot `k + 1`,
+//! `x_{k+1} = x_k + 2Δ_k u_k` exactly. The limits at knot `k` ([`KnotRows`]) hold for
+//! `(x_k, u_k)`. In steps:
+//!
+//! 1. **Maximum velocity curve**: per knot, the largest `x` for which some `u` satisfies the
+//!    rows (one small program per knot; the thesis's (5.32) takes `s̈ = 0`, which lies below
+//!    it where an acceleration row couples `x` and `u`).
+//! 2. **Controllable sets**, backward: `K_N = {0}` (the path ends at rest); `K_k` is the set
+//!    of `x_k` from which some admissible `u_k` reaches `K_{k+1}`: two programs per knot
+//!    (largest and smallest `x`) with the extra row `lo_{k+1} ≤ x + 2Δ_k u ≤ hi_{k+1}`.
+//! 3. **Forward pass**: from `x_0 = 0`, the largest admissible `u_k` that stays in
+//!    `K_{k+1}` (a program in `u` alone, `x` fixed), then `x_{k+1} = x_k + 2Δ_k u_k`.
+//! 4. **Duration** `Σ 2Δ_k / (√x_k + √x_{k+1})`, exact for constant `u` per interval.
+//!
+//! Limits hold at the knots only, so the duration is a discretised bound: [`plan`] reports its
+//! change from `N` to `2N` knots.
+//!
+//! [`plan`]: crate::plan::plan
+
+use thiserror::Error;
+
+use super::rows::{KnotRows, LinearRow, RowSource};
+use super::solver::{KnotLp, KnotSolver, SolverError};
+
+/// The cap on `x = ṡ²` where no velocity row bounds it; a maximum velocity curve that reaches
+/// it is [`ReachError::Unbounded`].
+pub const X_CAP: f64 = 1e12;
+
+/// Why the acceleration-limited motion could not be found.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ReachError {
+    /// Nothing bounds the path speed at `s` (no velocity limit and no acceleration row that
+    /// bounds `x`).
+    #[error("nothing bounds the path speed at s = {s}: give velocity limits")]
+    Unbounded {
+        /// The knot's path parameter.
+        s: f64,
+    },
+    /// The limits force the path to stop at `s` (the maximum velocity curve is zero there, on
+    /// an interval), so it cannot be followed in finite time.
+    #[error("the limits allow no motion at s = {s} (the path would have to stop there)")]
+    Stop {
+        /// The knot's path parameter.
+        s: f64,
+    },
+    /// No admissible motion reaches rest at the end from `s` (not expected with the
+    /// symmetric limits of a job: `x = u = 0` is always admissible).
+    #[error("no admissible motion from s = {s} comes to rest at the end of the path")]
+    Uncontrollable {
+        /// The knot's path parameter.
+        s: f64,
+    },
+    /// A per-knot solver failed.
+    #[error("the per-knot solver failed at s = {s}: {error}")]
+    Solver {
+        /// The knot's path parameter.
+        s: f64,
+        /// The solver's error.
+        error: SolverError,
+    },
+    /// Fewer than two knots.
+    #[error("reachability needs at least 2 knots, got {0}")]
+    TooFewKnots(usize),
+    /// Planning was cancelled.
+    #[error("cancelled")]
+    Cancelled,
+}
+
+/// The acceleration-limited time-optimal motion on the knots, with the curves it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AccelerationLimited {
+    /// The knots' path parameters.
+    pub s: Vec<f64>,
+    /// `x_k = ṡ²` of the motion at every knot.
+    pub x: Vec<f64>,
+    /// `u_k = s̈` on every interval (one fewer than knots).
+    pub u: Vec<f64>,
+    /// The controllable sets `[lo_k, hi_k]` of `x` per knot.
+    pub controllable: Vec<[f64; 2]>,
+    /// The maximum velocity curve: per knot the largest admissible `x`.
+    pub max_velocity: Vec<f64>,
+    /// Per knot, the limit that gives `max_velocity` when it is a velocity row (`None` when
+    /// an acceleration row couples the speed there).
+    pub velocity_source: Vec<Option<RowSource>>,
+    /// The motion's duration, s.
+    pub duration: f64,
+}
+
+/// A finite box for `u` at a knot whose `x` stays in `[0, x_hi]` and whose next knot's set
+/// ends at `next_hi`: no admissible `u` leaves it (`x + 2Δu` must land in `[0, next_hi]`).
+fn u_box(x_hi: f64, next_hi: f64, delta: f64) -> (f64, f64) {
+    let u = (x_hi + next_hi) / (2.0 * delta) * 1.01 + 1.0;
+    (-u, u)
+}
+
+/// Step 1: the maximum velocity curve (see the module docs).
+///
+/// # Errors
+/// [`ReachError::Unbounded`] where nothing bounds `x`, [`ReachError::Solver`].
+pub fn max_velocity_curve(
+    rows: &[KnotRows],
+    solver: &mut dyn KnotSolver,
+) -> Result<Vec<f64>, ReachError> {
+    let delta = min_spacing(rows)?;
+    rows.iter()
+        .map(|r| {
+            let cap = r.x_max.min(X_CAP);
+            // Without the next knot's set, `u` is bounded by the rows alone; the box only
+            // keeps the program finite (a change of the whole speed range in a thousandth of
+            // the smallest interval).
+            let u = 1e3 * cap.max(1.0) / delta;
+            let lp = KnotLp {
+                rows: r,
+                extra: &[],
+                x_range: (0.0, cap),
+                u_range: (-u, u),
+                objective: [1.0, 0.0],
+            };
+            let x = solve(solver, &lp, r.s)?
+                .map(|o| o.x.clamp(0.0, cap))
+                .ok_or(ReachError::Uncontrollable { s: r.s })?;
+            if x >= X_CAP * (1.0 - 1e-9) {
+                return Err(ReachError::Unbounded { s: r.s });
+            }
+            Ok(x)
+        })
+        .collect()
+}
+
+/// The smallest knot interval (and the check that there are at least two knots).
+fn min_spacing(rows: &[KnotRows]) -> Result<f64, ReachError> {
+    if rows.len() < 2 {
+        return Err(ReachError::TooFewKnots(rows.len()));
+    }
+    Ok(rows
+        .windows(2)
+        .map(|w| w[1].s - w[0].s)
+        .fold(f64::INFINITY, f64::min))
+}
+
+fn solve(
+    solver: &mut dyn KnotSolver,
+    lp: &KnotLp<'_>,
+    s: f64,
+) -> Result<Option<super::solver::KnotOptimum>, ReachError> {
+    solver
+        .solve(lp)
+        .map_err(|error| ReachError::Solver { s, error })
+}
+
+/// Step 2: the controllable sets, backward from rest at the end (see the module docs).
+///
+/// # Errors
+/// [`ReachError::Uncontrollable`] (not expected for symmetric limits), [`ReachError::Solver`].
+pub fn controllable_sets(
+    rows: &[KnotRows],
+    max_velocity: &[f64],
+    solver: &mut dyn KnotSolver,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<Vec<[f64; 2]>, ReachError> {
+    let n = rows.len();
+    min_spacing(rows)?;
+    let mut sets = vec![[0.0, 0.0]; n];
+    for k in (0..n - 1).rev() {
+        if cancelled() {
+            return Err(ReachError::Cancelled);
+        }
+        let delta = rows[k + 1].s - rows[k].s;
+        let [lo, hi] = sets[k + 1];
+        let extra = [LinearRow {
+            a: 2.0 * delta,
+            b: 1.0,
+            lo,
+            hi,
+            source: RowSource::NextKnot,
+        }];
+        let mut lp = KnotLp {
+            rows: &rows[k],
+            extra: &extra,
+            x_range: (0.0, max_velocity[k]),
+            u_range: u_box(max_velocity[k], hi, delta),
+            objective: [1.0, 0.0],
+        };
+        let s = rows[k].s;
+        let top = solve(solver, &lp, s)?.ok_or(ReachError::Uncontrollable { s })?;
+        lp.objective = [-1.0, 0.0];
+        let bottom = solve(solver, &lp, s)?.ok_or(ReachError::Uncontrollable { s })?;
+        let hi = top.x.clamp(0.0, max_velocity[k]);
+        sets[k] = [bottom.x.clamp(0.0, hi), hi];
+    }
+    Ok(sets)
+}
+
+/// Step 3: the forward pass from rest (see the module docs): `(x, u)`.
+///
+/// # Errors
+/// [`ReachError::Uncontrollable`] where no admissible `u` keeps the motion controllable (a
+/// rounding failure of the sets), [`ReachError::Solver`].
+pub fn forward_pass(
+    rows: &[KnotRows],
+    sets: &[[f64; 2]],
+    solver: &mut dyn KnotSolver,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<(Vec<f64>, Vec<f64>), ReachError> {
+    let n = rows.len();
+    min_spacing(rows)?;
+    let mut x = vec![0.0f64; n];
+    let mut u = vec![0.0; n - 1];
+    for k in 0..n - 1 {
+        if cancelled() {
+            return Err(ReachError::Cancelled);
+        }
+        let delta = rows[k + 1].s - rows[k].s;
+        let [lo, hi] = sets[k + 1];
+        let xk = x[k].clamp(sets[k][0], sets[k][1]);
+        x[k] = xk;
+        let extra = [LinearRow {
+            a: 2.0 * delta,
+            b: 1.0,
+            lo,
+            hi,
+            source: RowSource::NextKnot,
+        }];
+        let lp = KnotLp {
+            rows: &rows[k],
+            extra: &extra,
+            x_range: (xk, xk),
+            u_range: u_box(xk, hi, delta),
+            objective: [0.0, 1.0],
+        };
+        let s = rows[k].s;
+        let best = solve(solver, &lp, s)?.ok_or(ReachError::Uncontrollable { s })?;
+        // Rounding of the sets' ends: land inside the next set.
+        let next = (xk + 2.0 * delta * best.u).clamp(lo, hi);
+        u[k] = (next - xk) / (2.0 * delta);
+        x[k + 1] = next;
+    }
+    Ok((x, u))
+}
+
+/// Step 4: the duration of the motion `x` on the knots of `rows`.
+///
+/// # Errors
+/// [`ReachError::Stop`] on an interval where `x` is zero at both ends.
+pub fn duration(rows: &[KnotRows], x: &[f64]) -> Result<f64, ReachError> {
+    let mut t = 0.0;
+    for k in 0..rows.len().saturating_sub(1) {
+        let speed = x[k].max(0.0).sqrt() + x[k + 1].max(0.0).sqrt();
+        if speed <= 0.0 {
+            return Err(ReachError::Stop { s: rows[k].s });
+        }
+        t += 2.0 * (rows[k + 1].s - rows[k].s) / speed;
+    }
+    Ok(t)
+}
+
+/// Steps 1–4: the acceleration-limited time-optimal motion on the knots of `rows`.
+///
+/// # Errors
+/// [`ReachError`] naming the knot.
+pub fn acceleration_limited(
+    rows: &[KnotRows],
+    solver: &mut dyn KnotSolver,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<AccelerationLimited, ReachError> {
+    let max_velocity = max_velocity_curve(rows, solver)?;
+    // A stop forced inside the path (the curve at zero on an interval) cannot be followed.
+    for k in 1..rows.len().saturating_sub(1) {
+        if max_velocity[k] <= 0.0 && (max_velocity[k - 1] <= 0.0 || max_velocity[k + 1] <= 0.0) {
+            return Err(ReachError::Stop { s: rows[k].s });
+        }
+    }
+    let controllable = controllable_sets(rows, &max_velocity, solver, cancelled)?;
+    let (x, u) = forward_pass(rows, &controllable, solver, cancelled)?;
+    let duration = duration(rows, &x)?;
+    let velocity_source = rows
+        .iter()
+        .zip(&max_velocity)
+        .map(|(r, &m)| {
+            r.x_max_source
+                .filter(|_| r.x_max.is_finite() && m >= r.x_max * (1.0 - 1e-9))
+        })
+        .collect();
+    Ok(AccelerationLimited {
+        s: rows.iter().map(|r| r.s).collect(),
+        x,
+        u,
+        controllable,
+        max_velocity,
+        velocity_source,
+        duration,
+    })
+}
