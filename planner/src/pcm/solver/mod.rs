@@ -35,7 +35,8 @@ use crate::pcm::rows::{KnotRows, LinearRow};
 /// A half-plane `n·(x, u) ≤ d` counts as satisfied at a point when
 /// `n·(x, u) − d ≤ FEASIBILITY_TOL · (|n_x|·X + |n_u|·U + |d|)`, where `X` and `U` are the
 /// largest magnitudes of `x` and `u` over the box: the tolerance is relative to the size the
-/// row's terms can take. A row whose variable part `|n_x|·X + |n_u|·U` is at most
+/// row's terms can take; a cone `‖a·u + b·x‖ ≤ limit` likewise, with the scale
+/// `limit + Σₖ (|b_k|·X + |a_k|·U)`. A row whose variable part `|n_x|·X + |n_u|·U` is at most
 /// `FEASIBILITY_TOL · |d|` is degenerate: it is vacuous when `d ≥ 0` and makes the program
 /// infeasible otherwise.
 pub const FEASIBILITY_TOL: f64 = 1e-12;

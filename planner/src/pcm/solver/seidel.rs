@@ -7,8 +7,8 @@
 //!    `u ∈ [u_range.0, u_range.1]`. The box is finite, so every program is bounded.
 //! 2. Turn each linear row `lo ≤ a·u + b·x ≤ hi` into at most two half-planes
 //!    `n·(x, u) ≤ d` (an infinite side is dropped). A degenerate row, whose variable part
-//!    over the box is negligible (see [`FEASIBILITY_TOL`](super::FEASIBILITY_TOL)), is vacuous when its bound admits 0
-//!    and makes the program infeasible otherwise.
+//!    over the box is negligible (see [`FEASIBILITY_TOL`]), is vacuous when its bound admits
+//!    0 and makes the program infeasible otherwise.
 //! 3. If `x` (or `u`) is fixed by its range, the program is a 1-D LP in the other variable:
 //!    intersect the intervals each half-plane gives and take the end the objective prefers.
 //! 4. Otherwise start at the box corner the objective prefers (the optimum of the box alone)
@@ -28,10 +28,12 @@
 //! makes the worst case quadratic in the number of rows, which is harmless at a knot's few
 //! dozen rows.
 //!
-//! A tolerance of [`FEASIBILITY_TOL`](super::FEASIBILITY_TOL) relative to each row's scale over the box decides
+//! A tolerance of [`FEASIBILITY_TOL`] relative to each row's scale over the box decides
 //! whether a point satisfies a half-plane and whether an interval that came out empty by
 //! rounding only (three lines through one vertex, a box of zero width) is really empty; two
 //! lines count as parallel when the sine of their angle is at most [`PARALLEL_TOL`].
+//!
+//! [`FEASIBILITY_TOL`]: super::FEASIBILITY_TOL
 
 use super::{CheckedBox, Half, KnotLp, KnotOptimum, KnotSolver, SolverError, check_lp, row_halves};
 
@@ -57,8 +59,9 @@ impl Seidel {
         Seidel::default()
     }
 
-    /// A solver whose scratch already holds `rows` linear rows (box sides included), so that
-    /// no solve with at most that many rows allocates.
+    /// A solver whose scratch already has room for `rows` two-sided linear rows besides the
+    /// box, so that no solve with at most that many rows (knot and extra rows together)
+    /// allocates.
     pub fn with_capacity(rows: usize) -> Seidel {
         Seidel {
             halves: Vec::with_capacity(2 * rows + 4),
