@@ -11,7 +11,6 @@ use trajgen::io::job::{
     PlannerKind,
 };
 use trajgen::path::{Helix, Line, Path as _, Spiral, TaskPathPoint, task_path};
-use trajgen::plan::{PlanOptions, plan};
 use trajgen::{Kinematics, LoadOptions, RuntimeRobot, TaskKind};
 
 type TestResult = Result<(), Box<dyn std::error::Error>>;
@@ -182,7 +181,8 @@ fn events_are_read_with_their_fraction_of_the_length() -> TestResult {
         .iter()
         .map(|e| (e.name.as_str(), e.at, e.line))
         .collect();
-    assert_eq!(got, [("laser_on", 0.0, 7), ("valve", 0.5, 8)]);
+    // Each element of the multi-line array on its own line (the array opens on line 7).
+    assert_eq!(got, [("laser_on", 0.0, 8), ("valve", 0.5, 9)]);
     // Fraction of the length to path parameter: the identity on a line, the arc-length
     // inverse on a spiral.
     let path = job.task_path(TaskKind::Position)?;
@@ -453,27 +453,26 @@ fn bad_values_name_the_key_and_its_line() {
         ("shape = \"circle\"\ncentre = [0.0, 0.0, 0.15]\nradius = 0.2\nturns = 1e308\n".into(), 3, "path", "2π·turns is finite"),
         (
             "shape = \"spiral\"\ncentre = [0.0, 0.0, 0.0]\nstart_radius = -0.01\nend_radius = 0.05\n".into(),
-            5,
+            6,
             "path.start_radius",
             ">= 0",
         ),
         (
             "shape = \"spiral\"\ncentre = [0.0, 0.0, 0.0]\nstart_radius = 0.0\nend_radius = 0\n".into(),
-            6,
+            7,
             "path.end_radius",
             "both 0",
         ),
-        ("shape = \"line\"\nstart = [0.4, -0.1, 0.3]\nend = [0.4, -0.1, 0.3]\n".into(), 5, "path.end", "coincide"),
-        ("shape = \"waypoints\"\npoints = [[0.4, -0.1, 0.3]]\n".into(), 4, "path.points", "at least 2 points, got 1"),
+        ("shape = \"line\"\nstart = [0.4, -0.1, 0.3]\nend = [0.4, -0.1, 0.3]\n".into(), 6, "path.end", "coincide"),
         (
             "shape = \"waypoints\"\npoints = [\n  [0.4, -0.1, 0.3],\n  [0.45, 0.0, 0.35],\n  [0.45, 0.0, 0.35],\n]\n".into(),
-            7,
+            8,
             "path.points[2]",
             "points 1 and 2 coincide",
         ),
         (
             "shape = \"waypoints\"\npoints = [\n  [0.4, -0.1, 0.3],\n  [0.45, nan, 0.35],\n]\n".into(),
-            6,
+            7,
             "path.points[1][1]",
             "finite",
         ),
@@ -494,6 +493,15 @@ fn bad_values_name_the_key_and_its_line() {
             words,
         );
     }
+    expect(
+        parse(&scorbot_path(
+            "shape = \"waypoints\"\npoints = [[0.4, -0.1, 0.3]]\n",
+        )),
+        JobErrorKind::Count,
+        5,
+        "path.points",
+        "at least 2 points, got 1",
+    );
 }
 
 #[test]
@@ -629,13 +637,11 @@ fn orientation_is_required_for_pose_robots_and_refused_for_position_robots() -> 
 
 #[test]
 fn a_built_path_equals_its_file_and_is_checked_the_same() -> TestResult {
-    let text = format!(
-        "robot = \"../ur5.toml\"\nplanner = \"pcm\"\n[path]\nshape = \"circle\"\n\
+    let text = "robot = \"../ur5.toml\"\nplanner = \"pcm\"\n[path]\nshape = \"circle\"\n\
          centre = [0.4, 0.1, 0.4]\nradius = 0.05\nnormal = [1.0, 0.0, 0.0]\nturns = 0.5\n\
          rpy_start = [3.1, 0.0, 0.0]\nrpy_end = [3.1, 0.0, 0.5]\n\
-         events = [{{ name = \"laser_on\", at = 0.25 }}]\n"
-    );
-    let file = parse(&text)?;
+         events = [{ name = \"laser_on\", at = 0.25 }]\n";
+    let file = parse(text)?;
     let spec = PathSpec::new(PathGeometry::Circle {
         centre: [0.4, 0.1, 0.4],
         radius: 0.05,
@@ -761,15 +767,6 @@ fn bundled_pcm_jobs_load_validate_and_are_reachable() -> TestResult {
                 }
             }
         }
-        // The planner itself is not there yet: a clear error, no panic.
-        let err = match plan(&job, &robot, &PlanOptions::default()) {
-            Ok(_) => panic!("{name}: pcm planned"),
-            Err(e) => e,
-        };
-        assert!(
-            err.to_string().contains("not available yet"),
-            "{name}: {err}"
-        );
     }
     Ok(())
 }

@@ -476,3 +476,76 @@ fn the_events_file_always_comes_with_its_csv() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Every bundled path-constrained job: `trajtui plan` writes a feasible CSV with its events,
+/// `--json` carries the acceleration-limited bound and the per-stage times, and `trajtui check`
+/// accepts the CSV against the job's limits.
+#[test]
+fn bundled_pcm_jobs_plan_and_pass_check() {
+    let dir = scratch("pcm");
+    for (job, robot, events) in [
+        ("scorbot-helix", "robots/scorbot.toml", 0),
+        ("scorbot-line-pcm", "robots/scorbot.toml", 0),
+        ("xy-stage-spiral", "robots/xy-stage.toml", 0),
+        ("ur5-pose-line", "robots/ur5.toml", 2),
+    ] {
+        let path = format!("robots/jobs/{job}.toml");
+        let csv = dir.join(format!("{job}.csv"));
+        let csv_arg = csv.to_string_lossy().into_owned();
+        let o = trajtui(&["plan", &path, "-o", &csv_arg, "--json"]);
+        assert!(
+            o.status.success(),
+            "{job}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let s = json(&o);
+        assert_eq!(s["planner"], "pcm", "{job}");
+        assert_eq!(s["feasible"], true, "{job}");
+        let duration = s["duration"].as_f64().unwrap_or(f64::NAN);
+        let bound = s["acceleration_limited_duration"]
+            .as_f64()
+            .unwrap_or(f64::NAN);
+        assert!(
+            bound > 0.0 && duration >= bound * (1.0 - 1e-3),
+            "{job}: {duration} vs {bound}"
+        );
+        let refined = &s["acceleration_limited_refinement"];
+        assert_eq!(
+            refined["knots"],
+            2 * s["pcm"]["knots"].as_u64().unwrap_or(0),
+            "{job}"
+        );
+        assert!(
+            refined["relative_change"]
+                .as_f64()
+                .is_some_and(|c| c.abs() < 1e-3),
+            "{s}"
+        );
+        assert_eq!(s["pcm"]["method"], "constant-bounds");
+        for stage in [
+            "grid",
+            "constraints",
+            "bound",
+            "motion",
+            "sampling",
+            "check",
+        ] {
+            let ms = s["pcm"]["timings_ms"][stage].as_f64().unwrap_or(-1.0);
+            assert!(ms >= 0.0, "{job}: {stage} = {ms}");
+        }
+        assert_eq!(s["events"].as_array().map(Vec::len), Some(events), "{job}");
+        let events_csv = read(&dir.join(format!("{job}.events.csv")));
+        assert_eq!(
+            events_csv.lines().count(),
+            1 + events,
+            "{job}: {events_csv}"
+        );
+        let o = trajtui(&["check", robot, &csv_arg, "--job", &path]);
+        assert!(
+            o.status.success(),
+            "{job}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -24,7 +24,7 @@
 
 use thiserror::Error;
 
-use super::rows::KnotRows;
+use super::rows::{KnotRows, RowSource};
 use crate::ptp::{Profile, PtpLimits, PtpProblem, time_optimal};
 
 /// Why no constant-bounds motion exists.
@@ -59,6 +59,11 @@ pub struct ConstantBounds {
     pub jerk: f64,
     /// The time-optimal rest-to-rest profile of `s` from 0 to 1 under them.
     pub profile: Profile,
+    /// The knot (its `s`) whose rows give the largest `V` (step 2): where the path is hardest.
+    pub speed_set_at: f64,
+    /// The limit that sets the largest `V` there, with its derivative order (1 velocity,
+    /// 2 acceleration, 3 jerk).
+    pub speed_set_by: Option<(RowSource, u8)>,
 }
 
 impl ConstantBounds {
@@ -83,6 +88,8 @@ impl ConstantBounds {
             acceleration: a,
             jerk: j,
             profile: profile(v, a, j).map_err(BoundsError::Profile)?,
+            speed_set_at: self.speed_set_at,
+            speed_set_by: self.speed_set_by,
         })
     }
 }
@@ -99,9 +106,11 @@ struct Coupling {
     acceleration: Vec<[f64; 3]>,
     /// `(|y_s|, |3 y_ss|, |y_sss|, limit)` of every jerk row and jerk cone.
     jerk: Vec<[f64; 4]>,
-    /// The largest `V` (step 2) and where it is smallest.
+    /// The largest `V` (step 2), where it is smallest, and the limit (with its derivative
+    /// order) that sets it there.
     v_max: f64,
     v_max_s: f64,
+    v_max_source: Option<(RowSource, u8)>,
 }
 
 fn norm(v: &[f64; 3]) -> f64 {
@@ -115,48 +124,52 @@ impl Coupling {
             jerk: Vec::new(),
             v_max: f64::INFINITY,
             v_max_s: rows.first().map_or(0.0, |r| r.s),
+            v_max_source: None,
         };
         for r in rows {
+            // The knot's largest V and the limit that sets it.
             let mut v = r.x_max.max(0.0).sqrt();
+            let mut source = r.x_max_source.map(|s| (s, 1));
+            let mut tighten = |bound: f64, s: RowSource, order: u8| {
+                if bound < v {
+                    v = bound;
+                    source = Some((s, order));
+                }
+            };
             for row in &r.linear {
                 let limit = row.hi.min(-row.lo).max(0.0);
                 c.acceleration.push([row.a.abs(), row.b.abs(), limit]);
-            }
-            for cone in &r.cones {
-                c.acceleration
-                    .push([norm(&cone.a), norm(&cone.b), cone.limit.max(0.0)]);
-            }
-            for row in &r.jerk {
-                c.jerk.push([
-                    row.s.abs(),
-                    row.ss3.abs(),
-                    row.sss.abs(),
-                    row.limit.max(0.0),
-                ]);
-            }
-            for cone in &r.jerk_cones {
-                c.jerk.push([
-                    norm(&cone.s),
-                    norm(&cone.ss3),
-                    norm(&cone.sss),
-                    cone.limit.max(0.0),
-                ]);
-            }
-            let first_acc = c.acceleration.len() - r.linear.len() - r.cones.len();
-            for &[_, b, limit] in &c.acceleration[first_acc..] {
-                if b > 0.0 {
-                    v = v.min((limit / b).sqrt());
+                if row.b != 0.0 {
+                    tighten((limit / row.b.abs()).sqrt(), row.source, 2);
                 }
             }
-            let first_jerk = c.jerk.len() - r.jerk.len() - r.jerk_cones.len();
-            for &[_, _, sss, limit] in &c.jerk[first_jerk..] {
-                if sss > 0.0 {
-                    v = v.min((limit / sss).cbrt());
+            for cone in &r.cones {
+                let (a, b) = (norm(&cone.a), norm(&cone.b));
+                c.acceleration.push([a, b, cone.limit.max(0.0)]);
+                if b > 0.0 {
+                    tighten((cone.limit.max(0.0) / b).sqrt(), cone.source, 2);
+                }
+            }
+            for row in &r.jerk {
+                let limit = row.limit.max(0.0);
+                c.jerk
+                    .push([row.s.abs(), row.ss3.abs(), row.sss.abs(), limit]);
+                if row.sss != 0.0 {
+                    tighten((limit / row.sss.abs()).cbrt(), row.source, 3);
+                }
+            }
+            for cone in &r.jerk_cones {
+                let (s1, s2, s3) = (norm(&cone.s), norm(&cone.ss3), norm(&cone.sss));
+                let limit = cone.limit.max(0.0);
+                c.jerk.push([s1, s2, s3, limit]);
+                if s3 > 0.0 {
+                    tighten((limit / s3).cbrt(), cone.source, 3);
                 }
             }
             if v < c.v_max {
                 c.v_max = v;
                 c.v_max_s = r.s;
+                c.v_max_source = source;
             }
         }
         c
@@ -272,5 +285,7 @@ pub fn constant_bounds(rows: &[KnotRows]) -> Result<ConstantBounds, BoundsError>
         acceleration: a,
         jerk: j,
         profile: profile(v, a, j).map_err(BoundsError::Profile)?,
+        speed_set_at: c.v_max_s,
+        speed_set_by: c.v_max_source,
     })
 }

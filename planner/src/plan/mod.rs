@@ -46,7 +46,7 @@ pub use error::{PlanError, PlanErrorKind};
 pub use events::EventTime;
 pub use motion::{Motion, MotionScratch};
 pub use options::{PlanOptions, Progress, ProgressFn, Stage};
-pub use pcm::PcmTrajectory;
+pub use pcm::{PcmRows, PcmTrajectory, pcm_rows};
 pub use start::BRANCH_SEEDS;
 pub use verify::{MIN_ROWS, SHORTEST_PHASE};
 
@@ -351,7 +351,7 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
     started: Instant,
 ) -> Result<Plan<'k, K>, PlanError> {
     let limits = job.limits(robot);
-    let mut planned = pcm::pcm_motion(job, robot, &limits, options)?;
+    let mut planned = pcm::pcm_motion(job, robot, options)?;
     let mut planning_ms = ms(started);
     options.report(Stage::Planning, 1.0);
     let mut verifying_ms = 0.0;
@@ -394,6 +394,17 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
         ));
     }
     let duration = planned.trajectory.duration();
+    let bound = planned.report.acceleration_limited.duration;
+    if duration > 2.0 * bound {
+        notes.push(format!(
+            "the constant-bounds motion takes {duration:.6} s against the acceleration-limited \
+             bound {bound:.6} s: its speed bound is set where the path is hardest, by {} at \
+             s = {:.6} (tool point {} m)",
+            pcm::speed_limit_name(planned.report.bounds.speed_set_by),
+            planned.report.bounds.speed_set_at,
+            planned.point_at(planned.report.bounds.speed_set_at)
+        ));
+    }
     let grid = SampleGrid::new(duration, job.sample_rate)
         .map_err(|e| PlanError::new(PlanErrorKind::Sampling, e.to_string()))?;
     let events = events::path_event_times(job, &planned.trajectory, &grid)?;

@@ -5,21 +5,26 @@ use std::time::Instant;
 
 use super::error::{PlanError, PlanErrorKind};
 use super::options::{PlanOptions, Stage};
+use super::task::locate;
 use crate::Kinematics;
 use crate::ik::{GridError, IkSettings, IkTarget, JointGrid};
 use crate::io::job::Job;
-use crate::limits::Limits;
 use crate::path::{AnyPath, TaskPath, TaskPathPoint};
 use crate::pcm::solver::AutoSolver;
 use crate::pcm::{
     AccelerationLimited, BoundsError, CONSTANT_BOUNDS, ConstantBounds, Constraints, DEFAULT_KNOTS,
-    PcmReport, PcmTimings, ReachError, acceleration_limited, constant_bounds,
+    KnotRows, PcmReport, PcmTimings, ReachError, RowSource, acceleration_limited, constant_bounds,
 };
-use crate::trajectory::{IkTrajectory, PathAlong, ProfileLaw};
+use crate::trajectory::{IkTrajectory, MotionError, PathAlong, ProfileLaw, TimeLaw};
 
 /// The joint trajectory of a path-constrained motion: the task path travelled by the 1-D law
 /// `s(t)`, mapped to the joints by continuation inverse kinematics.
 pub type PcmTrajectory<'k, K> = IkTrajectory<'k, K, PathAlong<AnyPath, ProfileLaw>>;
+
+/// A constant-bounds motion slower than this many times the acceleration-limited bound is
+/// refused: its speed bound is set by a knot next to a singular pose (an arm stretched at the
+/// end of the path), and its joint trajectory could not be followed to its end.
+const SLOWEST: f64 = 1000.0;
 
 /// A planned path-constrained motion before its verification.
 pub(crate) struct PcmPlanned<'k, K: Kinematics + ?Sized> {
@@ -58,7 +63,34 @@ fn grid_error(path: &TaskPath<AnyPath>, e: &GridError) -> PlanError {
     .at_key("path")
 }
 
-fn reach_error(path: &TaskPath<AnyPath>, e: ReachError) -> PlanError {
+/// The limit a row comes from, for messages.
+fn limit_name(source: RowSource) -> String {
+    match source {
+        RowSource::Joint(j) => format!("joint {}", j + 1),
+        RowSource::TaskAxis(i) => format!(
+            "task axis {}",
+            ["x", "y", "z", "roll", "pitch", "yaw"]
+                .get(i)
+                .copied()
+                .unwrap_or("?")
+        ),
+        RowSource::TaskNorm => "the task position's magnitude".to_string(),
+        RowSource::NextKnot => "the next knot's reachable set".to_string(),
+    }
+}
+
+/// "the velocity limit of joint 2", for messages.
+pub(crate) fn speed_limit_name(source: Option<(RowSource, u8)>) -> String {
+    match source {
+        Some((src, order)) => {
+            let what = ["velocity", "acceleration", "jerk"][usize::from(order.clamp(1, 3)) - 1];
+            format!("the {what} limit of {}", limit_name(src))
+        }
+        None => "the limits".to_string(),
+    }
+}
+
+fn reach_error(path: &TaskPath<AnyPath>, rows: &[KnotRows], e: ReachError) -> PlanError {
     let (kind, s) = match &e {
         ReachError::Cancelled => {
             return PlanError::new(PlanErrorKind::Cancelled, "planning was cancelled");
@@ -68,9 +100,27 @@ fn reach_error(path: &TaskPath<AnyPath>, e: ReachError) -> PlanError {
         ReachError::Solver { s, .. } => (PlanErrorKind::Invalid, *s),
         _ => (PlanErrorKind::Invalid, 0.0),
     };
-    PlanError::new(kind, format!("{e} (tool point {} m)", point_at(path, s)))
-        .caused_by(e)
-        .at_key("path")
+    // Name the velocity limit that holds the speed at zero there, if one does.
+    let which = rows
+        .iter()
+        .min_by(|a, b| (a.s - s).abs().total_cmp(&(b.s - s).abs()))
+        .and_then(|r| {
+            r.x_max_source
+                .filter(|_| r.x_max <= 0.0 || matches!(e, ReachError::Stop { .. }))
+        })
+        .map(|src| {
+            format!(
+                "; the binding velocity limit there is that of {}",
+                limit_name(src)
+            )
+        })
+        .unwrap_or_default();
+    PlanError::new(
+        kind,
+        format!("{e} (tool point {} m){which}", point_at(path, s)),
+    )
+    .caused_by(e)
+    .at_key("path")
 }
 
 fn bounds_error(path: &TaskPath<AnyPath>, e: BoundsError) -> PlanError {
@@ -87,26 +137,60 @@ fn bounds_error(path: &TaskPath<AnyPath>, e: BoundsError) -> PlanError {
     PlanError::new(kind, message).caused_by(e).at_key("path")
 }
 
-/// Plan the job's path (see [`crate::pcm`]): grid on `2N` knot intervals, rows, the
-/// acceleration-limited optimum on `N` and `2N`, the constant-bounds motion and its joint
-/// trajectory.
-pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
+/// The grid and rows of a `pcm` job: what the path-constrained planner works on, as plain
+/// data (for plots, and for other per-knot solvers).
+#[derive(Debug, Clone)]
+pub struct PcmRows {
+    /// The task path.
+    pub path: TaskPath<AnyPath>,
+    /// The joint path on `2N` knot intervals (`N` the job's `[pcm] knots`).
+    pub grid: JointGrid,
+    /// The rows of every knot of `grid`.
+    pub rows: Vec<KnotRows>,
+    /// `N`.
+    pub knots: usize,
+    /// The joints held (redundant arms).
+    pub fixed: Vec<bool>,
+    /// Notes on the start, the held joints and the branch.
+    pub notes: Vec<String>,
+}
+
+impl PcmRows {
+    /// The rows of every other knot: the `N`-interval problem.
+    pub fn coarse(&self) -> Vec<KnotRows> {
+        self.rows.iter().step_by(2).cloned().collect()
+    }
+}
+
+/// The grid and rows of a `pcm` job for `robot` (steps 1–2 of [`crate::pcm`]): from the job's
+/// start on a branch that holds the whole path, on `2N` knot intervals.
+///
+/// # Errors
+/// A [`PlanError`] at `path` naming `s` and the point where the path cannot be followed.
+pub fn pcm_rows<K: Kinematics + ?Sized>(
     job: &Job,
-    robot: &'k K,
-    limits: &Limits,
+    robot: &K,
     options: &PlanOptions,
-) -> Result<PcmPlanned<'k, K>, PlanError> {
+) -> Result<PcmRows, PlanError> {
+    pcm_rows_timed(job, robot, options, &mut PcmTimings::default()).map_err(|e| locate(job, e))
+}
+
+fn pcm_rows_timed<K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &K,
+    options: &PlanOptions,
+    timings: &mut PcmTimings,
+) -> Result<PcmRows, PlanError> {
     let path = job
         .task_path(robot.task())
         .map_err(|e| PlanError::new(PlanErrorKind::Invalid, e.to_string()).at_key("path"))?;
     let knots = job.pcm.knots.unwrap_or(DEFAULT_KNOTS);
-    let mut timings = PcmTimings::default();
     let started = Instant::now();
     let mut first = TaskPathPoint::new(robot.task());
     path.eval(0.0, &mut first);
     let target = IkTarget::from_task_value(robot.task(), first.value())
         .map_err(|e| PlanError::new(PlanErrorKind::Invalid, e.to_string()).at_key("path"))?;
-    let ((grid, start, fixed), notes) = super::on_a_branch(
+    let ((grid, fixed), notes) = super::on_a_branch(
         job,
         robot,
         (&target, "the path's start"),
@@ -121,14 +205,42 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
                 fixed,
                 IkSettings::default(),
             )
-            .map(|g| {
-                let q0 = g.joint(0).q.clone();
-                (g, q0, fixed.to_vec())
-            })
+            .map(|g| (g, fixed.to_vec()))
             .map_err(|e| grid_error(&path, &e))
         },
     )?;
     timings.grid = ms(started);
+    let t = Instant::now();
+    let limits = job.limits(robot);
+    let rows = Constraints::from_limits(&limits, robot.task().dim()).rows(&grid);
+    timings.constraints = ms(t);
+    Ok(PcmRows {
+        path,
+        grid,
+        rows,
+        knots,
+        fixed,
+        notes,
+    })
+}
+
+/// Plan the job's path (see [`crate::pcm`]): grid on `2N` knot intervals, rows, the
+/// acceleration-limited optimum on `N` and `2N`, the constant-bounds motion and its joint
+/// trajectory.
+pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &'k K,
+    options: &PlanOptions,
+) -> Result<PcmPlanned<'k, K>, PlanError> {
+    let mut timings = PcmTimings::default();
+    let PcmRows {
+        path,
+        grid,
+        rows: fine,
+        knots,
+        fixed,
+        notes,
+    } = pcm_rows_timed(job, robot, options, &mut timings)?;
     options.report(Stage::Planning, 0.3);
     let cancelled = || options.cancelled();
     if cancelled() {
@@ -137,26 +249,40 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
             "planning was cancelled",
         ));
     }
-
-    let t = Instant::now();
-    let constraints = Constraints::from_limits(limits, robot.task().dim());
-    let fine = constraints.rows(&grid);
-    let coarse: Vec<_> = fine.iter().step_by(2).cloned().collect();
-    timings.constraints = ms(t);
+    let coarse: Vec<KnotRows> = fine.iter().step_by(2).cloned().collect();
 
     let t = Instant::now();
     let mut solver = AutoSolver::new();
     let bound: AccelerationLimited = acceleration_limited(&coarse, &mut solver, &cancelled)
-        .map_err(|e| reach_error(&path, e))?;
+        .map_err(|e| reach_error(&path, &coarse, e))?;
     options.report(Stage::Planning, 0.5);
     let refined = acceleration_limited(&fine, &mut solver, &cancelled)
-        .map_err(|e| reach_error(&path, e))?
+        .map_err(|e| reach_error(&path, &fine, e))?
         .duration;
     timings.bound = ms(t);
     options.report(Stage::Planning, 0.7);
 
     let t = Instant::now();
     let bounds = constant_bounds(&fine).map_err(|e| bounds_error(&path, e))?;
+    if bounds.duration() > SLOWEST * bound.duration {
+        let at = bounds.speed_set_at;
+        return Err(PlanError::new(
+            PlanErrorKind::Limits,
+            format!(
+                "no usable constant-bounds motion: {} at s = {at:.6} (tool point {} m) \
+                 allows a path speed of at most {:.3e} 1/s, a motion of {:.6e} s against the \
+                 acceleration-limited bound {:.6} s; the path comes too close to a singular \
+                 pose there (the joint speeds grow without bound)",
+                speed_limit_name(bounds.speed_set_by),
+                point_at(&path, at),
+                bounds.velocity,
+                bounds.duration(),
+                bound.duration
+            ),
+        )
+        .at_key("path"));
+    }
+    let start = grid.joint(0).q.clone();
     let trajectory = joint_trajectory(robot, &path, &bounds, &start, &fixed)?;
     timings.motion = ms(t);
     Ok(PcmPlanned {
@@ -189,15 +315,25 @@ fn joint_trajectory<'k, K: Kinematics + ?Sized>(
     let law = ProfileLaw::new(bounds.profile.clone(), 1.0);
     IkTrajectory::with_fixed_joints(
         robot,
-        PathAlong::new(path.clone(), law),
+        PathAlong::new(path.clone(), law.clone()),
         start,
         IkSettings::default(),
         fixed,
     )
     .map_err(|e| {
+        let s = law.at(e.time()).s;
+        let kind = match &e {
+            MotionError::BranchFlip { .. } => PlanErrorKind::BranchFlip,
+            MotionError::Singular { .. } => PlanErrorKind::Singular,
+            _ => PlanErrorKind::Unreachable,
+        };
         PlanError::new(
-            PlanErrorKind::Invalid,
-            format!("the motion along the path (times from its start): {e}"),
+            kind,
+            format!(
+                "the path cannot be followed at s = {s:.6} (tool point {} m) by the motion \
+                 along it ({e})",
+                point_at(path, s)
+            ),
         )
         .caused_by(e)
         .at_key("path")
@@ -205,6 +341,11 @@ fn joint_trajectory<'k, K: Kinematics + ?Sized>(
 }
 
 impl<K: Kinematics + ?Sized> PcmPlanned<'_, K> {
+    /// `P(s)` of the path, formatted for a message.
+    pub fn point_at(&self, s: f64) -> String {
+        point_at(&self.path, s)
+    }
+
     /// Slow the motion by the time factor `lambda > 1` (after a check found it over a limit
     /// between knots) and map it to the joints again.
     pub fn slow(&mut self, lambda: f64) -> Result<(), PlanError> {

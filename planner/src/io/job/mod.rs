@@ -136,6 +136,10 @@
 //!                             # I/O events: name (non-empty) and at, required, in [0, 1]: the
 //!                             # fraction of the path's length where the event fires
 //!                             # A key of another shape (rise on a circle) is refused, naming it.
+//!
+//! [pcm]                       # pcm only: options of the path-constrained planner
+//! knots = 200                 # knot intervals N along the path, 4..=100000 (default 200,
+//!                             # crate::pcm::DEFAULT_KNOTS); the grid is solved on 2N intervals
 //! ```
 //!
 //! When `space = "joint"`, every joint needs a positive velocity, acceleration and jerk limit,

@@ -1,0 +1,108 @@
+//! The acceleration-limited bound of the path-constrained planner on the thesis helix (6.1)
+//! with the Table 6.2 process limits per axis and joint limits out of reach — the setup of
+//! `tests/data/pcm/toppra_reference.py --time`, which times TOPP-RA's
+//! `TOPPRA(...)` + `compute_trajectory(0, 0)` on the same problem:
+//!
+//! * `pcm_bound/N`: the rows of every knot (`Constraints::rows`) plus the reachability passes
+//!   (maximum velocity curve, controllable sets, forward pass) with Seidel, on `N` knot
+//!   intervals (TOPP-RA's `gridpoints = N + 1`); the grid (inverse kinematics, derivatives) is
+//!   built in setup, as TOPP-RA's spline is;
+//! * `pcm_grid/N`: building that grid (continuation IK and the exact derivatives at every knot).
+
+use std::path::Path;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use trajgen::ik::{IkSettings, JointGrid};
+use trajgen::io::job::Job;
+use trajgen::pcm::solver::Seidel;
+use trajgen::pcm::{Constraints, acceleration_limited};
+use trajgen::{Kinematics, RuntimeRobot};
+
+const JOB: &str = r#"robot = "ROBOT"
+planner = "pcm"
+[limits.cartesian]
+velocity = 0.37
+acceleration = 0.89
+jerk = 4.45
+norm = false
+[limits.joint]
+velocity = [100.0, 100.0, 100.0]
+acceleration = [1000.0, 1000.0, 1000.0]
+jerk = [10000.0, 10000.0, 10000.0]
+[path]
+shape = "helix"
+centre = [0.0, 0.0, 0.15]
+radius = 0.25
+rise = 0.2085
+"#;
+
+fn helix() -> (Job, RuntimeRobot) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let robot = root.join("../robots/scorbot.toml");
+    let text = JOB.replace("ROBOT", &robot.display().to_string().replace('\\', "/"));
+    let job = match Job::parse_str(&text, &root.join("benches/helix.toml")) {
+        Ok(j) => j,
+        Err(e) => panic!("{e}"),
+    };
+    let robot = match job.open_robot() {
+        Ok(r) => r,
+        Err(e) => panic!("{e}"),
+    };
+    if let Err(e) = job.validate(&robot) {
+        panic!("{e}");
+    }
+    (job, robot)
+}
+
+fn grid(job: &Job, robot: &RuntimeRobot, intervals: usize) -> JointGrid {
+    let path = match job.task_path(robot.task()) {
+        Ok(p) => p,
+        Err(e) => panic!("{e}"),
+    };
+    let start = robot.home().map(<[f64]>::to_vec).unwrap_or_default();
+    let fixed = vec![false; robot.dof()];
+    match JointGrid::along(
+        robot,
+        &path,
+        (0.0, 1.0),
+        intervals,
+        &start,
+        &fixed,
+        IkSettings::default(),
+    ) {
+        Ok(g) => g,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+fn bound(c: &mut Criterion) {
+    let (job, robot) = helix();
+    let constraints = Constraints::from_limits(&job.limits(&robot), robot.task().dim());
+    let never = || false;
+    let mut group = c.benchmark_group("pcm_bound");
+    for n in [100, 500, 1000, 2000, 4000] {
+        let g = grid(&job, &robot, n);
+        group.bench_with_input(BenchmarkId::from_parameter(n), &g, |b, g| {
+            let mut solver = Seidel::default();
+            b.iter(|| {
+                let rows = constraints.rows(g);
+                match acceleration_limited(&rows, &mut solver, &never) {
+                    Ok(a) => std::hint::black_box(a.duration),
+                    Err(e) => panic!("{e}"),
+                }
+            })
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("pcm_grid");
+    group.sample_size(20);
+    for n in [500, 2000] {
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, &n| {
+            b.iter(|| std::hint::black_box(grid(&job, &robot, n).len()))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bound);
+criterion_main!(benches);
