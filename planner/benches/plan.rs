@@ -26,6 +26,10 @@ fn jobs() -> Vec<(String, PathBuf)> {
         "scorbot-joint-ptp",
         "straight-line",
         "ur5-joint-ptp",
+        "scorbot-helix",
+        "scorbot-line-pcm",
+        "xy-stage-spiral",
+        "ur5-pose-line",
     ]
     .iter()
     .map(|n| (n.to_string(), root.join(format!("../robots/jobs/{n}.toml"))))

@@ -610,3 +610,49 @@ fn the_bound_holds_the_rows_at_every_knot() -> TestResult {
     }
     Ok(())
 }
+
+#[test]
+fn progress_is_reported_and_cancel_stops_a_pcm_plan() -> TestResult {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::{Arc, Mutex};
+    let (job, robot) = bundled("scorbot-helix.toml")?;
+    // Progress: planning from 0 to 1, then verifying, never backwards within a stage.
+    let seen = Arc::new(Mutex::new(Vec::new()));
+    let log = seen.clone();
+    let options = PlanOptions {
+        progress: Some(Arc::new(move |p| {
+            if let Ok(mut v) = log.lock() {
+                v.push((p.stage, p.fraction));
+            }
+        })),
+        ..PlanOptions::default()
+    };
+    plan(&job, &robot, &options)?;
+    let seen = seen.lock().map_err(|_| "poisoned")?.clone();
+    let planning: Vec<f64> = seen
+        .iter()
+        .filter(|(s, _)| *s == trajgen::plan::Stage::Planning)
+        .map(|(_, f)| *f)
+        .collect();
+    assert!(planning.len() >= 4, "{seen:?}");
+    assert!(planning.windows(2).all(|w| w[0] <= w[1]), "{seen:?}");
+    assert_eq!(planning.last(), Some(&1.0));
+    assert!(seen.iter().any(|(s, _)| *s == trajgen::plan::Stage::Verifying));
+    // Cancel: set once the planner reports its first step past the grid.
+    let cancel = Arc::new(AtomicBool::new(false));
+    let flag = cancel.clone();
+    let options = PlanOptions {
+        cancel: Some(cancel),
+        progress: Some(Arc::new(move |p| {
+            if p.fraction > 0.0 {
+                flag.store(true, Ordering::Relaxed);
+            }
+        })),
+        ..PlanOptions::default()
+    };
+    let Err(e) = plan(&job, &robot, &options) else {
+        return Err("a cancelled plan finished".into());
+    };
+    assert_eq!(e.kind, PlanErrorKind::Cancelled, "{e}");
+    Ok(())
+}
