@@ -13,24 +13,13 @@
 //! (including a refused `-o` target) and 1 for everything else: unreadable or malformed files,
 //! jobs whose content cannot be planned, infeasible trajectories, failed writes.
 
-mod app;
-mod check;
-mod cli;
-mod error;
-mod eval;
-mod kin;
-mod plan;
-mod ptp;
-mod robot;
-mod text;
-
 use std::process::ExitCode;
 
 use clap::Parser;
 
-use cli::{Cli, Command};
-use error::Failure;
-
+use trajtui::cli::{Cli, Command};
+use trajtui::error::Failure;
+use trajtui::{app, check, kin, plan, ptp};
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match (&cli.command, &cli.target) {
