@@ -3,11 +3,13 @@
 //! When standard output is not a terminal (CI, pipes) the session prints its first screen as
 //! text once and ends.
 
+pub mod plot;
 pub mod state;
 pub mod summary;
 pub mod target;
 pub mod update;
 pub mod view;
+pub mod worker;
 
 use std::io::{IsTerminal, Write};
 use std::path::Path;
