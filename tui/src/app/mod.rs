@@ -3,6 +3,8 @@
 //! When standard output is not a terminal (CI, pipes) the session prints its first screen as
 //! text once and ends.
 
+pub mod document;
+pub mod history;
 pub mod state;
 pub mod summary;
 pub mod target;

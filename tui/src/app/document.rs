@@ -1,0 +1,1713 @@
+//! The job the interactive session edits: a job file kept as a `toml_edit` document.
+//!
+//! The source of truth is the document, so saving keeps the file's comments, blank lines and
+//! key order. Every edit changes the document, then reads its text back as a job
+//! ([`Job::parse_str`]) and checks it against the robot ([`Job::validate`]); if either fails,
+//! the edit is refused — the document is left exactly as it was — and the error is returned
+//! as `key: message` (the job reader's words, without the file and line) for display at the
+//! cell. An accepted edit can be undone and redone ([`super::history`]): undoing restores the
+//! text byte for byte.
+//!
+//! # What a cell's text is
+//!
+//! * Numbers: any `f64` Rust reads (`0.25`, `-1`, `1e-3`), finite; written back as TOML floats
+//!   (`0.25`, never `"0.25"`), in place of the old value with its spacing and comment kept. An
+//!   element of an inline array is replaced alone, the array's other elements and layout kept.
+//!   Entering the number a key holds already changes nothing (`0.20` stays as written).
+//! * Choices ([`JobDocument::choices`]): by name (`lswb`, `cylindrical`, `special`, `true`).
+//! * Empty text removes an optional key (a waypoint's `blend`, a job override in
+//!   `[limits.joint]`, the whole of a Cartesian limit with `axis: None`, `[pcm] knots`, an
+//!   optional `[path]` key such as `normal`), so its default applies again.
+//! * Lists of numbers (a Cartesian limit with `axis: None`, a `[path]` point or vector with
+//!   `index: None`): numbers separated by commas, `0.4, -0.1, 0.3`; all the points of a
+//!   `waypoints` path at once separated by `;`.
+//! * **Events** ([`Cell::Events`], and `[path]` `events` as [`Cell::PathKey`]): a list
+//!   separated by commas, each `name` (fires on arrival at the waypoint) or `name@fraction`
+//!   (at that fraction of the segment leaving the waypoint; for path events, `name@at` with
+//!   `at` the fraction of the path's length, required). White space around names and numbers
+//!   is ignored. A name that is empty, holds `,`, `@`, `"` or `\`, or starts or ends with white
+//!   space is written in double quotes, with `\"` and `\\` inside: `gripper_close,
+//!   valve@0.5, "a, b"@1`. Empty text: no events.
+//!
+//! # Edits that change more than one key
+//!
+//! * [`Cell::Coordinates`] converts the waypoint: `position` ↔ `cylindrical`
+//!   ([`cartesian_to_cylindrical`], [`cylindrical_to_cartesian`]); to `joints` it is refused
+//!   (change the space instead).
+//! * [`Cell::Space`] converts every waypoint: Cartesian → joint by inverse kinematics continued
+//!   from `start_joints` or the robot's home (the message names the waypoint IK fails for),
+//!   joint → Cartesian by forward kinematics (`rpy` added for pose robots).
+//! * [`Cell::Planner`]: to `pcm` adds a `[path]` when there is none (a line from the first
+//!   waypoint's tool point to the second's, or a short line at the tool point of the start);
+//!   away from `pcm` removes `[path]` and `[pcm]` (the job format refuses them for other
+//!   planners), adding the path's start and end as waypoints when fewer than two are left.
+//! * [`Cell::PathShape`] replaces the shape's keys by values around the old path's start (a
+//!   circle or helix of radius 0.05 m starting there, a spiral centred there, ...); the
+//!   orientation and the events stay.
+//! * A Cartesian limit or `norm` edited in a job without `[limits.cartesian]` creates it with
+//!   the robot file's values (the job's table replaces the robot file's as a whole).
+//! * [`Cell::JointLimit`] writes `[limits.joint]` as one value per joint, the other joints
+//!   keeping the value they had (the job's, else the robot file's; a joint with neither takes
+//!   the entered value too).
+//!
+//! Values shown in [`Field::value`] are the numbers' shortest forms that read back as the same
+//! number, so entering the shown text again changes nothing; a value the job does not give is
+//! marked `(robot) ` (from the robot file) or `(default) `, and `—` is a value nobody gives.
+
+mod convert;
+mod edit;
+pub mod fields;
+#[cfg(test)]
+mod tests;
+
+use std::io::Write as _;
+use std::path::{Component, Path, PathBuf};
+
+use toml_edit::{DocumentMut, Item, Table, Value};
+use trajgen::io::job::{
+    EventAt, Job, JobError, PathGeometry, PathShape, PlannerKind, Space, Target,
+};
+use trajgen::path::{PathOrientation, cartesian_to_cylindrical, cylindrical_to_cartesian};
+use trajgen::{Kinematics, RuntimeRobot};
+
+use super::history::History;
+use convert::tidy3;
+use edit::{
+    CARTESIAN_KEYS, JOINT_KEYS, WAYPOINT_KEYS, float, floats, number_of, numbers_of, set_number,
+    set_number_element, set_value,
+};
+
+/// The names of the three limit orders, as in `[limits.*]`.
+pub const LIMIT_ORDERS: [&str; 3] = ["velocity", "acceleration", "jerk"];
+
+/// The planner choices.
+static PLANNERS: [&str; 3] = ["ptp", "lswb", "pcm"];
+/// The space choices.
+static SPACES: [&str; 2] = ["cartesian", "joint"];
+/// The target kinds of a waypoint.
+static TARGETS: [&str; 3] = ["position", "cylindrical", "joints"];
+/// The transition choices.
+static TRANSITIONS: [&str; 2] = ["normal", "special"];
+/// `norm`.
+static BOOLS: [&str; 2] = ["false", "true"];
+/// The path shapes.
+static SHAPES: [&str; 5] = ["line", "circle", "helix", "spiral", "waypoints"];
+
+/// The file name a generated job is read under until it is saved (its folder is the current
+/// one, so a relative robot path is read as given).
+const UNSAVED_NAME: &str = "unsaved-job.toml";
+
+/// The job being edited: the document, the last valid job read from it, where it is saved and
+/// its undo history.
+#[derive(Debug, Clone)]
+pub struct JobDocument {
+    doc: DocumentMut,
+    job: Job,
+    path: Option<PathBuf>,
+    saved: String,
+    style: Style,
+    history: History,
+}
+
+/// Which editable value a field is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cell {
+    /// `planner`: `ptp`, `lswb` or `pcm`.
+    Planner,
+    /// `space`: `cartesian` or `joint` (converts every waypoint).
+    Space,
+    /// `sample_rate` (Hz).
+    SampleRate,
+    /// `[pcm] knots` (a whole number; empty for the default).
+    Knots,
+    /// The kind of a waypoint's target: `position`, `cylindrical` or `joints` (converts it).
+    Coordinates {
+        /// Index of the waypoint.
+        waypoint: usize,
+    },
+    /// One number of a waypoint's `position`, `cylindrical` or `joints`.
+    Coordinate {
+        /// Index of the waypoint.
+        waypoint: usize,
+        /// Index in the array.
+        axis: usize,
+    },
+    /// One of a waypoint's roll, pitch, yaw (pose robots).
+    Rpy {
+        /// Index of the waypoint.
+        waypoint: usize,
+        /// 0 roll, 1 pitch, 2 yaw.
+        axis: usize,
+    },
+    /// A waypoint's `blend` radius (empty: no key, 0).
+    Blend {
+        /// Index of the waypoint.
+        waypoint: usize,
+    },
+    /// A waypoint's `transition`: `normal` or `special`.
+    Transition {
+        /// Index of the waypoint.
+        waypoint: usize,
+    },
+    /// A waypoint's `events`, as the events text of the [module documentation](self).
+    Events {
+        /// Index of the waypoint.
+        waypoint: usize,
+    },
+    /// A `[limits.cartesian]` limit.
+    CartesianLimit {
+        /// 0 velocity, 1 acceleration, 2 jerk.
+        order: usize,
+        /// The task axis; `None`: the scalar for every axis (or a list of one per axis).
+        axis: Option<usize>,
+    },
+    /// `[limits.cartesian] norm`: `false` or `true`.
+    Norm,
+    /// A `[limits.joint]` override of one joint.
+    JointLimit {
+        /// 0 velocity, 1 acceleration, 2 jerk.
+        order: usize,
+        /// Index of the joint.
+        joint: usize,
+    },
+    /// `[path] shape`: `line`, `circle`, `helix`, `spiral` or `waypoints`.
+    PathShape,
+    /// Another `[path]` key: `radius`, `centre` with `index: Some(1)` (one element) or `None`
+    /// (`x, y, z`), `points` with `Some(i)` (point `i` as `x, y, z`; `i` = the number of points
+    /// appends one, empty text deletes it), `rpy`, `rpy_start`, `rpy_end`, `events` (text).
+    PathKey {
+        /// The key in `[path]`.
+        key: String,
+        /// The element, for arrays.
+        index: Option<usize>,
+    },
+}
+
+/// One editable value as the session shows it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Field {
+    /// What it edits.
+    pub cell: Cell,
+    /// Its name (`blend`, `x`, `cartesian velocity`, `joint jerk q2`, `centre y`).
+    pub label: String,
+    /// The value formatted for display (see the [module documentation](self)): `0.25`,
+    /// `(robot) 1.5`, `(default) normal`, `—`.
+    pub value: String,
+    /// Something to know about it, e.g. [`fields::MISSING`].
+    pub note: Option<String>,
+}
+
+/// A job error as shown at a cell: `key: message`, without the file and line.
+fn message(e: &JobError) -> String {
+    if e.key.is_empty() {
+        e.message.clone()
+    } else {
+        format!("{}: {}", e.key, e.message)
+    }
+}
+
+/// A number from a cell's text (`key` names the cell in the error).
+fn number(text: &str, key: &str) -> Result<f64, String> {
+    let text = text.trim();
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(format!("{key}: must be a finite number, got {text}")),
+        Err(_) => Err(format!("{key}: expected a number, got \"{text}\"")),
+    }
+}
+
+/// One of `options`, by name.
+fn choice<'c>(text: &str, options: &[&'c str], key: &str) -> Result<&'c str, String> {
+    let text = text.trim();
+    options
+        .iter()
+        .find(|o| o.eq_ignore_ascii_case(text))
+        .copied()
+        .ok_or_else(|| {
+            let allowed: Vec<String> = options.iter().map(|o| format!("\"{o}\"")).collect();
+            format!(
+                "{key}: unknown value \"{text}\" (expected one of {})",
+                allowed.join(", ")
+            )
+        })
+}
+
+/// The key of a waypoint's target.
+fn target_key(target: &Target) -> &'static str {
+    match target {
+        Target::Position(_) => "position",
+        Target::Cylindrical { .. } => "cylindrical",
+        Target::Joints(_) => "joints",
+    }
+}
+
+/// The keys of `[path]` for `shape` (as the job reader knows them).
+fn path_keys(shape: PathShape) -> &'static [&'static str] {
+    match shape {
+        PathShape::Line => &[
+            "shape",
+            "start",
+            "end",
+            "rpy",
+            "rpy_start",
+            "rpy_end",
+            "events",
+        ],
+        PathShape::Circle => &[
+            "shape",
+            "centre",
+            "radius",
+            "normal",
+            "start_angle",
+            "turns",
+            "rpy",
+            "rpy_start",
+            "rpy_end",
+            "events",
+        ],
+        PathShape::Helix => &[
+            "shape",
+            "centre",
+            "radius",
+            "normal",
+            "start_angle",
+            "turns",
+            "rise",
+            "rpy",
+            "rpy_start",
+            "rpy_end",
+            "events",
+        ],
+        PathShape::Spiral => &[
+            "shape",
+            "centre",
+            "normal",
+            "start_radius",
+            "end_radius",
+            "start_angle",
+            "turns",
+            "rpy",
+            "rpy_start",
+            "rpy_end",
+            "events",
+        ],
+        PathShape::Waypoints => &["shape", "points", "rpy", "rpy_start", "rpy_end", "events"],
+    }
+}
+
+/// The `[path]` keys holding three numbers.
+const VECTOR_KEYS: [&str; 7] = [
+    "start",
+    "end",
+    "centre",
+    "normal",
+    "rpy",
+    "rpy_start",
+    "rpy_end",
+];
+
+/// The `[path]` keys holding one number.
+const SCALAR_KEYS: [&str; 6] = [
+    "radius",
+    "start_angle",
+    "turns",
+    "rise",
+    "start_radius",
+    "end_radius",
+];
+
+/// The `[path]` table of a geometry and orientation: `shape` and the shape's parameters
+/// (optional ones only where they differ from the default), then the orientation.
+fn path_table(geometry: &PathGeometry, orientation: &PathOrientation) -> Table {
+    let mut t = Table::new();
+    t.insert("shape", Item::Value(Value::from(geometry.shape().as_str())));
+    for (key, value) in shape_values(geometry) {
+        t.insert(key, Item::Value(value));
+    }
+    match orientation {
+        PathOrientation::None => {}
+        PathOrientation::Fixed(r) => {
+            t.insert("rpy", Item::Value(floats(r)));
+        }
+        PathOrientation::Turn { start, end } => {
+            t.insert("rpy_start", Item::Value(floats(start)));
+            t.insert("rpy_end", Item::Value(floats(end)));
+        }
+    }
+    t
+}
+
+/// The keys and values of a shape's parameters (optional ones left out at their default).
+fn shape_values(geometry: &PathGeometry) -> Vec<(&'static str, Value)> {
+    use trajgen::path::{DEFAULT_NORMAL, DEFAULT_START_ANGLE, DEFAULT_TURNS};
+    let mut out = Vec::new();
+    let plane = |out: &mut Vec<(&'static str, Value)>, normal: &[f64; 3], a: f64, t: f64| {
+        if *normal != DEFAULT_NORMAL {
+            out.push(("normal", floats(normal)));
+        }
+        if a != DEFAULT_START_ANGLE {
+            out.push(("start_angle", float(a)));
+        }
+        if t != DEFAULT_TURNS {
+            out.push(("turns", float(t)));
+        }
+    };
+    match geometry {
+        PathGeometry::Line { start, end } => {
+            out.push(("start", floats(start)));
+            out.push(("end", floats(end)));
+        }
+        PathGeometry::Circle {
+            centre,
+            radius,
+            normal,
+            start_angle,
+            turns,
+        } => {
+            out.push(("centre", floats(centre)));
+            out.push(("radius", float(*radius)));
+            plane(&mut out, normal, *start_angle, *turns);
+        }
+        PathGeometry::Helix {
+            centre,
+            radius,
+            normal,
+            start_angle,
+            turns,
+            rise,
+        } => {
+            out.push(("centre", floats(centre)));
+            out.push(("radius", float(*radius)));
+            plane(&mut out, normal, *start_angle, *turns);
+            out.push(("rise", float(*rise)));
+        }
+        PathGeometry::Spiral {
+            centre,
+            normal,
+            start_radius,
+            end_radius,
+            start_angle,
+            turns,
+        } => {
+            out.push(("centre", floats(centre)));
+            out.push(("start_radius", float(*start_radius)));
+            out.push(("end_radius", float(*end_radius)));
+            plane(&mut out, normal, *start_angle, *turns);
+        }
+        PathGeometry::Waypoints { points } => {
+            let mut array: toml_edit::Array = points.iter().map(|p| floats(p)).collect();
+            array.fmt();
+            out.push(("points", Value::Array(array)));
+        }
+    }
+    out
+}
+
+/// A fresh `[[waypoints]]` table: the target, `rpy`, and `blend` / `transition` where given.
+fn waypoint_table(target: &Target, rpy: Option<[f64; 3]>, blend: Option<f64>) -> Table {
+    let mut t = Table::new();
+    let values = match target {
+        Target::Position(p) => p.to_vec(),
+        Target::Cylindrical { r, phi, z } => vec![*r, *phi, *z],
+        Target::Joints(q) => q.clone(),
+    };
+    t.insert(target_key(target), Item::Value(floats(&values)));
+    if let Some(r) = rpy {
+        t.insert("rpy", Item::Value(floats(&r)));
+    }
+    if let Some(b) = blend {
+        t.insert("blend", Item::Value(float(b)));
+    }
+    t
+}
+
+/// An events array: `[{ name = "a" }, { name = "b", fraction = 0.5 }]` (`field` is
+/// `fraction` or `at`).
+fn events_value(events: &[(String, Option<f64>)], field: &str) -> Result<Value, String> {
+    let items: Vec<String> = events
+        .iter()
+        .map(|(name, at)| match at {
+            None => format!("{{ name = {} }}", convert::quoted(name)),
+            Some(v) => format!("{{ name = {}, {field} = {v:?} }}", convert::quoted(name)),
+        })
+        .collect();
+    format!("[{}]", items.join(", "))
+        .parse::<Value>()
+        .map_err(|e| format!("events: {e}"))
+}
+
+/// `path` relative to the folder `base` (both absolute), with `/` between components; `path`
+/// itself when they share no root.
+fn relative(path: &Path, base: &Path) -> String {
+    let p: Vec<Component> = path.components().collect();
+    let b: Vec<Component> = base.components().collect();
+    let common = p.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    if common == 0 {
+        return path.to_string_lossy().into_owned();
+    }
+    let mut parts: Vec<String> = vec!["..".to_string(); b.len() - common];
+    parts.extend(
+        p[common..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+    );
+    if parts.is_empty() {
+        ".".to_string()
+    } else {
+        parts.join("/")
+    }
+}
+
+/// Whether `a` (which may not exist yet) and the existing file `b` are the same file.
+fn same_file(a: &Path, b: &Path) -> bool {
+    let Ok(b) = std::fs::canonicalize(b) else {
+        return false;
+    };
+    if let Ok(a) = std::fs::canonicalize(a) {
+        return a == b;
+    }
+    let folder = match a.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    match (std::fs::canonicalize(folder), a.file_name()) {
+        (Ok(folder), Some(name)) => folder.join(name) == b,
+        _ => false,
+    }
+}
+
+/// Write `text` to `path` atomically: a temporary file in the same folder, flushed to disk,
+/// renamed over `path` (an existing file's permissions kept). Never leaves a partial file or
+/// the temporary file behind.
+fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let failed = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".trajtui-job-")
+        .suffix(".tmp")
+        .tempfile_in(folder)
+        .map_err(failed)?;
+    tmp.write_all(text.as_bytes()).map_err(failed)?;
+    tmp.as_file().sync_all().map_err(failed)?;
+    let permissions = match std::fs::metadata(path) {
+        Ok(meta) => Some(meta.permissions()),
+        Err(_) => new_file_permissions(),
+    };
+    if let Some(p) = permissions {
+        std::fs::set_permissions(tmp.path(), p).map_err(failed)?;
+    }
+    tmp.persist(path).map_err(|e| failed(e.error))?;
+    Ok(())
+}
+
+/// Permissions of a new job file: read and write for the owner, read for everyone (the
+/// temporary file is created private).
+#[cfg(unix)]
+fn new_file_permissions() -> Option<std::fs::Permissions> {
+    use std::os::unix::fs::PermissionsExt;
+    Some(std::fs::Permissions::from_mode(0o644))
+}
+
+/// Permissions of a new job file: as created.
+#[cfg(not(unix))]
+fn new_file_permissions() -> Option<std::fs::Permissions> {
+    None
+}
+
+/// How a file writes what `toml_edit` does not keep: `\r\n` line ends (read as `\n`) and a
+/// byte order mark (dropped).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+struct Style {
+    crlf: bool,
+    bom: bool,
+}
+
+impl Style {
+    /// The style of a file's text.
+    fn of(text: &str) -> Style {
+        Style {
+            crlf: text.contains("\r\n"),
+            bom: text.starts_with('\u{feff}'),
+        }
+    }
+}
+
+/// The text of `doc` in the file's style.
+fn render(doc: &DocumentMut, style: Style) -> String {
+    let mut text = doc.to_string();
+    if style.crlf {
+        text = text.replace("\r\n", "\n").replace('\n', "\r\n");
+    }
+    if style.bom && !text.starts_with('\u{feff}') {
+        text.insert(0, '\u{feff}');
+    }
+    text
+}
+
+/// `text` with its top-level `robot` set to `robot` (unchanged if it is not a job document).
+fn with_robot(text: &str, robot: &str, style: Style) -> String {
+    match text.parse::<DocumentMut>() {
+        Ok(mut doc) => {
+            edit::set_root_string(&mut doc, "robot", robot);
+            render(&doc, style)
+        }
+        Err(_) => text.to_string(),
+    }
+}
+
+impl JobDocument {
+    /// Read a job file, parse it and check it against `robot`. The error is the job's
+    /// `file:line: key: message`.
+    pub fn open(path: &Path, robot: &RuntimeRobot) -> Result<JobDocument, String> {
+        let bytes = std::fs::read(path)
+            .map_err(|e| format!("{}: cannot read the job file: {e}", path.display()))?;
+        let text = String::from_utf8(bytes)
+            .map_err(|_| format!("{}: the job file is not UTF-8 text", path.display()))?;
+        let job = Job::parse_str(&text, path).map_err(|e| e.to_string())?;
+        job.validate(robot).map_err(|e| e.to_string())?;
+        let doc = text
+            .parse::<DocumentMut>()
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(JobDocument {
+            doc,
+            job,
+            path: Some(path.to_path_buf()),
+            style: Style::of(&text),
+            saved: text,
+            history: History::new(),
+        })
+    }
+
+    /// A job for a robot file without `default_job`, not saved anywhere yet ([`path`] is
+    /// `None`): a Cartesian LSwB job through three tool points around the robot's home (its
+    /// `home`, else the middle of each joint range or 0, turned away from a singular pose) with
+    /// the first joint at −0.2, 0 and +0.2 (rad or m), blend 0.01 m at the middle one, robot
+    /// `robot_file` as given, the robot file's limits (illustrative Cartesian limits, marked so
+    /// in a comment, where it gives none, so the job can be planned) and `start_joints` where
+    /// the robot has no `home`. Points reached by forward kinematics are always reachable. It
+    /// is not dirty until edited.
+    ///
+    /// [`path`]: JobDocument::path
+    pub fn generated(robot_file: &Path, robot: &RuntimeRobot) -> JobDocument {
+        let candidates = [
+            convert::generated_text(robot_file, robot),
+            convert::fallback_text(robot_file, robot),
+        ];
+        let unsaved = Path::new(UNSAVED_NAME);
+        let mut last = None;
+        for text in candidates {
+            let checked =
+                Job::parse_str(&text, unsaved).and_then(|job| job.validate(robot).map(|()| job));
+            let doc = text.parse::<DocumentMut>();
+            match (checked, doc) {
+                (Ok(job), Ok(doc)) => {
+                    return JobDocument {
+                        doc,
+                        job,
+                        path: None,
+                        saved: text,
+                        style: Style::default(),
+                        history: History::new(),
+                    };
+                }
+                (Err(e), _) => last = Some(e.to_string()),
+                (_, Err(e)) => last = Some(e.to_string()),
+            }
+        }
+        // The fallback is a line at the home tool point, which every robot accepts; reaching
+        // this is a bug in the generator.
+        unreachable!(
+            "the generated job for {} is invalid: {}",
+            robot_file.display(),
+            last.unwrap_or_default()
+        )
+    }
+
+    /// The last valid job (what the document's text says).
+    pub fn job(&self) -> &Job {
+        &self.job
+    }
+
+    /// The document's text, as it would be saved.
+    pub fn text(&self) -> String {
+        render(&self.doc, self.style)
+    }
+
+    /// The job file; `None` for a generated job not saved yet.
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+
+    /// Whether the text differs from the one opened, generated or last saved (undoing back to
+    /// it makes the document clean again).
+    pub fn is_dirty(&self) -> bool {
+        self.text() != self.saved
+    }
+
+    /// Whether there is an edit to undo.
+    pub fn can_undo(&self) -> bool {
+        self.history.can_undo()
+    }
+
+    /// Whether there is an edit to redo.
+    pub fn can_redo(&self) -> bool {
+        self.history.can_redo()
+    }
+
+    /// The names a choice cell takes, in cycling order; `None` for a cell edited as text.
+    pub fn choices(cell: &Cell) -> Option<&'static [&'static str]> {
+        match cell {
+            Cell::Planner => Some(&PLANNERS),
+            Cell::Space => Some(&SPACES),
+            Cell::Coordinates { .. } => Some(&TARGETS),
+            Cell::Transition { .. } => Some(&TRANSITIONS),
+            Cell::Norm => Some(&BOOLS),
+            Cell::PathShape => Some(&SHAPES),
+            _ => None,
+        }
+    }
+
+    /// The dotted key of a cell, as the job reader names it in errors.
+    pub fn cell_key(&self, cell: &Cell) -> String {
+        let wp = |w: &usize| format!("waypoints[{w}]");
+        match cell {
+            Cell::Planner => "planner".into(),
+            Cell::Space => "space".into(),
+            Cell::SampleRate => "sample_rate".into(),
+            Cell::Knots => "pcm.knots".into(),
+            Cell::Coordinates { waypoint } => wp(waypoint),
+            Cell::Coordinate { waypoint, axis } => {
+                let kind = self
+                    .job
+                    .waypoints
+                    .get(*waypoint)
+                    .map_or("position", |w| target_key(&w.target));
+                format!("{}.{kind}[{axis}]", wp(waypoint))
+            }
+            Cell::Rpy { waypoint, axis } => format!("{}.rpy[{axis}]", wp(waypoint)),
+            Cell::Blend { waypoint } => format!("{}.blend", wp(waypoint)),
+            Cell::Transition { waypoint } => format!("{}.transition", wp(waypoint)),
+            Cell::Events { waypoint } => format!("{}.events", wp(waypoint)),
+            Cell::CartesianLimit { order, axis } => {
+                let name = LIMIT_ORDERS.get(*order).copied().unwrap_or("limit");
+                match axis {
+                    Some(a) => format!("limits.cartesian.{name}[{a}]"),
+                    None => format!("limits.cartesian.{name}"),
+                }
+            }
+            Cell::Norm => "limits.cartesian.norm".into(),
+            Cell::JointLimit { order, joint } => {
+                let name = LIMIT_ORDERS.get(*order).copied().unwrap_or("limit");
+                format!("limits.joint.{name}[{joint}]")
+            }
+            Cell::PathShape => "path.shape".into(),
+            Cell::PathKey { key, index } => match index {
+                Some(i) => format!("path.{key}[{i}]"),
+                None => format!("path.{key}"),
+            },
+        }
+    }
+
+    /// The name a generated job is read under (robot paths relative to the current folder).
+    fn parse_path(&self) -> PathBuf {
+        self.path
+            .clone()
+            .unwrap_or_else(|| PathBuf::from(UNSAVED_NAME))
+    }
+
+    /// Read `text` as the job and check it against `robot`.
+    fn check(&self, text: &str, robot: &RuntimeRobot) -> Result<Job, String> {
+        let job = Job::parse_str(text, &self.parse_path()).map_err(|e| message(&e))?;
+        job.validate(robot).map_err(|e| message(&e))?;
+        Ok(job)
+    }
+
+    /// Make `text` the document (already known to be a valid job, or checked here).
+    fn load(&mut self, text: &str, robot: &RuntimeRobot) -> Result<(), String> {
+        let job = self.check(text, robot)?;
+        let doc = text.parse::<DocumentMut>().map_err(|e| e.to_string())?;
+        self.doc = doc;
+        self.job = job;
+        Ok(())
+    }
+
+    /// Edit a copy of the document with `f`; keep it if its text is a valid job (the old text
+    /// goes on the undo stack), else leave everything as it was and return the error. An edit
+    /// that changes no text is accepted and not recorded.
+    fn apply(
+        &mut self,
+        robot: &RuntimeRobot,
+        f: impl FnOnce(&mut DocumentMut, &Job) -> Result<(), String>,
+    ) -> Result<(), String> {
+        let before = self.text();
+        let mut doc = self.doc.clone();
+        f(&mut doc, &self.job)?;
+        let text = render(&doc, self.style);
+        if text == before {
+            return Ok(());
+        }
+        let job = self.check(&text, robot)?;
+        // Read back from the text, so that every table has its place in the text.
+        self.doc = text.parse::<DocumentMut>().map_err(|e| e.to_string())?;
+        self.job = job;
+        self.history.record(before);
+        Ok(())
+    }
+
+    /// Set a cell from its text (see the [module documentation](self) for the forms), edit
+    /// the document and check the job. On an error nothing changes and the message names
+    /// what is wrong (`waypoints[1].blend: the blend radius must be ...`).
+    pub fn set(&mut self, cell: &Cell, text: &str, robot: &RuntimeRobot) -> Result<(), String> {
+        let key = self.cell_key(cell);
+        let text = text.trim();
+        self.apply(robot, |doc, job| {
+            edit_cell(doc, job, robot, cell, text, &key)
+        })
+    }
+
+    /// Add a waypoint after waypoint `after` (`None`: before the first): a copy of that
+    /// waypoint (the first one for `None`) moved a little — 0.02 m along x, 0.05 rad in phi,
+    /// or the first joint by 0.05 — with its orientation, blend and transition but no events;
+    /// in a job without waypoints, the tool point (or joints) of the robot's home. Returns the
+    /// new waypoint's index.
+    pub fn add_waypoint(
+        &mut self,
+        after: Option<usize>,
+        robot: &RuntimeRobot,
+    ) -> Result<usize, String> {
+        let count = self.job.waypoints.len();
+        if let Some(i) = after
+            && i >= count
+        {
+            return Err(format!(
+                "waypoints[{i}]: no such waypoint (the job has {count})"
+            ));
+        }
+        let index = after.map_or(0, |i| i + 1);
+        let neighbour = after.or((count > 0).then_some(0));
+        let table = match neighbour.and_then(|i| self.job.waypoints.get(i)) {
+            Some(w) => {
+                let target = match &w.target {
+                    Target::Position(p) => Target::Position(tidy3([p[0] + 0.02, p[1], p[2]])),
+                    Target::Cylindrical { r, phi, z } => Target::Cylindrical {
+                        r: *r,
+                        phi: convert::tidy(phi + 0.05),
+                        z: *z,
+                    },
+                    Target::Joints(q) => {
+                        let mut moved = q.clone();
+                        if let Some(first) = moved.first_mut() {
+                            let upper = robot.joint_limits().first().and_then(|l| l.position);
+                            let step = match upper {
+                                Some([_, hi]) if *first + 0.05 > hi => -0.05,
+                                _ => 0.05,
+                            };
+                            *first = convert::tidy(*first + step);
+                        }
+                        Target::Joints(convert::clamp(robot, &moved))
+                    }
+                };
+                let blend = (w.blend > 0.0).then_some(w.blend);
+                let mut t = waypoint_table(&target, w.rpy, blend);
+                if w.transition == trajgen::io::job::Transition::Special {
+                    t.insert("transition", Item::Value(Value::from("special")));
+                }
+                t
+            }
+            None => {
+                let q = convert::start(&self.job, robot);
+                match self.job.space {
+                    Space::Joint => waypoint_table(&Target::Joints(q), None, None),
+                    Space::Cartesian => {
+                        let (p, rpy) = convert::tool_point(robot, &q);
+                        waypoint_table(&Target::Position(tidy3(p)), rpy.map(tidy3), None)
+                    }
+                }
+            }
+        };
+        self.apply(robot, |doc, _| edit::insert_waypoint(doc, index, table))?;
+        Ok(index)
+    }
+
+    /// Delete waypoint `i` (refused when the planner needs more, with the job reader's
+    /// message).
+    pub fn delete_waypoint(&mut self, i: usize, robot: &RuntimeRobot) -> Result<(), String> {
+        self.apply(robot, |doc, _| edit::remove_waypoint(doc, i))
+    }
+
+    /// Insert a copy of waypoint `i` after it (its comments left with the original); returns
+    /// the copy's index. The planner merges consecutive equal waypoints, with a note.
+    pub fn duplicate_waypoint(&mut self, i: usize, robot: &RuntimeRobot) -> Result<usize, String> {
+        let count = self.job.waypoints.len();
+        let table = match self.doc.get("waypoints") {
+            Some(Item::ArrayOfTables(list)) => list.get(i).cloned(),
+            Some(_) => return Err(edit::inline("waypoints")),
+            None => None,
+        };
+        let Some(mut table) = table else {
+            return Err(format!(
+                "waypoints[{i}]: no such waypoint (the job has {count})"
+            ));
+        };
+        *table.decor_mut() = toml_edit::Decor::new("\n", "");
+        self.apply(robot, |doc, _| edit::insert_waypoint(doc, i + 1, table))?;
+        Ok(i + 1)
+    }
+
+    /// Move waypoint `i` one place up (towards 0) or down; returns its new index.
+    pub fn move_waypoint(
+        &mut self,
+        i: usize,
+        up: bool,
+        robot: &RuntimeRobot,
+    ) -> Result<usize, String> {
+        let count = self.job.waypoints.len();
+        if i >= count {
+            return Err(format!(
+                "waypoints[{i}]: no such waypoint (the job has {count})"
+            ));
+        }
+        let j = match (up, i) {
+            (true, 0) => return Err(format!("waypoints[{i}] is the first waypoint already")),
+            (true, _) => i - 1,
+            (false, _) if i + 1 == count => {
+                return Err(format!("waypoints[{i}] is the last waypoint already"));
+            }
+            (false, _) => i + 1,
+        };
+        self.apply(robot, |doc, _| {
+            edit::swap_waypoints(doc, i.min(j), i.max(j))
+        })?;
+        Ok(j)
+    }
+
+    /// Undo the last accepted edit; `false` if there is none (or its text no longer checks
+    /// against `robot`, when nothing changes).
+    pub fn undo(&mut self, robot: &RuntimeRobot) -> bool {
+        let current = self.text();
+        let Some(previous) = self.history.undo(current) else {
+            return false;
+        };
+        if self.load(&previous, robot).is_ok() {
+            true
+        } else {
+            self.history.cancel_undo(previous);
+            false
+        }
+    }
+
+    /// Redo the last undone edit; `false` if there is none.
+    pub fn redo(&mut self, robot: &RuntimeRobot) -> bool {
+        let current = self.text();
+        let Some(next) = self.history.redo(current) else {
+            return false;
+        };
+        if self.load(&next, robot).is_ok() {
+            true
+        } else {
+            self.history.cancel_redo(next);
+            false
+        }
+    }
+
+    /// Save to the job's file, atomically (a temporary file in the same folder, renamed over
+    /// it; through a symbolic link, the file it points to). Returns the path; an error for a
+    /// generated job not saved yet (use [`JobDocument::save_as`]).
+    pub fn save(&mut self) -> Result<PathBuf, String> {
+        let Some(path) = self.path.clone() else {
+            return Err(
+                "the job has no file yet: save it under a name first (save as)".to_string(),
+            );
+        };
+        let is_link = std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_symlink());
+        let target = if is_link {
+            std::fs::canonicalize(&path)
+                .map_err(|e| format!("cannot follow the link {}: {e}", path.display()))?
+        } else {
+            path.clone()
+        };
+        let text = self.text();
+        write_atomic(&target, &text)?;
+        self.saved = text;
+        Ok(path)
+    }
+
+    /// Save under `path` (atomically, as [`JobDocument::save`]) and keep editing it there.
+    /// Refused: the robot file `robot_file` itself, a directory, a symbolic link, anything but
+    /// a regular file, a folder that does not exist. `robot = "..."` is rewritten relative to
+    /// the new folder (in the undo history too).
+    pub fn save_as(&mut self, path: &Path, robot_file: &Path) -> Result<(), String> {
+        if let Ok(meta) = std::fs::symlink_metadata(path) {
+            let kind = meta.file_type();
+            if kind.is_symlink() {
+                return Err(format!(
+                    "{} is a symbolic link: save to the file itself",
+                    path.display()
+                ));
+            }
+            if kind.is_dir() {
+                return Err(format!("{} is a directory", path.display()));
+            }
+            if !kind.is_file() {
+                return Err(format!("{} is not a regular file", path.display()));
+            }
+        }
+        if same_file(path, robot_file) {
+            return Err(format!(
+                "{} is the robot file: choose another name for the job",
+                path.display()
+            ));
+        }
+        let folder = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let folder = std::fs::canonicalize(folder)
+            .map_err(|e| format!("cannot save in {}: {e}", folder.display()))?;
+        let robot_abs = std::fs::canonicalize(robot_file)
+            .map_err(|e| format!("cannot find the robot file {}: {e}", robot_file.display()))?;
+        let robot = relative(&robot_abs, &folder);
+        let mut doc = self.doc.clone();
+        edit::set_root_string(&mut doc, "robot", &robot);
+        let text = render(&doc, self.style);
+        let job = Job::parse_str(&text, path).map_err(|e| message(&e))?;
+        write_atomic(path, &text)?;
+        self.doc = text.parse::<DocumentMut>().map_err(|e| e.to_string())?;
+        self.job = job;
+        self.path = Some(path.to_path_buf());
+        self.saved = text;
+        let style = self.style;
+        self.history.rewrite(|t| with_robot(t, &robot, style));
+        Ok(())
+    }
+}
+
+/// The edit of one cell (see [`JobDocument::set`]).
+fn edit_cell(
+    doc: &mut DocumentMut,
+    job: &Job,
+    robot: &RuntimeRobot,
+    cell: &Cell,
+    text: &str,
+    key: &str,
+) -> Result<(), String> {
+    match cell {
+        Cell::Planner => set_planner(doc, job, robot, choice(text, &PLANNERS, key)?),
+        Cell::Space => set_space(doc, job, robot, choice(text, &SPACES, key)?),
+        Cell::SampleRate => {
+            let v = number(text, key)?;
+            set_number(doc.as_table_mut(), "sample_rate", v, &edit::ROOT_KEYS);
+            Ok(())
+        }
+        Cell::Knots => set_knots(doc, text, key),
+        Cell::Coordinates { waypoint } => {
+            set_target_kind(doc, job, *waypoint, choice(text, &TARGETS, key)?, key)
+        }
+        Cell::Coordinate { waypoint, axis } => {
+            let v = number(text, key)?;
+            let kind = job
+                .waypoints
+                .get(*waypoint)
+                .map_or("position", |w| target_key(&w.target));
+            let table = edit::waypoint_mut(doc, *waypoint)?;
+            let ok = table
+                .get_mut(kind)
+                .is_some_and(|item| set_number_element(item, *axis, v));
+            if ok {
+                Ok(())
+            } else {
+                Err(format!("{key}: the waypoint has no such coordinate"))
+            }
+        }
+        Cell::Rpy { waypoint, axis } => {
+            let v = number(text, key)?;
+            if *axis >= 3 {
+                return Err(format!("{key}: rpy has 3 angles (0 roll, 1 pitch, 2 yaw)"));
+            }
+            let current = job.waypoints.get(*waypoint).and_then(|w| w.rpy);
+            let table = edit::waypoint_mut(doc, *waypoint)?;
+            let done = table
+                .get_mut("rpy")
+                .is_some_and(|item| set_number_element(item, *axis, v));
+            if !done {
+                let mut r = current.unwrap_or([0.0; 3]);
+                r[*axis] = v;
+                set_value(table, "rpy", floats(&r), &WAYPOINT_KEYS);
+            }
+            Ok(())
+        }
+        Cell::Blend { waypoint } => {
+            let table = edit::waypoint_mut(doc, *waypoint)?;
+            if text.is_empty() {
+                table.remove("blend");
+            } else {
+                set_number(table, "blend", number(text, key)?, &WAYPOINT_KEYS);
+            }
+            Ok(())
+        }
+        Cell::Transition { waypoint } => {
+            let name = choice(text, &TRANSITIONS, key)?;
+            let table = edit::waypoint_mut(doc, *waypoint)?;
+            if table.get("transition").and_then(Item::as_str) != Some(name) {
+                set_value(table, "transition", Value::from(name), &WAYPOINT_KEYS);
+            }
+            Ok(())
+        }
+        Cell::Events { waypoint } => {
+            let events = fields::parse_events(text, key)?;
+            let current: Vec<(String, Option<f64>)> = job
+                .waypoints
+                .get(*waypoint)
+                .map(|w| {
+                    w.events
+                        .iter()
+                        .map(|e| {
+                            let at = match e.at {
+                                EventAt::Arrival => None,
+                                EventAt::Fraction(f) => Some(f),
+                            };
+                            (e.name.clone(), at)
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            let table = edit::waypoint_mut(doc, *waypoint)?;
+            if events == current {
+                return Ok(());
+            }
+            if events.is_empty() {
+                table.remove("events");
+            } else {
+                set_value(
+                    table,
+                    "events",
+                    events_value(&events, "fraction")?,
+                    &WAYPOINT_KEYS,
+                );
+            }
+            Ok(())
+        }
+        Cell::CartesianLimit { order, axis } => {
+            set_cartesian_limit(doc, job, robot, *order, *axis, text, key)
+        }
+        Cell::Norm => {
+            let norm = choice(text, &BOOLS, key)? == "true";
+            let table = cartesian_table(doc, job, robot)?;
+            if table.get("norm").and_then(Item::as_bool) != Some(norm) {
+                set_value(table, "norm", Value::from(norm), &CARTESIAN_KEYS);
+            }
+            Ok(())
+        }
+        Cell::JointLimit { order, joint } => {
+            set_joint_limit(doc, job, robot, *order, *joint, text, key)
+        }
+        Cell::PathShape => set_shape(doc, job, choice(text, &SHAPES, key)?, key),
+        Cell::PathKey { key: name, index } => set_path_key(doc, job, name, *index, text, key),
+    }
+}
+
+/// `planner`, with `[path]` added for pcm or removed (with `[pcm]`) for another planner.
+fn set_planner(
+    doc: &mut DocumentMut,
+    job: &Job,
+    robot: &RuntimeRobot,
+    name: &str,
+) -> Result<(), String> {
+    let planner = PlannerKind::ALL
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or(job.planner, |(_, p)| *p);
+    if planner == job.planner {
+        return Ok(());
+    }
+    edit::set_root_string(doc, "planner", name);
+    if planner == PlannerKind::Pcm && job.path.is_none() {
+        let (geometry, orientation) = convert::default_path(job, robot);
+        let mut table = path_table(&geometry, &orientation);
+        let at = edit::end_position(doc);
+        edit::place(doc, &mut table, at);
+        doc.insert("path", Item::Table(table));
+    }
+    if job.planner == PlannerKind::Pcm {
+        edit::remove_table(doc, "", "path");
+        edit::remove_table(doc, "", "pcm");
+        if job.waypoints.len() < 2
+            && let Some(spec) = &job.path
+        {
+            for (p, rpy) in convert::path_ends(spec)? {
+                let table = waypoint_table(&Target::Position(p), rpy, None);
+                let count = match edit::waypoints_mut(doc)? {
+                    Some(list) => list.len(),
+                    None => 0,
+                };
+                edit::insert_waypoint(doc, count, table)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `space`, converting every waypoint.
+fn set_space(
+    doc: &mut DocumentMut,
+    job: &Job,
+    robot: &RuntimeRobot,
+    name: &str,
+) -> Result<(), String> {
+    let space = if name == "joint" {
+        Space::Joint
+    } else {
+        Space::Cartesian
+    };
+    if space == job.space && doc.contains_key("space") {
+        return Ok(());
+    }
+    match space {
+        Space::Joint => {
+            let joints = convert::joints_of_waypoints(job, robot)?;
+            for (i, (w, q)) in job.waypoints.iter().zip(&joints).enumerate() {
+                let table = edit::waypoint_mut(doc, i)?;
+                table.remove("rpy");
+                edit::rename_key(table, target_key(&w.target), "joints", floats(q));
+            }
+        }
+        Space::Cartesian => {
+            for (i, w) in job.waypoints.iter().enumerate() {
+                let Target::Joints(q) = &w.target else {
+                    continue;
+                };
+                if q.len() != robot.dof() {
+                    return Err(format!(
+                        "waypoints[{i}].joints: {} joint values, but the robot has {}",
+                        q.len(),
+                        robot.dof()
+                    ));
+                }
+                let (p, rpy) = convert::tool_point(robot, q);
+                let table = edit::waypoint_mut(doc, i)?;
+                edit::rename_key(table, "joints", "position", floats(&tidy3(p)));
+                if let Some(r) = rpy {
+                    set_value(table, "rpy", floats(&tidy3(r)), &WAYPOINT_KEYS);
+                }
+            }
+        }
+    }
+    edit::set_root_string(doc, "space", name);
+    Ok(())
+}
+
+/// `[pcm] knots` (empty: removed, and `[pcm]` with it when left empty).
+fn set_knots(doc: &mut DocumentMut, text: &str, key: &str) -> Result<(), String> {
+    if text.is_empty() {
+        if let Some(t) = edit::table_mut(doc, "", "pcm")? {
+            t.remove("knots");
+            if t.is_empty() {
+                edit::remove_table(doc, "", "pcm");
+            }
+        }
+        return Ok(());
+    }
+    let v = number(text, key)?;
+    if v.fract() != 0.0 || !(0.0..=1e15).contains(&v) {
+        return Err(format!(
+            "{key}: the number of knot intervals is a whole number, got {text}"
+        ));
+    }
+    let knots = v as i64;
+    let at = edit::end_position(doc);
+    let table = edit::table_or_create(doc, "", "pcm", at)?;
+    if table.get("knots").and_then(Item::as_integer) != Some(knots) {
+        set_value(table, "knots", Value::from(knots), &["knots"]);
+    }
+    Ok(())
+}
+
+/// A waypoint's target kind: position ↔ cylindrical converted; joints refused.
+fn set_target_kind(
+    doc: &mut DocumentMut,
+    job: &Job,
+    i: usize,
+    kind: &str,
+    key: &str,
+) -> Result<(), String> {
+    let Some(w) = job.waypoints.get(i) else {
+        return Err(format!(
+            "{key}: no such waypoint (the job has {})",
+            job.waypoints.len()
+        ));
+    };
+    let current = target_key(&w.target);
+    if current == kind {
+        return Ok(());
+    }
+    let (new, values) = match (&w.target, kind) {
+        (Target::Position(p), "cylindrical") => {
+            let (r, phi, z) = cartesian_to_cylindrical(*p);
+            ("cylindrical", tidy3([r, phi, z]))
+        }
+        (Target::Cylindrical { r, phi, z }, "position") => {
+            let p = cylindrical_to_cartesian(*r, *phi, *z)
+                .map_err(|e| format!("{key}.cylindrical: {e}"))?;
+            ("position", tidy3(p))
+        }
+        (_, "joints") => {
+            return Err(format!(
+                "{key}: joint targets need space = \"joint\": change the space to convert every \
+                 waypoint"
+            ));
+        }
+        _ => {
+            return Err(format!(
+                "{key}: in joint space every waypoint is joints = [...]: change the space to \
+                 convert every waypoint"
+            ));
+        }
+    };
+    let table = edit::waypoint_mut(doc, i)?;
+    edit::rename_key(table, current, new, floats(&values));
+    Ok(())
+}
+
+/// The job's `[limits.cartesian]`, created with the robot file's values (in Cartesian space)
+/// when missing, before the waypoints and the path.
+fn cartesian_table<'d>(
+    doc: &'d mut DocumentMut,
+    job: &Job,
+    robot: &RuntimeRobot,
+) -> Result<&'d mut Table, String> {
+    if edit::table_mut(doc, "limits", "cartesian")?.is_some() {
+        return edit::table_mut(doc, "limits", "cartesian")?
+            .ok_or_else(|| edit::inline("limits.cartesian"));
+    }
+    let at = match doc
+        .get("limits")
+        .and_then(|l| l.get("joint"))
+        .and_then(Item::as_table)
+        .and_then(Table::position)
+    {
+        Some(p) => p,
+        None => body_position(doc),
+    };
+    let table = edit::table_or_create(doc, "limits", "cartesian", at)?;
+    if job.space == Space::Cartesian
+        && let Some(c) = robot.cartesian_limits()
+    {
+        for (name, values) in [
+            ("velocity", &c.velocity),
+            ("acceleration", &c.acceleration),
+            ("jerk", &c.jerk),
+        ] {
+            match values.as_deref() {
+                Some([one]) => {
+                    table.insert(name, Item::Value(float(*one)));
+                }
+                Some(many) => {
+                    table.insert(name, Item::Value(floats(many)));
+                }
+                None => {}
+            }
+        }
+        table.insert("norm", Item::Value(Value::from(c.norm)));
+    }
+    Ok(table)
+}
+
+/// Where a new `[limits.*]` table goes: before the waypoints, the path and `[pcm]`, else at
+/// the end.
+fn body_position(doc: &mut DocumentMut) -> isize {
+    edit::first_position(doc, &["waypoints", "path", "pcm"])
+        .unwrap_or_else(|| edit::end_position(doc))
+}
+
+/// A Cartesian limit (see [`Cell::CartesianLimit`]).
+fn set_cartesian_limit(
+    doc: &mut DocumentMut,
+    job: &Job,
+    robot: &RuntimeRobot,
+    order: usize,
+    axis: Option<usize>,
+    text: &str,
+    key: &str,
+) -> Result<(), String> {
+    let Some(name) = LIMIT_ORDERS.get(order).copied() else {
+        return Err(format!(
+            "{key}: the order is 0 (velocity), 1 (acceleration) or 2 (jerk)"
+        ));
+    };
+    let dim = robot.task().dim();
+    if axis.is_some_and(|a| a >= dim) {
+        return Err(format!(
+            "{key}: a {} task has {dim} axes",
+            robot.task().as_str()
+        ));
+    }
+    let values = if text.is_empty() {
+        None
+    } else {
+        Some(fields::parse_numbers(text, key)?)
+    };
+    let table = cartesian_table(doc, job, robot)?;
+    match (axis, values) {
+        (None, None) => {
+            table.remove(name);
+        }
+        (None, Some(v)) if v.len() == 1 => set_number(table, name, v[0], &CARTESIAN_KEYS),
+        (None, Some(v)) => {
+            if table.get(name).and_then(numbers_of).as_deref() != Some(v.as_slice()) {
+                set_value(table, name, floats(&v), &CARTESIAN_KEYS);
+            }
+        }
+        (Some(_), None) => {
+            return Err(format!(
+                "{key}: enter a number (clear the whole limit to remove it)"
+            ));
+        }
+        (Some(a), Some(v)) => {
+            let [v] = v.as_slice() else {
+                return Err(format!("{key}: expected one number, got {}", v.len()));
+            };
+            let current = table.get(name);
+            let scalar = current.and_then(number_of);
+            let array_len = current.and_then(Item::as_array).map(toml_edit::Array::len);
+            match (scalar, array_len) {
+                (_, Some(n)) if a < n => {
+                    if let Some(item) = table.get_mut(name) {
+                        set_number_element(item, a, *v);
+                    }
+                }
+                (Some(s), _) => {
+                    let mut all = vec![s; dim];
+                    all[a] = *v;
+                    set_value(table, name, floats(&all), &CARTESIAN_KEYS);
+                }
+                _ => {
+                    set_value(table, name, floats(&vec![*v; dim]), &CARTESIAN_KEYS);
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A joint limit override (see [`Cell::JointLimit`]).
+fn set_joint_limit(
+    doc: &mut DocumentMut,
+    job: &Job,
+    robot: &RuntimeRobot,
+    order: usize,
+    joint: usize,
+    text: &str,
+    key: &str,
+) -> Result<(), String> {
+    let Some(name) = LIMIT_ORDERS.get(order).copied() else {
+        return Err(format!(
+            "{key}: the order is 0 (velocity), 1 (acceleration) or 2 (jerk)"
+        ));
+    };
+    let dof = robot.dof();
+    if joint >= dof {
+        return Err(format!("{key}: the robot has {dof} joints"));
+    }
+    let own: Vec<Option<f64>> = robot
+        .joint_limits()
+        .iter()
+        .map(|l| match order {
+            0 => l.velocity,
+            1 => l.acceleration,
+            _ => l.jerk,
+        })
+        .collect();
+    let over = match order {
+        0 => &job.joint.velocity,
+        1 => &job.joint.acceleration,
+        _ => &job.joint.jerk,
+    };
+    let given = |k: usize| {
+        over.as_ref().and_then(|v| match v.as_slice() {
+            [one] => Some(*one),
+            many => many.get(k).copied(),
+        })
+    };
+    let value = if text.is_empty() {
+        if over.is_none() {
+            return Ok(());
+        }
+        match own[joint] {
+            Some(v) => v,
+            None => {
+                return Err(format!(
+                    "{key}: the robot file gives joint {} no {name} limit: enter a number",
+                    joint + 1
+                ));
+            }
+        }
+    } else {
+        number(text, key)?
+    };
+    let all: Vec<f64> = (0..dof)
+        .map(|k| {
+            if k == joint {
+                value
+            } else {
+                given(k).or(own[k]).unwrap_or(value)
+            }
+        })
+        .collect();
+    let at = match doc
+        .get("limits")
+        .and_then(|l| l.get("cartesian"))
+        .and_then(Item::as_table)
+        .and_then(Table::position)
+    {
+        Some(p) => p + 1,
+        None => body_position(doc),
+    };
+    if all.iter().zip(&own).all(|(v, o)| Some(*v) == *o) && text.is_empty() {
+        if let Some(t) = edit::table_mut(doc, "limits", "joint")? {
+            t.remove(name);
+            if t.is_empty() {
+                edit::remove_table(doc, "limits", "joint");
+            }
+        }
+        return Ok(());
+    }
+    let table = edit::table_or_create(doc, "limits", "joint", at)?;
+    let per_joint = table
+        .get(name)
+        .and_then(Item::as_array)
+        .is_some_and(|a| a.len() == dof);
+    match table.get_mut(name) {
+        Some(item) if per_joint => {
+            set_number_element(item, joint, value);
+        }
+        _ => set_value(table, name, floats(&all), &JOINT_KEYS),
+    }
+    Ok(())
+}
+
+/// `[path] shape`: the old shape's keys replaced by values around its start.
+fn set_shape(doc: &mut DocumentMut, job: &Job, name: &str, key: &str) -> Result<(), String> {
+    let Some(spec) = &job.path else {
+        return Err(format!(
+            "{key}: the job has no [path] (choose planner = \"pcm\" first)"
+        ));
+    };
+    let Some(shape) = PathShape::ALL
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, s)| *s)
+    else {
+        return Err(format!("{key}: unknown shape \"{name}\""));
+    };
+    if shape == spec.shape() {
+        return Ok(());
+    }
+    let ends = convert::path_points(spec, &[0.0, 1.0])?;
+    let (p0, p1) = match ends.as_slice() {
+        [a, b] => (a.0, b.0),
+        _ => ([0.0; 3], [0.0; 3]),
+    };
+    let geometry = convert::shape_defaults(shape, p0, p1);
+    let Some(table) = edit::table_mut(doc, "", "path")? else {
+        return Err(format!("{key}: the job has no [path]"));
+    };
+    for old in path_keys(spec.shape()) {
+        if !matches!(*old, "shape" | "rpy" | "rpy_start" | "rpy_end" | "events") {
+            table.remove(old);
+        }
+    }
+    set_value(table, "shape", Value::from(name), path_keys(shape));
+    for (k, v) in shape_values(&geometry) {
+        edit::insert_ordered(table, k, Item::Value(v), path_keys(shape));
+    }
+    Ok(())
+}
+
+/// Another `[path]` key (see [`Cell::PathKey`]).
+fn set_path_key(
+    doc: &mut DocumentMut,
+    job: &Job,
+    name: &str,
+    index: Option<usize>,
+    text: &str,
+    key: &str,
+) -> Result<(), String> {
+    let Some(spec) = &job.path else {
+        return Err(format!(
+            "{key}: the job has no [path] (choose planner = \"pcm\" first)"
+        ));
+    };
+    let order = path_keys(spec.shape());
+    let Some(table) = edit::table_mut(doc, "", "path")? else {
+        return Err(format!("{key}: the job has no [path]"));
+    };
+    if name == "events" {
+        let events = fields::parse_events(text, key)?;
+        let mut checked = Vec::with_capacity(events.len());
+        for (i, (n, at)) in events.into_iter().enumerate() {
+            let Some(at) = at else {
+                return Err(format!(
+                    "{key}[{i}]: a path event needs @at, the fraction of the path's length \
+                     where it fires (name@0.5)"
+                ));
+            };
+            checked.push((n, Some(at)));
+        }
+        let current: Vec<(String, Option<f64>)> = spec
+            .events
+            .iter()
+            .map(|e| (e.name.clone(), Some(e.at)))
+            .collect();
+        if checked == current {
+            return Ok(());
+        }
+        if checked.is_empty() {
+            table.remove("events");
+        } else {
+            set_value(table, "events", events_value(&checked, "at")?, order);
+        }
+        return Ok(());
+    }
+    if name == "points" {
+        return set_points(table, index, text, key);
+    }
+    if SCALAR_KEYS.contains(&name) {
+        if index.is_some() {
+            return Err(format!("{key}: path.{name} is one number"));
+        }
+        if text.is_empty() {
+            table.remove(name);
+        } else {
+            set_number(table, name, number(text, key)?, order);
+        }
+        return Ok(());
+    }
+    if !VECTOR_KEYS.contains(&name) {
+        return Err(format!("{key}: not a key of [path]"));
+    }
+    // Switch between a constant orientation and a turning one.
+    if name == "rpy"
+        && !table.contains_key("rpy")
+        && let PathOrientation::Turn { start, .. } = spec.orientation
+    {
+        table.remove("rpy_end");
+        edit::rename_key(table, "rpy_start", "rpy", floats(&start));
+    }
+    if matches!(name, "rpy_start" | "rpy_end")
+        && !table.contains_key(name)
+        && let PathOrientation::Fixed(r) = spec.orientation
+    {
+        edit::rename_key(table, "rpy", "rpy_start", floats(&r));
+        edit::insert_ordered(table, "rpy_end", Item::Value(floats(&r)), order);
+    }
+    match index {
+        None if text.is_empty() => {
+            table.remove(name);
+        }
+        None => {
+            let v = fields::parse_numbers(text, key)?;
+            if v.len() != 3 {
+                return Err(format!("{key}: expected 3 numbers, got {}", v.len()));
+            }
+            if table.get(name).and_then(numbers_of).as_deref() != Some(v.as_slice()) {
+                set_value(table, name, floats(&v), order);
+            }
+        }
+        Some(i) if i >= 3 => return Err(format!("{key}: path.{name} has 3 elements")),
+        Some(_) if text.is_empty() => {
+            return Err(format!(
+                "{key}: enter a number (clear path.{name} as a whole to remove it)"
+            ));
+        }
+        Some(i) => {
+            let v = number(text, key)?;
+            let done = table
+                .get_mut(name)
+                .is_some_and(|item| set_number_element(item, i, v));
+            if !done {
+                let mut base = match fields::path_default(name) {
+                    Some(d) => d.as_array().map_or(vec![0.0; 3], |a| {
+                        a.iter().filter_map(Value::as_float).collect()
+                    }),
+                    None => vec![0.0; 3],
+                };
+                base.resize(3, 0.0);
+                base[i] = v;
+                set_value(table, name, floats(&base), order);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `[path] points` of a `waypoints` path (see [`Cell::PathKey`]).
+fn set_points(
+    table: &mut Table,
+    index: Option<usize>,
+    text: &str,
+    key: &str,
+) -> Result<(), String> {
+    let order = path_keys(PathShape::Waypoints);
+    let point = |text: &str| -> Result<Vec<f64>, String> {
+        let v = fields::parse_numbers(text, key)?;
+        if v.len() == 3 {
+            Ok(v)
+        } else {
+            Err(format!(
+                "{key}: a point is x, y, z (3 numbers), got {}",
+                v.len()
+            ))
+        }
+    };
+    match index {
+        None => {
+            let points = text
+                .split(';')
+                .filter(|p| !p.trim().is_empty())
+                .map(point)
+                .collect::<Result<Vec<_>, _>>()?;
+            let mut array: toml_edit::Array = points.iter().map(|p| floats(p)).collect();
+            array.fmt();
+            set_value(table, "points", Value::Array(array), order);
+        }
+        Some(i) => {
+            let Some(array) = table.get_mut("points").and_then(Item::as_array_mut) else {
+                return Err(format!("{key}: path.points is not an array"));
+            };
+            if i > array.len() {
+                return Err(format!(
+                    "{key}: the path has {} points (point {} appends one)",
+                    array.len(),
+                    array.len()
+                ));
+            }
+            if text.is_empty() {
+                if i < array.len() {
+                    array.remove(i);
+                }
+                return Ok(());
+            }
+            let p = point(text)?;
+            let current = array.get(i).and_then(|v| {
+                v.as_array()
+                    .map(|a| a.iter().filter_map(Value::as_float).collect::<Vec<_>>())
+            });
+            if current.as_deref() == Some(p.as_slice()) {
+                return Ok(());
+            }
+            if i == array.len() {
+                let mut value = floats(&p);
+                if let Some(last) = array.get(i.wrapping_sub(1)) {
+                    *value.decor_mut() = last.decor().clone();
+                }
+                array.push_formatted(value);
+            } else {
+                array.replace(i, floats(&p));
+            }
+        }
+    }
+    Ok(())
+}
