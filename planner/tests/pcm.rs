@@ -637,7 +637,10 @@ fn progress_is_reported_and_cancel_stops_a_pcm_plan() -> TestResult {
     assert!(planning.len() >= 4, "{seen:?}");
     assert!(planning.windows(2).all(|w| w[0] <= w[1]), "{seen:?}");
     assert_eq!(planning.last(), Some(&1.0));
-    assert!(seen.iter().any(|(s, _)| *s == trajgen::plan::Stage::Verifying));
+    assert!(
+        seen.iter()
+            .any(|(s, _)| *s == trajgen::plan::Stage::Verifying)
+    );
     // Cancel: set once the planner reports its first step past the grid.
     let cancel = Arc::new(AtomicBool::new(false));
     let flag = cancel.clone();
