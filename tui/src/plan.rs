@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 use trajgen::Kinematics;
+use trajgen::RuntimeRobot;
 use trajgen::check::MaxRatio;
 use trajgen::io::csv::{CsvError, CsvWriter, check_target, commit_all, format_f64};
 use trajgen::io::job::Job;
@@ -175,6 +176,36 @@ fn write_outputs<K: Kinematics + ?Sized>(
         ev.finish().map_err(failed)?,
     ])
     .map_err(failed)
+}
+
+/// Plan `job` (read from `job_file`) and export it to `output` and its events file, as
+/// `trajtui plan JOB -o OUTPUT` does: the same checks of the targets, the same writer, and
+/// nothing written for an infeasible plan. Returns the summary line.
+///
+/// # Errors
+/// The refusal of a target, a planning error, an infeasible verdict or a failed write, as text.
+pub fn export(
+    job: &Job,
+    robot: &RuntimeRobot,
+    job_file: &Path,
+    output: &Path,
+) -> Result<String, String> {
+    let events = check_outputs(output, job, job_file).map_err(|e| e.to_string())?;
+    let result = plan(job, robot, &PlanOptions::default()).map_err(|e| e.to_string())?;
+    if !result.report.feasible {
+        return Err(format!(
+            "the trajectory violates its limits: {}",
+            result.report
+        ));
+    }
+    write_outputs(&result, output, &events).map_err(|e| e.to_string())?;
+    Ok(format!(
+        "exported {} samples ({:.6} s) to {} and {}",
+        result.sample_count,
+        result.duration,
+        output.display(),
+        events.display()
+    ))
 }
 
 /// Run `trajtui plan`, writing the summary to `out`. An infeasible result is reported (with the

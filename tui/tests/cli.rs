@@ -388,11 +388,10 @@ fn a_job_file_shows_its_robot() {
     let o = trajtui(&[&job.to_string_lossy()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
-    assert!(
-        out.starts_with("planning in the interactive session arrives later"),
-        "{out}"
-    );
+    // The robot, then the job and its plan's summary and verdict.
     assert!(out.contains("tool position"), "{out}");
+    assert!(out.contains("planner lswb, 2 waypoints"), "{out}");
+    assert!(out.contains("plan: lswb, duration ") && out.contains("feasible"), "{out}");
 }
 
 /// A job opened in the session is checked as `trajtui plan` checks it: a job that cannot be

@@ -1,9 +1,18 @@
-//! The interactive session: state, pure updates, and the view, driven by terminal events.
+//! The interactive session: state ([`session`], [`state`] for the jog view), updates from key
+//! events ([`input`], [`update`]), and the view ([`screen`], [`view`], [`plot`]), driven by
+//! terminal events; plans run on a [`worker`] thread.
 //!
-//! When standard output is not a terminal (CI, pipes) the session prints its first screen as
-//! text once and ends.
+//! `trajtui ROBOT_OR_JOB` opens a job file, a robot file's `default_job`, or a small job
+//! generated for the robot. When standard output is not a terminal (CI, pipes) the session
+//! prints its information once as text (the robot, the tool at home, the plan's summary and
+//! verdict) and ends.
 
+pub mod document;
+pub mod history;
+pub mod input;
 pub mod plot;
+pub mod screen;
+pub mod session;
 pub mod state;
 pub mod summary;
 pub mod target;
@@ -12,18 +21,69 @@ pub mod view;
 pub mod worker;
 
 use std::io::{IsTerminal, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Duration;
 
+use trajgen::plan::{PlanOptions, plan};
 use trajgen::{Kinematics, RuntimeRobot};
 
 use crate::cli::RobotArgs;
 use crate::error::{Failure, written};
 use crate::eval::Evaluation;
 use crate::robot;
+use document::JobDocument;
+use session::Session;
 use state::{JointInfo, State};
+use worker::Worker;
 
 /// Derivative order the session needs (the Jacobian).
 const ORDER: usize = 1;
+
+/// How often the event loop wakes without input (to take a finished plan), ms.
+const TICK_MS: u64 = 50;
+
+/// The job file a robot file names as its `default_job`, resolved against the robot file.
+fn default_job(robot_file: &Path, robot: &RuntimeRobot) -> Option<PathBuf> {
+    let job = robot.description().default_job.as_ref()?;
+    let folder = robot_file.parent().unwrap_or(Path::new("."));
+    Some(folder.join(job))
+}
+
+/// The session on `path` (a robot or a job file) for `robot` read from `robot_file`.
+pub fn open_session(
+    target: Option<&Path>,
+    robot_file: &Path,
+    robot: &RuntimeRobot,
+) -> Result<Session, Failure> {
+    let job = target
+        .map(Path::to_path_buf)
+        .or_else(|| default_job(robot_file, robot));
+    let document = match &job {
+        Some(job) => JobDocument::open(job, robot).map_err(Failure::File)?,
+        None => JobDocument::generated(robot_file, robot),
+    };
+    let joints = robot::joints(robot).iter().map(JointInfo::from).collect();
+    let jog = State::new(
+        robot.name().to_string(),
+        robot_file.display().to_string(),
+        joints,
+        None,
+    );
+    let mut session = Session::new(
+        robot.name().to_string(),
+        robot_file.to_path_buf(),
+        document,
+        jog,
+    );
+    if job.is_none() {
+        session.say(
+            "a job generated for this robot (it names no default_job): s saves it",
+            false,
+        );
+    }
+    Ok(session)
+}
 
 /// Run the session on a robot or job file.
 pub fn run(path: &Path, args: &RobotArgs) -> Result<(), Failure> {
@@ -33,58 +93,116 @@ pub fn run(path: &Path, args: &RobotArgs) -> Result<(), Failure> {
         task: args.task,
     };
     let robot = robot::load(&target.robot, &args)?;
-    let notice = target.notice.or_else(|| {
-        robot
-            .description()
-            .default_job
-            .as_ref()
-            .map(|job| format!("default job {job}: {}", target::JOB_NOTICE))
-    });
-    let joints = robot::joints(&robot).iter().map(JointInfo::from).collect();
-    let state = State::new(
-        robot.name().to_string(),
-        target.robot.display().to_string(),
-        joints,
-        notice,
-    );
+    let session = open_session(target.job.as_deref(), &target.robot, &robot)?;
     let stdout = std::io::stdout();
     if stdout.is_terminal() {
-        interactive(&robot, state)
+        interactive(robot, session)
     } else {
-        let evaluation = Evaluation::new(&robot, &state.q, ORDER);
+        let text = headless(&session, &robot);
         let mut out = stdout.lock();
-        let text = summary::summary(&state, &evaluation);
         written(out.write_all(text.as_bytes()).and_then(|()| out.flush()))
     }
 }
 
-/// The terminal session; the terminal is restored however it ends.
-fn interactive(robot: &RuntimeRobot, state: State) -> Result<(), Failure> {
+/// The screen's information as text: the robot and the tool at the jog view's joints, then
+/// the job and its plan's summary and verdict.
+pub fn headless(session: &Session, robot: &RuntimeRobot) -> String {
+    let evaluation = Evaluation::new(robot, &session.jog.q, ORDER);
+    let mut text = summary::summary(&session.jog, &evaluation);
+    let job = session.document.job();
+    let file = session.document.path().map_or_else(
+        || "(generated, not saved)".to_string(),
+        |p| p.display().to_string(),
+    );
+    text += &format!(
+        "\njob {file}: planner {}, {} waypoints\n",
+        job.planner.as_str(),
+        job.waypoints.len()
+    );
+    if let Some(m) = &session.message {
+        text += &format!("{}\n", m.text);
+    }
+    match plan(job, robot, &PlanOptions::default()) {
+        Ok(p) => {
+            text += &format!(
+                "plan: {}, duration {:.6} s, {} samples, {}\n",
+                p.planner.as_str(),
+                p.duration,
+                p.sample_count,
+                if p.report.feasible {
+                    "feasible".to_string()
+                } else {
+                    format!("INFEASIBLE: {}", p.report)
+                }
+            );
+            if let Some(pcm) = &p.pcm {
+                text += &format!(
+                    "acceleration-limited bound {:.6} s\n",
+                    pcm.acceleration_limited.duration
+                );
+            }
+            for n in &p.notes {
+                text += &format!("note: {n}\n");
+            }
+        }
+        Err(e) => text += &format!("plan failed: {e}\n"),
+    }
+    text
+}
+
+/// The terminal session; the terminal is restored however it ends (ratatui's panic hook
+/// restores it on a panic; Ctrl-C arrives as a key in raw mode).
+fn interactive(robot: RuntimeRobot, session: Session) -> Result<(), Failure> {
+    let robot = Arc::new(robot);
     let mut terminal = ratatui::try_init()
         .map_err(|e| Failure::File(format!("cannot start the terminal session: {e}")))?;
-    let result = event_loop(&mut terminal, robot, state);
+    let result = event_loop(&mut terminal, &robot, session);
     ratatui::restore();
     result.map_err(|e| Failure::File(format!("terminal session failed: {e}")))
 }
 
 fn event_loop(
     terminal: &mut ratatui::DefaultTerminal,
-    robot: &RuntimeRobot,
-    mut state: State,
+    robot: &Arc<RuntimeRobot>,
+    mut session: Session,
 ) -> std::io::Result<()> {
-    let mut evaluation = Evaluation::new(robot, &state.q, ORDER);
+    let mut worker = Worker::spawn(robot.clone());
+    let mut evaluation = Evaluation::new(robot.as_ref(), &session.jog.q, ORDER);
+    let mut latest = 0;
     loop {
-        terminal.draw(|frame| view::draw(frame, &state, &evaluation))?;
-        let Some(action) = update::action_for(&crossterm::event::read()?) else {
-            continue;
+        if session.replan {
+            session.replan = false;
+            latest = worker.submit(session.document.job().clone());
+        }
+        if let Some(outcome) = worker.poll()
+            && outcome.generation == latest
+        {
+            match outcome.result {
+                Ok(view) => {
+                    session.cursor = session.cursor.min(view.duration);
+                    session.view = Some(view);
+                    session.plan_error = None;
+                }
+                Err(e) => session.plan_error = Some(e),
+            }
+        }
+        session.progress = if worker.busy() {
+            worker.progress()
+        } else {
+            None
         };
-        let before = state.q.clone();
-        state = update::update(state, action);
-        if state.quit {
+        terminal.draw(|frame| screen::draw(frame, &session, robot, &evaluation))?;
+        if !crossterm::event::poll(Duration::from_millis(TICK_MS))? {
+            continue;
+        }
+        let event = crossterm::event::read()?;
+        let before = session.jog.q.clone();
+        input::handle_event(&mut session, &event, robot);
+        if session.quit {
             return Ok(());
         }
-        if state.q != before {
-            evaluation = Evaluation::new(robot, &state.q, ORDER);
+        if session.jog.q != before {
+            evaluation = Evaluation::new(robot.as_ref(), &session.jog.q, ORDER);
         }
     }
 }

@@ -2,18 +2,15 @@
 //!
 //! A `.toml` with a top-level `robot = "PATH"` key is taken as a job (SPEC §3). It is read and
 //! checked against its robot like `trajtui plan` does ([`Job::load`]): a job with any problem is
-//! refused with its `file:line: key: message` (exit code 1). Planning in the session arrives
-//! later, so the session shows the job's robot (the path relative to the job file; the job's
-//! `tip` chooses the URDF tool link) with a notice that says so.
+//! refused with its `file:line: key: message` (exit code 1). The session opens the job on its
+//! robot (the path relative to the job file; the job's `tip` chooses the URDF tool link). A
+//! robot file opens its `default_job` if it names one, else a small generated job.
 
 use std::path::{Path, PathBuf};
 
 use trajgen::io::job::Job;
 
 use crate::error::Failure;
-
-/// The notice shown for a job file.
-pub const JOB_NOTICE: &str = "planning in the interactive session arrives later (plan headless with `trajtui plan JOB`); showing the robot";
 
 /// The robot file to open and how.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -22,6 +19,8 @@ pub struct Target {
     pub robot: PathBuf,
     /// URDF tool link named by the job, if any.
     pub tip: Option<String>,
+    /// The job file to open, if a job was given.
+    pub job: Option<PathBuf>,
     /// A message for the user, if any.
     pub notice: Option<String>,
 }
@@ -32,6 +31,7 @@ pub fn resolve(path: &Path) -> Result<Target, Failure> {
     let robot_file = Target {
         robot: path.to_path_buf(),
         tip: None,
+        job: None,
         notice: None,
     };
     let is_toml = path
@@ -57,7 +57,8 @@ pub fn resolve(path: &Path) -> Result<Target, Failure> {
     Ok(Target {
         robot,
         tip: job.tip,
-        notice: Some(JOB_NOTICE.to_string()),
+        job: Some(path.to_path_buf()),
+        notice: None,
     })
 }
 
@@ -90,7 +91,7 @@ mod tests {
                 .unwrap_or_default()
         );
         assert_eq!(t.tip.as_deref(), Some("tool0"));
-        assert_eq!(t.notice.as_deref(), Some(JOB_NOTICE));
+        assert_eq!(t.job.as_deref(), Some(job.as_path()));
     }
 
     #[test]
@@ -104,6 +105,7 @@ mod tests {
             Ok(Target {
                 robot: robot.clone(),
                 tip: None,
+                job: None,
                 notice: None
             })
         );

@@ -30,10 +30,15 @@ fn cells(n: usize) -> u16 {
 /// Draw the whole session: joints on top, tool pose and Jacobian below (side by side when the
 /// terminal is wide enough), notice, key help at the bottom.
 pub fn draw(frame: &mut Frame, state: &State, evaluation: &Evaluation) {
+    draw_in(frame, frame.area(), state, evaluation);
+}
+
+/// [`draw`] into `area` of the frame.
+pub fn draw_in(frame: &mut Frame, area: Rect, state: &State, evaluation: &Evaluation) {
     let m = evaluation.task_value.len();
     let n = state.joints.len();
     let jacobian_width = 2 + 6 + cells(n).saturating_mul(CELL_WIDTH + 1);
-    let side_by_side = frame.area().width >= TOOL_WIDTH + jacobian_width;
+    let side_by_side = area.width >= TOOL_WIDTH + jacobian_width;
     let tool_height = 9;
     let jacobian_height = cells(m).saturating_add(3);
     let lower_height = if side_by_side {
@@ -47,7 +52,7 @@ pub fn draw(frame: &mut Frame, state: &State, evaluation: &Evaluation) {
         Constraint::Fill(1),
         Constraint::Length(1),
     ])
-    .areas(frame.area());
+    .areas(area);
     let [tool, jacobian] = if side_by_side {
         Layout::horizontal([Constraint::Length(TOOL_WIDTH), Constraint::Fill(1)]).areas(lower)
     } else {

@@ -1,0 +1,324 @@
+//! Key events → the session's new state (the update of state / update / view). Edits go
+//! through the [`JobDocument`](super::document::JobDocument), which refuses invalid values
+//! with a message and keeps the previous one; a change of the job sets
+//! [`Session::replan`](super::session::Session::replan) for the event loop.
+//!
+//! Keys (also in the help overlay, `?`):
+//!
+//! | key | what it does |
+//! |---|---|
+//! | `Tab` / `Shift-Tab` | next / previous panel (waypoints, path, limits, planner) |
+//! | arrows, `h` `j` `k` `l` | move the selection |
+//! | `Enter` | edit the cell (a choice cell: the next choice); `Enter` again applies |
+//! | `Esc` | cancel an edit, close an overlay |
+//! | `a` `d` `c` | add a waypoint after the selected one, delete it, duplicate it |
+//! | `K` `J` | move the selected waypoint up / down |
+//! | `u` / `Ctrl-R` | undo / redo |
+//! | `s` | save the job (asks for a file name when it has none) |
+//! | `e` | export the CSV and its events next to the job (as `trajtui plan -o`) |
+//! | `1`–`8` | plot: q, q̇, q̈, q⃛, tool speed, ṡ(s), top view, side view |
+//! | `,` `.` (`<` `>` for big steps) | move the time cursor |
+//! | `v` | switch to the joint jog view and back |
+//! | `?` | key help |
+//! | `q`, `Ctrl-C` | quit (asks first when there are unsaved changes) |
+
+use crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+use trajgen::RuntimeRobot;
+
+use super::document::JobDocument;
+use super::session::{Edit, Overlay, Panel, Plot, Screen, Session};
+use super::update as jog;
+
+/// Apply a terminal event (key presses only; other events change nothing).
+pub fn handle_event(session: &mut Session, event: &Event, robot: &RuntimeRobot) {
+    if let Event::Key(key) = event
+        && key.kind != KeyEventKind::Release
+    {
+        handle_key(session, *key, robot);
+    }
+}
+
+fn ctrl(key: &KeyEvent, c: char) -> bool {
+    key.modifiers.contains(KeyModifiers::CONTROL) && key.code == KeyCode::Char(c)
+}
+
+/// Apply one key.
+pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
+    // Overlays first: they take every key.
+    match session.overlay.clone() {
+        Overlay::Help => {
+            if matches!(
+                key.code,
+                KeyCode::Esc | KeyCode::Char('?') | KeyCode::Char('q')
+            ) || ctrl(&key, 'c')
+            {
+                session.overlay = Overlay::None;
+            }
+            return;
+        }
+        Overlay::ConfirmQuit => {
+            match key.code {
+                KeyCode::Char('y') => session.quit = true,
+                KeyCode::Char('s') => {
+                    save(session);
+                    if !session.document.is_dirty() {
+                        session.quit = true;
+                    }
+                    if matches!(session.overlay, Overlay::ConfirmQuit) {
+                        session.overlay = Overlay::None;
+                    }
+                }
+                KeyCode::Char('n') | KeyCode::Esc => session.overlay = Overlay::None,
+                _ if ctrl(&key, 'c') => session.quit = true,
+                _ => {}
+            }
+            return;
+        }
+        Overlay::SaveAs { mut buffer } => {
+            match key.code {
+                KeyCode::Esc => session.overlay = Overlay::None,
+                KeyCode::Enter => {
+                    let path = std::path::PathBuf::from(buffer.trim());
+                    let robot_file = session.robot_file.clone();
+                    match session.document.save_as(&path, &robot_file) {
+                        Ok(()) => {
+                            session.overlay = Overlay::None;
+                            session.say(format!("saved {}", path.display()), false);
+                        }
+                        Err(e) => session.say(e, true),
+                    }
+                }
+                KeyCode::Backspace => {
+                    buffer.pop();
+                    session.overlay = Overlay::SaveAs { buffer };
+                }
+                KeyCode::Char(c) if !key.modifiers.contains(KeyModifiers::CONTROL) => {
+                    buffer.push(c);
+                    session.overlay = Overlay::SaveAs { buffer };
+                }
+                _ if ctrl(&key, 'c') => session.overlay = Overlay::None,
+                _ => {}
+            }
+            return;
+        }
+        Overlay::None => {}
+    }
+    if session.edit.is_some() {
+        edit_key(session, key, robot);
+        return;
+    }
+    if ctrl(&key, 'c') || key.code == KeyCode::Char('q') {
+        request_quit(session);
+        return;
+    }
+    if ctrl(&key, 'r') {
+        if session.document.redo(robot) {
+            session.replan = true;
+            session.say("redone", false);
+        }
+        clamp_selection(session, robot);
+        return;
+    }
+    match key.code {
+        KeyCode::Char('?') => session.overlay = Overlay::Help,
+        KeyCode::Char('v') => {
+            session.screen = match session.screen {
+                Screen::Plan => Screen::Jog,
+                Screen::Jog => Screen::Plan,
+            }
+        }
+        _ if session.screen == Screen::Jog => {
+            if let Some(action) = jog::action_for_key(&key)
+                && action != jog::Action::Quit
+            {
+                session.jog = jog::update(session.jog.clone(), action);
+            }
+        }
+        KeyCode::Tab | KeyCode::BackTab => {
+            let panels = session.panels();
+            let at = panels.iter().position(|p| *p == session.panel).unwrap_or(0);
+            let n = panels.len();
+            let next = if key.code == KeyCode::Tab {
+                (at + 1) % n
+            } else {
+                (at + n - 1) % n
+            };
+            session.panel = panels[next];
+            session.row = 0;
+            session.col = 0;
+        }
+        KeyCode::Up | KeyCode::Char('k') => session.row = session.row.saturating_sub(1),
+        KeyCode::Down | KeyCode::Char('j') => session.row += 1,
+        KeyCode::Left | KeyCode::Char('h') => session.col = session.col.saturating_sub(1),
+        KeyCode::Right | KeyCode::Char('l') => session.col += 1,
+        KeyCode::Enter => start_edit(session, robot),
+        KeyCode::Char('u') => {
+            if session.document.undo(robot) {
+                session.replan = true;
+                session.say("undone", false);
+            } else {
+                session.say("nothing to undo", false);
+            }
+        }
+        KeyCode::Char('s') => save(session),
+        KeyCode::Char('e') => export(session, robot),
+        KeyCode::Char('a')
+        | KeyCode::Char('d')
+        | KeyCode::Char('c')
+        | KeyCode::Char('K')
+        | KeyCode::Char('J')
+            if session.panel == Panel::Waypoints =>
+        {
+            waypoint_key(session, key.code, robot);
+        }
+        KeyCode::Char(c @ '1'..='8') => {
+            let i = usize::from(c as u8 - b'1');
+            session.plot = Plot::ALL[i];
+        }
+        KeyCode::Char(c @ (',' | '.' | '<' | '>')) => {
+            let duration = session.view.as_ref().map_or(0.0, |v| v.duration);
+            let step = duration / if matches!(c, '<' | '>') { 10.0 } else { 100.0 };
+            let sign = if matches!(c, ',' | '<') { -1.0 } else { 1.0 };
+            session.cursor = (session.cursor + sign * step).clamp(0.0, duration);
+        }
+        KeyCode::Esc => session.message = None,
+        _ => {}
+    }
+    clamp_selection(session, robot);
+}
+
+/// Keep the selection on a row and column that exist.
+fn clamp_selection(session: &mut Session, robot: &RuntimeRobot) {
+    if !session.panels().contains(&session.panel) {
+        session.panel = Panel::Waypoints;
+    }
+    let rows = session.table_rows(robot);
+    session.row = session.row.min(rows.len().saturating_sub(1));
+    let cols = rows.get(session.row).map_or(0, Vec::len);
+    session.col = session.col.min(cols.saturating_sub(1));
+}
+
+fn request_quit(session: &mut Session) {
+    if session.document.is_dirty() {
+        session.overlay = Overlay::ConfirmQuit;
+    } else {
+        session.quit = true;
+    }
+}
+
+fn save(session: &mut Session) {
+    if session.document.path().is_none() {
+        session.overlay = Overlay::SaveAs {
+            buffer: String::from("job.toml"),
+        };
+        return;
+    }
+    match session.document.save() {
+        Ok(path) => session.say(format!("saved {}", path.display()), false),
+        Err(e) => session.say(e, true),
+    }
+}
+
+/// Export the CSV and its events next to the job file (`JOB.csv`, `JOB.events.csv`).
+fn export(session: &mut Session, robot: &RuntimeRobot) {
+    let Some(job_file) = session.document.path().map(std::path::Path::to_path_buf) else {
+        session.say(
+            "save the job first (s): the CSV is written next to it",
+            true,
+        );
+        return;
+    };
+    let output = job_file.with_extension("csv");
+    match crate::plan::export(session.document.job(), robot, &job_file, &output) {
+        Ok(text) => session.say(text, false),
+        Err(e) => session.say(format!("export failed: {e}"), true),
+    }
+}
+
+fn start_edit(session: &mut Session, robot: &RuntimeRobot) {
+    let Some(field) = session.selected(robot) else {
+        return;
+    };
+    if let Some(choices) = JobDocument::choices(&field.cell) {
+        // A choice: the next one.
+        let at = choices.iter().position(|c| *c == field.value.trim());
+        let next = choices[at.map_or(0, |i| (i + 1) % choices.len())];
+        apply(session, &field.cell, next, robot);
+        return;
+    }
+    session.edit = Some(Edit {
+        cell: field.cell,
+        buffer: field
+            .value
+            .trim()
+            .trim_start_matches("(robot)")
+            .trim()
+            .to_string(),
+    });
+}
+
+fn edit_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
+    let Some(edit) = session.edit.as_mut() else {
+        return;
+    };
+    match key.code {
+        KeyCode::Esc => {
+            session.edit = None;
+            session.say("edit cancelled", false);
+        }
+        _ if ctrl(&key, 'c') => session.edit = None,
+        KeyCode::Enter => {
+            let (cell, text) = (edit.cell.clone(), edit.buffer.clone());
+            if apply(session, &cell, &text, robot) {
+                session.edit = None;
+            }
+        }
+        KeyCode::Backspace => {
+            edit.buffer.pop();
+        }
+        KeyCode::Char(c) if !key.modifiers.contains(KeyModifiers::CONTROL) => edit.buffer.push(c),
+        _ => {}
+    }
+}
+
+/// Set `cell` to `text`: `true` when the document took it (a re-plan follows); else the
+/// refusal is said and the previous value kept.
+fn apply(
+    session: &mut Session,
+    cell: &super::document::Cell,
+    text: &str,
+    robot: &RuntimeRobot,
+) -> bool {
+    match session.document.set(cell, text, robot) {
+        Ok(()) => {
+            session.replan = true;
+            session.message = None;
+            true
+        }
+        Err(e) => {
+            session.say(format!("refused: {e}"), true);
+            false
+        }
+    }
+}
+
+fn waypoint_key(session: &mut Session, code: KeyCode, robot: &RuntimeRobot) {
+    let i = session.row;
+    let doc = &mut session.document;
+    let result = match code {
+        KeyCode::Char('a') => doc.add_waypoint(Some(i), robot),
+        KeyCode::Char('d') => doc.delete_waypoint(i, robot).map(|()| i),
+        KeyCode::Char('c') => doc.duplicate_waypoint(i, robot),
+        KeyCode::Char('K') => doc.move_waypoint(i, true, robot),
+        KeyCode::Char('J') => doc.move_waypoint(i, false, robot),
+        _ => return,
+    };
+    match result {
+        Ok(row) => {
+            session.row = row;
+            session.replan = true;
+            session.message = None;
+        }
+        Err(e) => session.say(format!("refused: {e}"), true),
+    }
+}

@@ -1,0 +1,328 @@
+//! The session → widgets (the view of state / update / view): the editing panel on the left,
+//! the plot and the constraint margins on the right, the message, status and key lines at the
+//! bottom, overlays on top. Usable in 80×24; larger terminals get a wider table and taller
+//! plots. Nothing here changes the session.
+
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Flex, Layout, Rect};
+use ratatui::style::{Color, Modifier, Style, Stylize};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Clear, Paragraph, Row, Table, Tabs, Wrap};
+use trajgen::RuntimeRobot;
+
+use super::plot;
+use super::session::{Overlay, Panel, Plot, Screen, Session};
+use crate::eval::Evaluation;
+
+/// The key help, one `(keys, what)` per line.
+pub const KEYS: [(&str, &str); 17] = [
+    ("Tab / Shift-Tab", "next / previous panel"),
+    ("arrows, h j k l", "move the selection"),
+    (
+        "Enter",
+        "edit the cell (a choice: the next one); Enter applies",
+    ),
+    ("Esc", "cancel an edit, close this help"),
+    ("a  d  c", "add / delete / duplicate a waypoint"),
+    ("K  J", "move the waypoint up / down"),
+    ("u  Ctrl-R", "undo / redo"),
+    ("s", "save the job (comments kept)"),
+    ("e", "export the CSV and events next to the job"),
+    ("1 2 3 4", "plot q, q̇, q̈, q⃛ against time"),
+    ("5 6", "plot the tool speed, ṡ(s) (pcm)"),
+    ("7 8", "the tool path from above, from the side"),
+    (", .  < >", "move the time cursor (small, big steps)"),
+    ("v", "joint jog view and back"),
+    ("?", "this help"),
+    ("q  Ctrl-C", "quit (asks first with unsaved changes)"),
+    (
+        "",
+        "re-planned after every edit; the status line shows progress",
+    ),
+];
+
+/// Draw the session.
+pub fn draw(frame: &mut Frame, session: &Session, robot: &RuntimeRobot, evaluation: &Evaluation) {
+    let area = frame.area();
+    if session.screen == Screen::Jog {
+        let [jog, keys] =
+            Layout::vertical([Constraint::Fill(1), Constraint::Length(1)]).areas(area);
+        super::view::draw_in(frame, jog, &session.jog, evaluation);
+        frame.render_widget(
+            Line::from("v: back to the job   ?: keys   q: quit").dim(),
+            keys,
+        );
+        draw_overlay(frame, session);
+        return;
+    }
+    let [title, main, message, status, keys] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Fill(1),
+        Constraint::Length(1),
+        Constraint::Length(1),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    frame.render_widget(title_line(session), title);
+    let left_width = (area.width / 2).max(40.min(area.width));
+    let [left, right] =
+        Layout::horizontal([Constraint::Length(left_width), Constraint::Fill(1)]).areas(main);
+    draw_panel(frame, left, session, robot);
+    let margin_height = session
+        .view
+        .as_ref()
+        .map_or(3, |v| {
+            u16::try_from(v.margins.len())
+                .unwrap_or(u16::MAX)
+                .saturating_add(2)
+        })
+        .min(right.height / 2);
+    let [plot_area, margins] =
+        Layout::vertical([Constraint::Fill(1), Constraint::Length(margin_height)]).areas(right);
+    draw_plot(frame, plot_area, session);
+    match &session.view {
+        Some(view) => frame.render_widget(plot::margins(view), margins),
+        None => frame.render_widget(Block::bordered().title("margins"), margins),
+    }
+    frame.render_widget(message_line(session), message);
+    frame.render_widget(
+        plot::status_line(session.view.as_ref(), session.progress, session.clock_ms),
+        status,
+    );
+    frame.render_widget(
+        Line::from("?: keys  Tab: panel  Enter: edit  u: undo  s: save  1-8: plot  q: quit").dim(),
+        keys,
+    );
+    draw_overlay(frame, session);
+}
+
+fn title_line(session: &Session) -> Line<'static> {
+    let job = session.document.path().map_or_else(
+        || "(new job, not saved)".to_string(),
+        |p| p.display().to_string(),
+    );
+    let dirty = if session.document.is_dirty() {
+        " [modified]"
+    } else {
+        ""
+    };
+    Line::from(vec![
+        Span::styled(
+            format!("trajtui — {}", session.robot_name),
+            Style::new().add_modifier(Modifier::BOLD),
+        ),
+        Span::raw(format!("  {job}{dirty}")),
+    ])
+}
+
+fn message_line(session: &Session) -> Line<'static> {
+    if let Some(m) = &session.message {
+        return if m.error {
+            Line::from(format!("✗ {}", m.text)).fg(Color::Red)
+        } else {
+            Line::from(m.text.clone())
+        };
+    }
+    if let Some(e) = &session.plan_error {
+        return Line::from(format!("✗ plan: {e}")).fg(Color::Red);
+    }
+    if let Some(n) = session.view.as_ref().and_then(|v| v.notes.first()) {
+        return Line::from(format!("note: {n}")).dim();
+    }
+    Line::default()
+}
+
+/// The tabs and the table of the focused panel.
+fn draw_panel(frame: &mut Frame, area: Rect, session: &Session, robot: &RuntimeRobot) {
+    let [tabs, table] = Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(area);
+    let panels = session.panels();
+    let selected = panels.iter().position(|p| *p == session.panel).unwrap_or(0);
+    frame.render_widget(
+        Tabs::new(panels.iter().map(|p| p.title()))
+            .select(selected)
+            .highlight_style(Style::new().add_modifier(Modifier::BOLD | Modifier::REVERSED)),
+        tabs,
+    );
+    let rows = session.table_rows(robot);
+    let header: Vec<String> = match session.panel {
+        Panel::Waypoints => session.document.waypoint_header(robot),
+        _ => vec!["".into(), "value".into()],
+    };
+    let columns = header.len().max(1);
+    let body: Vec<Row> = rows
+        .iter()
+        .enumerate()
+        .map(|(r, fields)| {
+            let mut cells: Vec<ratatui::widgets::Cell> = Vec::with_capacity(columns);
+            match session.panel {
+                Panel::Waypoints => cells.push(format!("{r}").into()),
+                _ => cells.push(
+                    fields
+                        .first()
+                        .map(|f| f.label.clone())
+                        .unwrap_or_default()
+                        .into(),
+                ),
+            }
+            for (c, field) in fields.iter().enumerate() {
+                let col = if session.panel == Panel::Waypoints {
+                    c
+                } else {
+                    0
+                };
+                let here = r == session.row && col == session.col;
+                let editing = here && session.edit.is_some();
+                // "(default) normal" reads as the value, dimmed.
+                let (value, default) = match field.value.strip_prefix("(default) ") {
+                    Some(v) => (v.to_string(), true),
+                    None => (field.value.clone(), false),
+                };
+                let text = match (&session.edit, editing) {
+                    (Some(edit), true) => format!("{}▏", edit.buffer),
+                    _ => match &field.note {
+                        Some(note) => format!("{value} ({note})"),
+                        None => value,
+                    },
+                };
+                let mut style = Style::new();
+                if default {
+                    style = style.add_modifier(Modifier::DIM);
+                }
+                if field.note.is_some() {
+                    style = style.fg(Color::Yellow);
+                }
+                if here {
+                    style = style.add_modifier(Modifier::REVERSED);
+                }
+                if editing {
+                    style = Style::new().fg(Color::Yellow).add_modifier(Modifier::BOLD);
+                }
+                cells.push(ratatui::widgets::Cell::from(text).style(style));
+            }
+            Row::new(cells)
+        })
+        .collect();
+    let widths: Vec<Constraint> = match session.panel {
+        // "#", the target kind (position / cylindrical / joints, shown by its first letters),
+        // the numbers, then blend, transition and events.
+        Panel::Waypoints => header
+            .iter()
+            .enumerate()
+            .map(|(i, h)| match (i, h.as_str()) {
+                (0, _) => Constraint::Length(2),
+                (1, _) => Constraint::Length(4),
+                (_, "transition") => Constraint::Length(7),
+                (_, "events") => Constraint::Fill(1),
+                _ => Constraint::Min(6),
+            })
+            .collect(),
+        _ => vec![Constraint::Percentage(55), Constraint::Percentage(45)],
+    };
+    let header_row = Row::new(header).style(Style::new().add_modifier(Modifier::BOLD));
+    frame.render_widget(
+        Table::new(body, widths)
+            .header(header_row)
+            .column_spacing(1)
+            .block(Block::bordered().title(session.panel.title())),
+        table,
+    );
+}
+
+/// The plot chosen with `1`–`8`.
+fn draw_plot(frame: &mut Frame, area: Rect, session: &Session) {
+    let Some(view) = &session.view else {
+        let text = if session.progress.is_some() {
+            "planning…"
+        } else {
+            "no plan yet"
+        };
+        frame.render_widget(
+            Paragraph::new(text).block(Block::bordered().title(session.plot.name())),
+            area,
+        );
+        return;
+    };
+    let cursor = Some(session.cursor);
+    match session.plot {
+        Plot::TopView | Plot::SideView => frame.render_widget(
+            plot::path_canvas(view, session.plot == Plot::TopView, cursor, area),
+            area,
+        ),
+        p => {
+            let quantity = match p {
+                Plot::Position => plot::Quantity::Position,
+                Plot::Velocity => plot::Quantity::Velocity,
+                Plot::Acceleration => plot::Quantity::Acceleration,
+                Plot::Jerk => plot::Quantity::Jerk,
+                Plot::TaskSpeed => plot::Quantity::TaskSpeed,
+                _ => plot::Quantity::PathSpeed,
+            };
+            let mut lines = Vec::new();
+            frame.render_widget(
+                plot::profile_chart(view, quantity, cursor, &mut lines),
+                area,
+            );
+        }
+    }
+}
+
+/// A box of `width` × `height` in the middle of `area`.
+fn centred(area: Rect, width: u16, height: u16) -> Rect {
+    let [v] = Layout::vertical([Constraint::Length(height.min(area.height))])
+        .flex(Flex::Center)
+        .areas(area);
+    let [h] = Layout::horizontal([Constraint::Length(width.min(area.width))])
+        .flex(Flex::Center)
+        .areas(v);
+    h
+}
+
+fn draw_overlay(frame: &mut Frame, session: &Session) {
+    let area = frame.area();
+    match &session.overlay {
+        Overlay::None => {}
+        Overlay::Help => {
+            let lines: Vec<Line> = KEYS
+                .iter()
+                .map(|(k, what)| {
+                    Line::from(vec![
+                        Span::styled(
+                            format!("{k:>16}  "),
+                            Style::new().add_modifier(Modifier::BOLD),
+                        ),
+                        Span::raw(*what),
+                    ])
+                })
+                .collect();
+            let height = u16::try_from(lines.len())
+                .unwrap_or(u16::MAX)
+                .saturating_add(2);
+            let boxed = centred(area, 76, height);
+            frame.render_widget(Clear, boxed);
+            frame.render_widget(
+                Paragraph::new(lines)
+                    .block(Block::bordered().title("keys (Esc closes)"))
+                    .wrap(Wrap { trim: false }),
+                boxed,
+            );
+        }
+        Overlay::ConfirmQuit => {
+            let boxed = centred(area, 60, 3);
+            frame.render_widget(Clear, boxed);
+            frame.render_widget(
+                Paragraph::new("unsaved changes — y: quit  s: save and quit  n: stay")
+                    .block(Block::bordered().title("quit?")),
+                boxed,
+            );
+        }
+        Overlay::SaveAs { buffer } => {
+            let boxed = centred(area, 64, 3);
+            frame.render_widget(Clear, boxed);
+            frame.render_widget(
+                Paragraph::new(format!("{buffer}▏"))
+                    .block(Block::bordered().title("save as (Enter saves, Esc cancels)")),
+                boxed,
+            );
+        }
+    }
+}

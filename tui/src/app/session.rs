@@ -1,0 +1,258 @@
+//! The state of the interactive session on a job: the job being edited, what the user is
+//! looking at, and the newest plan the worker delivered. Nothing here plans or draws.
+
+use std::path::PathBuf;
+
+use trajgen::io::job::PlannerKind;
+use trajgen::plan::Progress;
+
+use super::document::{Cell, Field, JobDocument};
+use super::state::State;
+use super::worker::PlanView;
+
+/// The editing panels, in `Tab` order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Panel {
+    /// The waypoint table.
+    Waypoints,
+    /// `[path]` of a pcm job.
+    Path,
+    /// Joint and Cartesian limits.
+    Limits,
+    /// Planner, space, sample rate, knots.
+    Planner,
+}
+
+impl Panel {
+    /// Every panel in `Tab` order.
+    pub const ALL: [Panel; 4] = [Panel::Waypoints, Panel::Path, Panel::Limits, Panel::Planner];
+
+    /// Its title.
+    pub fn title(self) -> &'static str {
+        match self {
+            Panel::Waypoints => "waypoints",
+            Panel::Path => "path",
+            Panel::Limits => "limits",
+            Panel::Planner => "planner",
+        }
+    }
+}
+
+/// What the plot area shows (keys `1`–`8`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plot {
+    /// Joint positions against time.
+    Position,
+    /// Joint velocities.
+    Velocity,
+    /// Joint accelerations.
+    Acceleration,
+    /// Joint jerks.
+    Jerk,
+    /// The tool's speed.
+    TaskSpeed,
+    /// PCM: ṡ(s) under the maximum velocity curve.
+    PathSpeed,
+    /// The tool path seen from above (x–y).
+    TopView,
+    /// The tool path seen from the side (x–z).
+    SideView,
+}
+
+impl Plot {
+    /// Every plot, in key order (`1` is the first).
+    pub const ALL: [Plot; 8] = [
+        Plot::Position,
+        Plot::Velocity,
+        Plot::Acceleration,
+        Plot::Jerk,
+        Plot::TaskSpeed,
+        Plot::PathSpeed,
+        Plot::TopView,
+        Plot::SideView,
+    ];
+
+    /// Its name in the key help.
+    pub fn name(self) -> &'static str {
+        match self {
+            Plot::Position => "q",
+            Plot::Velocity => "q̇",
+            Plot::Acceleration => "q̈",
+            Plot::Jerk => "q⃛",
+            Plot::TaskSpeed => "tool speed",
+            Plot::PathSpeed => "ṡ(s)",
+            Plot::TopView => "top view",
+            Plot::SideView => "side view",
+        }
+    }
+}
+
+/// Which screen is shown (`v` switches).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Screen {
+    /// The job: panels, plots, margins.
+    Plan,
+    /// The joint jog view: kinematics at jogged joints.
+    Jog,
+}
+
+/// A window over the screen.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Overlay {
+    /// Nothing.
+    None,
+    /// The key help (`?`).
+    Help,
+    /// Quit with unsaved changes: `y` quits, `s` saves first, `n` / Esc stays.
+    ConfirmQuit,
+    /// The file name to save a job that has none yet.
+    SaveAs {
+        /// What is typed.
+        buffer: String,
+    },
+}
+
+/// A cell being edited.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Edit {
+    /// The cell.
+    pub cell: Cell,
+    /// The text typed so far (starts as the cell's value).
+    pub buffer: String,
+}
+
+/// A message under the panels: what happened last.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Message {
+    /// The text.
+    pub text: String,
+    /// Whether it reports a refusal or a failure.
+    pub error: bool,
+}
+
+/// The interactive session on a job.
+#[derive(Debug)]
+pub struct Session {
+    /// The robot's name.
+    pub robot_name: String,
+    /// The robot file.
+    pub robot_file: PathBuf,
+    /// The job being edited.
+    pub document: JobDocument,
+    /// The newest plan delivered, if any.
+    pub view: Option<PlanView>,
+    /// The newest planning error (the plan of the current job failed), if any.
+    pub plan_error: Option<String>,
+    /// Progress of the plan running, if one is.
+    pub progress: Option<Progress>,
+    /// The focused panel.
+    pub panel: Panel,
+    /// The selected row of the focused panel.
+    pub row: usize,
+    /// The selected column (waypoint table).
+    pub col: usize,
+    /// The cell being edited, if any.
+    pub edit: Option<Edit>,
+    /// The last message.
+    pub message: Option<Message>,
+    /// The window over the screen.
+    pub overlay: Overlay,
+    /// The plot shown.
+    pub plot: Plot,
+    /// The time cursor (s).
+    pub cursor: f64,
+    /// The screen shown.
+    pub screen: Screen,
+    /// The joint jog view's state.
+    pub jog: State,
+    /// The job changed: plan it again.
+    pub replan: bool,
+    /// The session should end.
+    pub quit: bool,
+    /// A fixed compute time for the status line (tests), instead of the plan's.
+    pub clock_ms: Option<f64>,
+}
+
+impl Session {
+    /// A session on `document` for the robot `robot_name` read from `robot_file`, with the
+    /// jog view `jog`; the first plan is requested.
+    pub fn new(
+        robot_name: String,
+        robot_file: PathBuf,
+        document: JobDocument,
+        jog: State,
+    ) -> Session {
+        Session {
+            robot_name,
+            robot_file,
+            document,
+            view: None,
+            plan_error: None,
+            progress: None,
+            panel: Panel::Waypoints,
+            row: 0,
+            col: 0,
+            edit: None,
+            message: None,
+            overlay: Overlay::None,
+            plot: Plot::Velocity,
+            cursor: 0.0,
+            screen: Screen::Plan,
+            jog,
+            replan: true,
+            quit: false,
+            clock_ms: None,
+        }
+    }
+
+    /// The panels this job has (`path` only for pcm).
+    pub fn panels(&self) -> Vec<Panel> {
+        Panel::ALL
+            .into_iter()
+            .filter(|p| *p != Panel::Path || self.document.job().planner == PlannerKind::Pcm)
+            .collect()
+    }
+
+    /// The fields of a list panel (path, limits, planner); the waypoint table has rows of
+    /// fields instead ([`Session::table_rows`]).
+    pub fn fields(&self, panel: Panel, robot: &trajgen::RuntimeRobot) -> Vec<Field> {
+        match panel {
+            Panel::Waypoints => Vec::new(),
+            Panel::Path => self.document.path_fields(),
+            Panel::Limits => self.document.limit_fields(robot),
+            Panel::Planner => self.document.planner_fields(),
+        }
+    }
+
+    /// The rows of the focused panel as fields: the waypoint table's rows, or one field per row.
+    pub fn table_rows(&self, robot: &trajgen::RuntimeRobot) -> Vec<Vec<Field>> {
+        match self.panel {
+            Panel::Waypoints => self.document.waypoint_rows(robot),
+            panel => self
+                .fields(panel, robot)
+                .into_iter()
+                .map(|f| vec![f])
+                .collect(),
+        }
+    }
+
+    /// The selected field, if the selection is on one.
+    pub fn selected(&self, robot: &trajgen::RuntimeRobot) -> Option<Field> {
+        let rows = self.table_rows(robot);
+        let row = rows.get(self.row)?;
+        let col = if self.panel == Panel::Waypoints {
+            self.col
+        } else {
+            0
+        };
+        row.get(col).cloned()
+    }
+
+    /// Say `text` (an error when `error`).
+    pub fn say(&mut self, text: impl Into<String>, error: bool) {
+        self.message = Some(Message {
+            text: text.into(),
+            error,
+        });
+    }
+}

@@ -1,0 +1,322 @@
+//! The interactive session without a terminal: key events drive `input::handle_key` and the
+//! tests assert on the session's state; the main screens render through ratatui's
+//! `TestBackend` into insta snapshots (compute times fixed by `Session::clock_ms`, the
+//! checkout's folder filtered out); random key sequences at sizes down to 20×5 never panic.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use proptest::prelude::*;
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use trajgen::plan::{PlanOptions, plan};
+use trajgen::{LoadOptions, RuntimeRobot};
+use trajtui::app::session::{Overlay, Panel, Session};
+use trajtui::app::worker::PlanView;
+use trajtui::app::{input, open_session, screen};
+use trajtui::eval::Evaluation;
+
+fn robots() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots")
+}
+
+/// A copy of the Scorbot and its default job in a fresh folder (edits never touch the
+/// checkout).
+fn scorbot_copy(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("trajtui-session-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(std::fs::create_dir_all(dir.join("jobs")).is_ok());
+    for file in ["scorbot.toml", "jobs/pick-and-place.toml"] {
+        assert!(std::fs::copy(robots().join(file), dir.join(file)).is_ok());
+    }
+    dir
+}
+
+fn load(robot_file: &Path) -> RuntimeRobot {
+    match RuntimeRobot::from_file(robot_file, &LoadOptions::default()) {
+        Ok(r) => r,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// A session on the Scorbot copy in `dir`, with its first plan delivered.
+fn session(dir: &Path) -> (Session, RuntimeRobot) {
+    let robot_file = dir.join("scorbot.toml");
+    let robot = load(&robot_file);
+    let mut s = match open_session(None, &robot_file, &robot) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    };
+    deliver(&mut s, &robot);
+    s.clock_ms = Some(12.5);
+    (s, robot)
+}
+
+/// Plan the session's job now (what the worker does) and show it.
+fn deliver(s: &mut Session, robot: &RuntimeRobot) {
+    let job = s.document.job().clone();
+    match plan(&job, robot, &PlanOptions::default()) {
+        Ok(p) => {
+            s.view = Some(PlanView::from_plan(&p, &job, robot, 1200));
+            s.plan_error = None;
+        }
+        Err(e) => s.plan_error = Some(e.to_string()),
+    }
+    s.replan = false;
+}
+
+fn key(code: KeyCode) -> KeyEvent {
+    KeyEvent::new(code, KeyModifiers::NONE)
+}
+
+fn press(s: &mut Session, robot: &RuntimeRobot, codes: &[KeyCode]) {
+    for c in codes {
+        input::handle_key(s, key(*c), robot);
+    }
+}
+
+fn typed(s: &mut Session, robot: &RuntimeRobot, text: &str) {
+    for c in text.chars() {
+        input::handle_key(s, key(KeyCode::Char(c)), robot);
+    }
+}
+
+/// Select waypoint 1's blend cell (target kind, x, y, z, blend) and open it for editing,
+/// cleared.
+fn edit_blend(s: &mut Session, robot: &RuntimeRobot) {
+    press(
+        s,
+        robot,
+        &[
+            KeyCode::Down,
+            KeyCode::Right,
+            KeyCode::Right,
+            KeyCode::Right,
+            KeyCode::Right,
+            KeyCode::Enter,
+        ],
+    );
+    assert!(s.edit.is_some(), "no edit opened");
+    press(s, robot, &[KeyCode::Backspace; 12]);
+}
+
+fn render(s: &Session, robot: &RuntimeRobot, width: u16, height: u16) -> String {
+    let backend = TestBackend::new(width, height);
+    let mut terminal = match Terminal::new(backend) {
+        Ok(t) => t,
+        Err(e) => panic!("{e}"),
+    };
+    let evaluation = Evaluation::new(robot, &s.jog.q, 1);
+    if let Err(e) = terminal.draw(|f| screen::draw(f, s, robot, &evaluation)) {
+        panic!("{e}");
+    }
+    let buffer = terminal.backend().buffer().clone();
+    let mut text = String::new();
+    for y in 0..buffer.area.height {
+        for x in 0..buffer.area.width {
+            text.push_str(buffer[(x, y)].symbol());
+        }
+        text.push('\n');
+    }
+    text
+}
+
+/// The screen text with the temporary folder `dir` written as `[dir]` (its name holds the
+/// process id), then snapshotted.
+macro_rules! snapshot {
+    ($name:expr, $text:expr, $dir:expr) => {
+        let text: String = $text;
+        let dir = $dir.display().to_string();
+        // Lines without their trailing blanks: the folder's length (the process id) moves
+        // the end of the title line.
+        let shown: Vec<String> = text
+            .replace(&dir, "[dir]")
+            .lines()
+            .map(|l| l.trim_end().to_string())
+            .collect();
+        insta::assert_snapshot!($name, shown.join("\n"));
+    };
+}
+
+#[test]
+fn a_robot_file_opens_its_default_job_and_plans_it() {
+    let dir = scorbot_copy("open");
+    let (s, robot) = session(&dir);
+    assert_eq!(
+        s.document.path(),
+        Some(dir.join("jobs/pick-and-place.toml").as_path())
+    );
+    let view = s.view.as_ref().map(|v| (v.feasible, v.duration));
+    assert!(
+        matches!(view, Some((true, d)) if (d - 5.767).abs() < 1e-3),
+        "{view:?}"
+    );
+    snapshot!("start_screen", render(&s, &robot, 100, 30), dir);
+}
+
+#[test]
+fn a_blend_radius_edit_changes_the_job_and_asks_for_a_plan() {
+    let dir = scorbot_copy("edit");
+    let (mut s, robot) = session(&dir);
+    edit_blend(&mut s, &robot);
+    typed(&mut s, &robot, "0.05");
+    snapshot!("editing_a_cell", render(&s, &robot, 100, 30), dir);
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert!(s.edit.is_none(), "{:?} {:?}", s.edit, s.message);
+    assert!(s.replan);
+    assert_eq!(s.document.job().waypoints[1].blend, 0.05);
+    assert!(s.document.is_dirty());
+    let before = s.view.as_ref().map(|v| v.duration);
+    deliver(&mut s, &robot);
+    assert_ne!(before, s.view.as_ref().map(|v| v.duration));
+    // Undo and redo.
+    press(&mut s, &robot, &[KeyCode::Char('u')]);
+    assert_eq!(s.document.job().waypoints[1].blend, 0.1);
+    input::handle_key(
+        &mut s,
+        KeyEvent::new(KeyCode::Char('r'), KeyModifiers::CONTROL),
+        &robot,
+    );
+    assert_eq!(s.document.job().waypoints[1].blend, 0.05);
+}
+
+#[test]
+fn an_invalid_entry_is_refused_at_the_cell_and_the_value_kept() {
+    let dir = scorbot_copy("refuse");
+    let (mut s, robot) = session(&dir);
+    let text = s.document.text();
+    edit_blend(&mut s, &robot);
+    typed(&mut s, &robot, "-1");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert!(s.edit.is_some(), "the edit stays open");
+    assert!(
+        s.message
+            .as_ref()
+            .is_some_and(|m| m.error && m.text.contains("blend")),
+        "{:?}",
+        s.message
+    );
+    assert_eq!(s.document.text(), text);
+    assert_eq!(s.document.job().waypoints[1].blend, 0.1);
+    snapshot!("invalid_entry_refused", render(&s, &robot, 100, 30), dir);
+    // Esc cancels the edit; it does not quit.
+    press(&mut s, &robot, &[KeyCode::Esc]);
+    assert!(s.edit.is_none() && !s.quit);
+}
+
+#[test]
+fn quitting_with_unsaved_changes_asks_first() {
+    let dir = scorbot_copy("quit");
+    let (mut s, robot) = session(&dir);
+    press(&mut s, &robot, &[KeyCode::Char('q')]);
+    assert!(s.quit, "nothing to save: quits at once");
+    let (mut s, robot) = session(&dir);
+    edit_blend(&mut s, &robot);
+    typed(&mut s, &robot, "0.03");
+    press(&mut s, &robot, &[KeyCode::Enter, KeyCode::Char('q')]);
+    assert_eq!(s.overlay, Overlay::ConfirmQuit);
+    assert!(!s.quit);
+    press(&mut s, &robot, &[KeyCode::Char('n')]);
+    assert_eq!(s.overlay, Overlay::None);
+    press(&mut s, &robot, &[KeyCode::Char('q'), KeyCode::Char('s')]);
+    assert!(s.quit, "saved and quit");
+    let saved = std::fs::read_to_string(dir.join("jobs/pick-and-place.toml")).unwrap_or_default();
+    assert!(
+        saved.contains("blend = 0.03") && saved.contains("# pick location"),
+        "{saved}"
+    );
+}
+
+#[test]
+fn tab_moves_between_panels_and_the_help_overlay_opens_and_closes() {
+    let dir = scorbot_copy("tabs");
+    let (mut s, robot) = session(&dir);
+    assert_eq!(
+        s.panels(),
+        vec![Panel::Waypoints, Panel::Limits, Panel::Planner]
+    );
+    press(&mut s, &robot, &[KeyCode::Tab]);
+    assert_eq!(s.panel, Panel::Limits);
+    press(&mut s, &robot, &[KeyCode::BackTab, KeyCode::BackTab]);
+    assert_eq!(s.panel, Panel::Planner);
+    press(&mut s, &robot, &[KeyCode::Char('?')]);
+    assert_eq!(s.overlay, Overlay::Help);
+    snapshot!("help_overlay", render(&s, &robot, 100, 30), dir);
+    press(&mut s, &robot, &[KeyCode::Esc]);
+    assert_eq!(s.overlay, Overlay::None);
+    assert!(!s.quit);
+}
+
+#[test]
+fn a_plan_in_progress_and_a_violated_margin_show_on_screen() {
+    let dir = scorbot_copy("progress");
+    let (mut s, robot) = session(&dir);
+    let view = s.view.take();
+    s.progress = Some(trajgen::plan::Progress {
+        stage: trajgen::plan::Stage::Planning,
+        fraction: 0.4,
+    });
+    snapshot!("plan_in_progress", render(&s, &robot, 100, 30), dir);
+    s.progress = None;
+    s.view = view;
+    if let Some(v) = s.view.as_mut() {
+        v.feasible = false;
+        if let Some(m) = v.margins.first_mut() {
+            m.ratio[1] = Some(1.25);
+            m.violated = true;
+        }
+    }
+    let text = render(&s, &robot, 100, 30);
+    assert!(text.contains('!'), "{text}");
+    snapshot!("violated_margin", text, dir);
+}
+
+/// The robot and one plan view, shared by the property test's cases.
+fn view_once() -> &'static (Option<PlanView>, RuntimeRobot) {
+    static ONCE: OnceLock<(Option<PlanView>, RuntimeRobot)> = OnceLock::new();
+    ONCE.get_or_init(|| {
+        let (s, robot) = session(&scorbot_copy("prop"));
+        (s.view, robot)
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
+    #[test]
+    fn no_key_sequence_panics(
+        codes in proptest::collection::vec(0usize..40, 0..60),
+        width in 20u16..140,
+        height in 5u16..50,
+    ) {
+        let (template, robot) = view_once();
+        let dir = scorbot_copy(&format!("p{}", codes.len()));
+        let robot_file = dir.join("scorbot.toml");
+        let mut s = match open_session(None, &robot_file, robot) {
+            Ok(s) => s,
+            Err(e) => panic!("{e}"),
+        };
+        s.view = template.clone();
+        s.clock_ms = Some(1.0);
+        const KEYS: [KeyCode; 40] = [
+            KeyCode::Up, KeyCode::Down, KeyCode::Left, KeyCode::Right, KeyCode::Enter,
+            KeyCode::Esc, KeyCode::Tab, KeyCode::BackTab, KeyCode::Backspace,
+            KeyCode::Char('a'), KeyCode::Char('d'), KeyCode::Char('c'), KeyCode::Char('K'),
+            KeyCode::Char('J'), KeyCode::Char('u'), KeyCode::Char('?'), KeyCode::Char('v'),
+            KeyCode::Char('1'), KeyCode::Char('2'), KeyCode::Char('3'), KeyCode::Char('4'),
+            KeyCode::Char('5'), KeyCode::Char('6'), KeyCode::Char('7'), KeyCode::Char('8'),
+            KeyCode::Char(','), KeyCode::Char('.'), KeyCode::Char('<'), KeyCode::Char('>'),
+            KeyCode::Char('0'), KeyCode::Char('-'), KeyCode::Char('9'), KeyCode::Char('x'),
+            KeyCode::Char('h'), KeyCode::Char('j'), KeyCode::Char('k'), KeyCode::Char('l'),
+            KeyCode::Char('n'), KeyCode::Char('x'), KeyCode::Char(' '),
+        ];
+        for c in codes {
+            input::handle_key(&mut s, key(KEYS[c]), robot);
+            if s.quit {
+                break;
+            }
+            let _ = render(&s, robot, width, height);
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -1,0 +1,143 @@
+//! A scripted session in a real terminal: tmux runs `trajtui` on a temporary copy of
+//! `robots/scorbot.toml` and its default job (the pick and place), changes a blend radius,
+//! sees the motion time change on the screen, saves, quits, and the saved file keeps its
+//! comments. `.ci/run` installs tmux when it is missing; without tmux this test fails (it
+//! never passes by doing nothing).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::thread::sleep;
+use std::time::{Duration, Instant};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn tmux(args: &[&str]) -> String {
+    match Command::new("tmux").args(args).output() {
+        Ok(o) => String::from_utf8_lossy(&o.stdout).into_owned(),
+        Err(e) => panic!("tmux is needed for this test (.ci/run installs it): {e}"),
+    }
+}
+
+/// The screen as text.
+fn screen(session: &str) -> String {
+    tmux(&["capture-pane", "-p", "-t", session])
+}
+
+/// The motion time on the status line ("… 5.767 s …" after the planner's name).
+fn motion_time(text: &str) -> Option<f64> {
+    let line = text
+        .lines()
+        .find(|l| l.contains("lswb") && l.contains(" s"))?;
+    let after = &line[line.find("lswb")?..];
+    after
+        .split_whitespace()
+        .zip(after.split_whitespace().skip(1))
+        .find(|(_, unit)| *unit == "s" || unit.starts_with("s,") || unit.starts_with("s "))
+        .and_then(|(n, _)| {
+            n.trim_start_matches(|c: char| !c.is_ascii_digit())
+                .parse()
+                .ok()
+        })
+}
+
+/// Wait until `ok` holds for the screen (or fail after `secs`).
+fn wait_for(session: &str, secs: u64, what: &str, ok: impl Fn(&str) -> bool) -> String {
+    let start = Instant::now();
+    loop {
+        let text = screen(session);
+        if ok(&text) {
+            return text;
+        }
+        if start.elapsed() > Duration::from_secs(secs) {
+            let _ = tmux(&["kill-session", "-t", session]);
+            panic!("timed out waiting for {what}; the screen:\n{text}");
+        }
+        sleep(Duration::from_millis(100));
+    }
+}
+
+fn keys(session: &str, keys: &[&str]) {
+    for k in keys {
+        tmux(&["send-keys", "-t", session, k]);
+        sleep(Duration::from_millis(60));
+    }
+}
+
+#[test]
+fn edit_a_blend_radius_watch_the_motion_time_change_save_and_quit() {
+    let dir = std::env::temp_dir().join(format!("trajtui-terminal-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(std::fs::create_dir_all(dir.join("jobs")).is_ok());
+    for file in ["scorbot.toml", "jobs/pick-and-place.toml"] {
+        assert!(std::fs::copy(root().join("robots").join(file), dir.join(file)).is_ok());
+    }
+    let job = dir.join("jobs/pick-and-place.toml");
+    let original = std::fs::read_to_string(&job).unwrap_or_default();
+    let session = format!("trajtui-test-{}", std::process::id());
+    let command = format!(
+        "{} {}",
+        env!("CARGO_BIN_EXE_trajtui"),
+        dir.join("scorbot.toml").display()
+    );
+    tmux(&[
+        "new-session",
+        "-d",
+        "-s",
+        &session,
+        "-x",
+        "120",
+        "-y",
+        "36",
+        &command,
+    ]);
+    let first = wait_for(&session, 60, "the first plan", |t| motion_time(t).is_some());
+    let before = motion_time(&first).unwrap_or(f64::NAN);
+    // Waypoint 1's blend: down one row, right to the blend column (target kind, x, y, z,
+    // blend), edit.
+    keys(
+        &session,
+        &["Down", "Right", "Right", "Right", "Right", "Enter"],
+    );
+    keys(&session, &["BSpace"; 8]);
+    keys(&session, &["0", ".", "0", "2", "Enter"]);
+    let edited = wait_for(&session, 60, "the re-plan", |t| {
+        motion_time(t).is_some_and(|m| (m - before).abs() > 1e-3)
+    });
+    let after = motion_time(&edited).unwrap_or(f64::NAN);
+    assert!(edited.contains("[modified]"), "{edited}");
+    keys(&session, &["s"]);
+    wait_for(&session, 10, "the save", |t| t.contains("saved"));
+    keys(&session, &["q"]);
+    let start = Instant::now();
+    while Command::new("tmux")
+        .args(["has-session", "-t", &session])
+        .status()
+        .is_ok_and(|s| s.success())
+    {
+        assert!(
+            start.elapsed() < Duration::from_secs(10),
+            "trajtui did not quit"
+        );
+        sleep(Duration::from_millis(100));
+    }
+    let saved = std::fs::read_to_string(&job).unwrap_or_default();
+    assert_ne!(saved, original, "nothing saved");
+    // Comments and the other keys kept; the second waypoint's blend is the new value.
+    for line in original.lines().filter(|l| l.trim_start().starts_with('#')) {
+        assert!(saved.contains(line), "comment {line:?} lost:\n{saved}");
+    }
+    let table: toml::Table = match saved.parse() {
+        Ok(t) => t,
+        Err(e) => panic!("{e}\n{saved}"),
+    };
+    let blend = table["waypoints"]
+        .as_array()
+        .and_then(|w| w.get(1))
+        .and_then(|w| w.get("blend"))
+        .and_then(toml::Value::as_float);
+    assert_eq!(blend, Some(0.02), "{saved}");
+    assert!(before.is_finite() && after.is_finite() && before != after);
+    let _ = std::fs::remove_dir_all(&dir);
+}
