@@ -1001,27 +1001,6 @@ mod tests {
     }
 
     #[test]
-    #[ignore = "prints the dashboards for a look: cargo test -p trajtui --lib show -- --ignored --nocapture"]
-    fn show() {
-        for rel in [
-            "robots/jobs/multi-waypoint.toml",
-            "robots/jobs/scorbot-helix.toml",
-            "robots/jobs/pick-and-place.toml",
-        ] {
-            let v = view(rel);
-            let area = Rect::new(0, 0, 120, 40);
-            let mut buf = Buffer::empty(area);
-            render_dashboard(&v, Some(0.4 * v.duration), None, None, area, &mut buf);
-            println!("{}", text(&buf).join("\n"));
-        }
-        let v = violated();
-        let area = Rect::new(0, 0, 100, 5);
-        let mut buf = Buffer::empty(area);
-        margins(&v).render(area, &mut buf);
-        println!("{}", text(&buf).join("\n"));
-    }
-
-    #[test]
     fn bars_fill_in_eighths() {
         assert_eq!(bar(0.0, 4), "    ");
         assert_eq!(bar(1.0, 4), "████");
