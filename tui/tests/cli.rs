@@ -391,7 +391,10 @@ fn a_job_file_shows_its_robot() {
     // The robot, then the job and its plan's summary and verdict.
     assert!(out.contains("tool position"), "{out}");
     assert!(out.contains("planner lswb, 2 waypoints"), "{out}");
-    assert!(out.contains("plan: lswb, duration ") && out.contains("feasible"), "{out}");
+    assert!(
+        out.contains("plan: lswb, duration ") && out.contains("feasible"),
+        "{out}"
+    );
 }
 
 /// A job opened in the session is checked as `trajtui plan` checks it: a job that cannot be

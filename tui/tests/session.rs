@@ -320,3 +320,16 @@ proptest! {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+#[test]
+fn the_start_screen_is_usable_in_80_by_24() {
+    let dir = scorbot_copy("small");
+    let (s, robot) = session(&dir);
+    let text = render(&s, &robot, 80, 24);
+    // The waypoint table keeps every waypoint, the status line its verdict.
+    for row in 0..5 {
+        assert!(text.contains(&format!("│{row} ")), "row {row}:\n{text}");
+    }
+    assert!(text.contains("feasible"), "{text}");
+    snapshot!("start_screen_80x24", text, dir);
+}

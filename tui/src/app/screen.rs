@@ -132,9 +132,40 @@ fn message_line(session: &Session) -> Line<'static> {
     Line::default()
 }
 
-/// The tabs and the table of the focused panel.
+/// The tabs, the table of the focused panel, and below it (where there is room) the state at
+/// the time cursor.
 fn draw_panel(frame: &mut Frame, area: Rect, session: &Session, robot: &RuntimeRobot) {
-    let [tabs, table] = Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(area);
+    let rows = session.table_rows(robot);
+    let state = session
+        .view
+        .as_ref()
+        .map(|v| v.state_text(session.cursor))
+        .unwrap_or_default();
+    let table_height = u16::try_from(rows.len())
+        .unwrap_or(u16::MAX)
+        .saturating_add(3);
+    let state_height = u16::try_from(state.len())
+        .unwrap_or(u16::MAX)
+        .saturating_add(2);
+    // The state only where the table keeps all its rows.
+    let show_state = !state.is_empty() && area.height > 1 + table_height + state_height.min(5);
+    let [tabs, table, cursor] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Fill(1),
+        Constraint::Length(if show_state {
+            state_height.min(area.height.saturating_sub(1 + table_height))
+        } else {
+            0
+        }),
+    ])
+    .areas(area);
+    if show_state {
+        let lines: Vec<Line> = state.into_iter().map(Line::from).collect();
+        frame.render_widget(
+            Paragraph::new(lines).block(Block::bordered().title("at the time cursor (, .)")),
+            cursor,
+        );
+    }
     let panels = session.panels();
     let selected = panels.iter().position(|p| *p == session.panel).unwrap_or(0);
     frame.render_widget(
@@ -143,7 +174,6 @@ fn draw_panel(frame: &mut Frame, area: Rect, session: &Session, robot: &RuntimeR
             .highlight_style(Style::new().add_modifier(Modifier::BOLD | Modifier::REVERSED)),
         tabs,
     );
-    let rows = session.table_rows(robot);
     let header: Vec<String> = match session.panel {
         Panel::Waypoints => session.document.waypoint_header(robot),
         _ => vec!["".into(), "value".into()],
