@@ -333,3 +333,151 @@ fn the_start_screen_is_usable_in_80_by_24() {
     assert!(text.contains("feasible"), "{text}");
     snapshot!("start_screen_80x24", text, dir);
 }
+
+/// A session on a bundled file opened as `trajtui FILE` opens it (nothing is edited).
+fn open_bundled(file: &str) -> (Session, RuntimeRobot) {
+    let path = robots().join(file);
+    let target = match trajtui::app::target::resolve(&path) {
+        Ok(t) => t,
+        Err(e) => panic!("{e}"),
+    };
+    let args = trajtui::cli::RobotArgs {
+        tip: target.tip.clone(),
+        task: None,
+    };
+    let robot = match trajtui::robot::load(&target.robot, &args) {
+        Ok(r) => r,
+        Err(e) => panic!("{e}"),
+    };
+    match open_session(target.job.as_deref(), &target.robot, &robot) {
+        Ok(s) => (s, robot),
+        Err(e) => panic!("{e}"),
+    }
+}
+
+#[test]
+fn a_pcm_job_has_a_path_panel_whose_edits_re_plan() {
+    let dir = std::env::temp_dir().join(format!("trajtui-session-pcm-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(std::fs::create_dir_all(dir.join("jobs")).is_ok());
+    for file in ["scorbot.toml", "jobs/scorbot-helix.toml"] {
+        assert!(std::fs::copy(robots().join(file), dir.join(file)).is_ok());
+    }
+    let robot_file = dir.join("scorbot.toml");
+    let robot = load(&robot_file);
+    let mut s = match open_session(
+        Some(&dir.join("jobs/scorbot-helix.toml")),
+        &robot_file,
+        &robot,
+    ) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    };
+    assert_eq!(
+        s.panels(),
+        vec![Panel::Waypoints, Panel::Path, Panel::Limits, Panel::Planner]
+    );
+    press(&mut s, &robot, &[KeyCode::Tab]);
+    assert_eq!(s.panel, Panel::Path);
+    let fields = s.fields(Panel::Path, &robot);
+    let radius = fields
+        .iter()
+        .position(|f| f.label == "radius")
+        .unwrap_or(usize::MAX);
+    assert!(radius < fields.len(), "{fields:?}");
+    for _ in 0..radius {
+        press(&mut s, &robot, &[KeyCode::Down]);
+    }
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    press(&mut s, &robot, &[KeyCode::Backspace; 12]);
+    typed(&mut s, &robot, "0.3");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert!(s.edit.is_none() && s.replan, "{:?}", s.message);
+    let path = s.document.job().path.clone();
+    assert!(
+        matches!(path.map(|p| p.geometry), Some(trajgen::path::PathGeometry::Helix { radius, .. }) if radius == 0.3)
+    );
+    deliver(&mut s, &robot);
+    let bound = s
+        .view
+        .as_ref()
+        .and_then(|v| v.pcm.as_ref())
+        .map(|p| p.bound);
+    assert!(bound.is_some_and(|b| b > 4.6), "{bound:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_urdf_robot_shows_the_limits_it_lacks() {
+    // A URDF carries no acceleration or jerk limits: the generated job's limits panel says so.
+    let (s, robot) = open_bundled("ur5.urdf");
+    assert!(s.document.path().is_none(), "a generated job");
+    let missing: Vec<String> = s
+        .fields(Panel::Limits, &robot)
+        .into_iter()
+        .filter(|f| f.note.is_some())
+        .map(|f| f.label)
+        .collect();
+    assert!(
+        missing.iter().any(|l| l.contains("acceleration")),
+        "{missing:?}"
+    );
+    assert!(missing.iter().any(|l| l.contains("jerk")), "{missing:?}");
+}
+
+#[test]
+fn export_writes_the_csv_and_events_that_check_accepts() {
+    let dir = scorbot_copy("export");
+    let (mut s, robot) = session(&dir);
+    press(&mut s, &robot, &[KeyCode::Char('e')]);
+    assert!(
+        s.message
+            .as_ref()
+            .is_some_and(|m| !m.error && m.text.contains("exported")),
+        "{:?}",
+        s.message
+    );
+    let csv = dir.join("jobs/pick-and-place.csv");
+    let events =
+        std::fs::read_to_string(dir.join("jobs/pick-and-place.events.csv")).unwrap_or_default();
+    assert!(
+        events.contains("gripper_close") && events.contains("gripper_open"),
+        "{events}"
+    );
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_trajtui"))
+        .args(["check"])
+        .arg(dir.join("scorbot.toml"))
+        .arg(&csv)
+        .arg("--job")
+        .arg(dir.join("jobs/pick-and-place.toml"))
+        .output();
+    assert!(
+        o.is_ok_and(|o| o.status.success()),
+        "check refused the export"
+    );
+}
+
+#[test]
+fn every_bundled_robot_and_job_opens() {
+    for file in [
+        "scorbot.toml",
+        "scorbot.urdf",
+        "xy-stage.toml",
+        "ur5.toml",
+        "ur5.urdf",
+        "planar2r.toml",
+        "iiwa7.toml",
+        "jobs/pick-and-place.toml",
+        "jobs/multi-waypoint.toml",
+        "jobs/scorbot-helix.toml",
+        "jobs/ur5-joint-ptp.toml",
+        "jobs/ur5-pose-line.toml",
+        "jobs/xy-stage-spiral.toml",
+    ] {
+        let (mut s, robot) = open_bundled(file);
+        deliver(&mut s, &robot);
+        assert!(s.plan_error.is_none(), "{file}: {:?}", s.plan_error);
+        let text = render(&s, &robot, 100, 30);
+        assert!(text.contains("feasible"), "{file}:\n{text}");
+    }
+}
