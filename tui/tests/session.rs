@@ -130,10 +130,14 @@ macro_rules! snapshot {
         let dir = $dir.display().to_string();
         // Lines without their trailing blanks: the folder's length (the process id) moves
         // the end of the title line.
+        // The title line ends with the job's path, cut to the width: shown as "[job]".
         let shown: Vec<String> = text
             .replace(&dir, "[dir]")
             .lines()
-            .map(|l| l.trim_end().to_string())
+            .map(|l| match (l.starts_with("trajtui — "), l.find("  ")) {
+                (true, Some(at)) => format!("{}  [job]", &l[..at]),
+                _ => l.trim_end().to_string(),
+            })
             .collect();
         insta::assert_snapshot!($name, shown.join("\n"));
     };
