@@ -187,18 +187,29 @@ impl Task {
     fn derive(&self, w: &Window, first: usize, order: usize, i: usize) -> Derived {
         let m = self.kinds.len();
         let (round_col, secant_col) = (self.width + i, self.width + m + i);
-        let t = |r: usize| w.t(first + r);
+        // The stencil's rows read once (times, secants, roundings).
+        let mut ts = [0.0; 4];
+        let mut round = [0.0; 4];
         let mut v = [0.0; 3];
-        for (r, v) in v.iter_mut().enumerate().take(order) {
-            *v = w.get(first + r + 1, secant_col);
+        for r in 0..=order {
+            let row = w.row(first + r);
+            ts[r] = row[0];
+            round[r] = row[round_col];
+            if r > 0 {
+                v[r - 1] = row[secant_col];
+            }
         }
+        let t = |r: usize| ts[r];
         let vmax = v[..order].iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         // Error of each position: its rounding, and the time jitter times the velocity (twice
         // the stencil's largest secant).
-        let rho = |r: usize| w.get(first + r, round_col) + 2.0 * vmax * jitter(t(r));
+        let mut rho = [0.0; 4];
+        for r in 0..=order {
+            rho[r] = round[r] + 2.0 * vmax * jitter(ts[r]);
+        }
         let mut ev = [0.0; 3];
         for r in 0..order {
-            ev[r] = (rho(r) + rho(r + 1)) / (t(r + 1) - t(r)) + EPS * v[r].abs();
+            ev[r] = (rho[r] + rho[r + 1]) / (t(r + 1) - t(r)) + EPS * v[r].abs();
         }
         if order == 1 {
             return Derived {
