@@ -221,6 +221,59 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
         path_derivatives(self.kin, &self.point, &mut self.derivatives, out)
     }
 
+    /// Whether the Jacobian of the last solve is certainly better conditioned than
+    /// [`SINGULAR_CONDITION`], by a bound that needs no SVD: with `G = J Jᵀ` (m × m) and its
+    /// eigenvalues `λ₁ ≤ … ≤ λₘ`, `det G ≤ λ₁ λₘ^(m−1)` and `λₘ ≤ tr G`, so
+    /// `(σ_min/σ_max)² = λ₁/λₘ ≥ det G / (tr G)^m`. `false` means "compute it"
+    /// ([`GridSolver::condition`]); the SVD per knot was 4 % of planning a 200-waypoint circle
+    /// (`benches/plan.rs`), this bound decides nearly every knot alone.
+    fn surely_regular(&self) -> bool {
+        let n = self.kin.dof();
+        let jac = self.derivatives.last_jacobian();
+        let m = jac.len() / n.max(1);
+        if m == 0 || m > 6 || jac.len() != m * n {
+            return false;
+        }
+        let mut g = [[0.0f64; 6]; 6];
+        let mut trace = 0.0;
+        for r in 0..m {
+            for c in 0..m {
+                g[r][c] = (0..n).map(|k| jac[r * n + k] * jac[c * n + k]).sum();
+            }
+            trace += g[r][r];
+        }
+        // The determinant by elimination with partial pivoting.
+        let mut det = 1.0;
+        for col in 0..m {
+            let pivot = (col..m).fold(col, |p, r| {
+                if g[r][col].abs() > g[p][col].abs() {
+                    r
+                } else {
+                    p
+                }
+            });
+            if g[pivot][col] == 0.0 {
+                return false;
+            }
+            if pivot != col {
+                g.swap(pivot, col);
+                det = -det;
+            }
+            det *= g[col][col];
+            let (top, rest) = g.split_at_mut(col + 1);
+            let pivot_row = &top[col];
+            for row in rest.iter_mut().take(m - col - 1) {
+                let f = row[col] / pivot_row[col];
+                for (x, y) in row[col..m].iter_mut().zip(&pivot_row[col..m]) {
+                    *x -= f * y;
+                }
+            }
+        }
+        // A margin of 100 on the squared bound covers the rounding of G and its elimination.
+        let bound = det / trace.powi(i32::try_from(m).unwrap_or(i32::MAX));
+        bound.is_finite() && bound >= 100.0 * SINGULAR_CONDITION * SINGULAR_CONDITION
+    }
+
     /// The smallest over the largest singular value of the Jacobian of the last solve.
     fn condition(&self) -> f64 {
         let n = self.kin.dof();
@@ -249,6 +302,9 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
         out: &mut JointPathPoint,
     ) -> Result<(), PathIkError> {
         self.solve(curve, u, seed, out)?;
+        if self.surely_regular() {
+            return Ok(());
+        }
         let condition = self.condition();
         if condition.is_nan() || condition < SINGULAR_CONDITION {
             return Err(PathIkError::Singular {
