@@ -591,7 +591,11 @@ impl JobDocument {
     /// is not dirty until edited.
     ///
     /// [`path`]: JobDocument::path
-    pub fn generated(robot_file: &Path, robot: &RuntimeRobot) -> JobDocument {
+    ///
+    /// # Errors
+    /// Both candidate jobs invalid for this robot (not expected: the last resort is a line at
+    /// the home tool point), with the planner's message.
+    pub fn generated(robot_file: &Path, robot: &RuntimeRobot) -> Result<JobDocument, String> {
         let candidates = [
             convert::generated_text(robot_file, robot),
             convert::fallback_text(robot_file, robot),
@@ -604,26 +608,25 @@ impl JobDocument {
             let doc = text.parse::<DocumentMut>();
             match (checked, doc) {
                 (Ok(job), Ok(doc)) => {
-                    return JobDocument {
+                    return Ok(JobDocument {
                         doc,
                         job,
                         path: None,
                         saved: text,
                         style: Style::default(),
                         history: History::new(),
-                    };
+                    });
                 }
                 (Err(e), _) => last = Some(e.to_string()),
                 (_, Err(e)) => last = Some(e.to_string()),
             }
         }
-        // The fallback is a line at the home tool point, which every robot accepts; reaching
-        // this is a bug in the generator.
-        unreachable!(
-            "the generated job for {} is invalid: {}",
+        // The fallback is a line at the home tool point, which every robot should accept.
+        Err(format!(
+            "{}: no job could be generated for this robot ({}); open a job file instead",
             robot_file.display(),
             last.unwrap_or_default()
-        )
+        ))
     }
 
     /// The last valid job (what the document's text says).

@@ -61,7 +61,7 @@ pub fn open_session(
         .or_else(|| default_job(robot_file, robot));
     let document = match &job {
         Some(job) => JobDocument::open(job, robot).map_err(Failure::File)?,
-        None => JobDocument::generated(robot_file, robot),
+        None => JobDocument::generated(robot_file, robot).map_err(Failure::File)?,
     };
     let joints = robot::joints(robot).iter().map(JointInfo::from).collect();
     let jog = State::new(

@@ -714,7 +714,7 @@ fn limits_are_shown_with_their_source_and_edited() {
     // A URDF robot has no acceleration or jerk limits: marked missing.
     let urdf = dir.path().join("ur5.urdf");
     let robot = robot_file(&urdf, None);
-    let doc = JobDocument::generated(&urdf, &robot);
+    let doc = JobDocument::generated(&urdf, &robot).unwrap_or_else(|e| panic!("{e}"));
     let fields = doc.limit_fields(&robot);
     let joint = |order: usize| -> Vec<&Field> {
         fields
@@ -767,7 +767,7 @@ fn limits_are_shown_with_their_source_and_edited() {
     // A Cartesian job without [limits.cartesian] shows the robot's, and an edit copies them.
     let scorbot = dir.path().join("scorbot.toml");
     let robot = robot_file(&scorbot, None);
-    let mut doc = JobDocument::generated(&scorbot, &robot);
+    let mut doc = JobDocument::generated(&scorbot, &robot).unwrap_or_else(|e| panic!("{e}"));
     let fields = doc.limit_fields(&robot);
     assert_eq!(fields[0].value, "(robot) 0.37");
     assert_eq!(fields[3].value, "(robot) false");
@@ -831,7 +831,7 @@ fn generated_jobs_validate_for_every_bundled_robot_and_plan() {
     ] {
         let file = dir.path().join(name);
         let robot = robot_file(&file, None);
-        let doc = JobDocument::generated(&file, &robot);
+        let doc = JobDocument::generated(&file, &robot).unwrap_or_else(|e| panic!("{e}"));
         let job = doc.job();
         assert_eq!(
             (job.planner, job.space),
@@ -864,7 +864,7 @@ fn save_as_rewrites_the_robot_path_and_refuses_what_is_no_job_file() {
     let dir = bundle();
     let scorbot = dir.path().join("scorbot.toml");
     let robot = robot_file(&scorbot, None);
-    let mut doc = JobDocument::generated(&scorbot, &robot);
+    let mut doc = JobDocument::generated(&scorbot, &robot).unwrap_or_else(|e| panic!("{e}"));
     ok(doc.set(&Cell::Blend { waypoint: 1 }, "0.02", &robot));
     for (target, words) in [
         (scorbot.clone(), "is the robot file"),
