@@ -14,7 +14,7 @@
 //! 5. [`trajectory`]: the joint-space [`Trajectory`](trajectory::Trajectory) every planner
 //!    returns, task motions mapped through inverse kinematics, time laws and sampling;
 //! 6. [`check`]: the independent check of sampled trajectories against their limits;
-//! 7. [`plan`]: a job end to end — planner, samples, check, events.
+//! 7. [`plan`](mod@plan): a job end to end — planner, samples, check, events.
 //!
 //! ```
 //! trajgen::robot!(pub struct Planar2R from "../robots/planar2r.toml");

@@ -15,11 +15,11 @@
 //! 4. **The acceleration-limited optimum** ([`reachability`]): maximum velocity curve,
 //!    backward controllable sets, forward pass — the lower bound on the duration of every
 //!    jerk-limited motion along the path, reported with its change from `N` to `2N` knots.
-//! 5. **A jerk-limited motion** ([`constant_bounds`]): the 1-D time-optimal profile of `s`
+//! 5. **A jerk-limited motion** ([`constant_bounds`](mod@constant_bounds)): the 1-D time-optimal profile of `s`
 //!    under constant bounds on `ṡ`, `|s̈|`, `|s⃛|` that hold every knot's rows with the coupling
 //!    terms bounded; the planner checks it between the knots and slows it where needed.
 //!
-//! The planner ([`crate::plan`]) maps the motion `s(t)` to the joints by continuation inverse
+//! The planner ([`crate::plan`](mod@crate::plan)) maps the motion `s(t)` to the joints by continuation inverse
 //! kinematics and checks it independently like every other motion.
 
 pub mod constant_bounds;
@@ -36,7 +36,7 @@ pub use rows::{ConeRow, JerkConeRow, JerkRow, KnotRows, LinearRow, RowSource};
 /// Knot intervals along the path when the job gives no `[pcm] knots`.
 pub const DEFAULT_KNOTS: usize = 200;
 
-/// The name of the jerk-limited method of [`constant_bounds`] in reports.
+/// The name of the jerk-limited method of [`constant_bounds()`] in reports.
 pub const CONSTANT_BOUNDS: &str = "constant-bounds";
 
 /// Wall time of each stage of a path-constrained plan, ms.

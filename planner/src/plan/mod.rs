@@ -8,12 +8,15 @@
 //! 2. **Plan** with the job's planner in its space: joint-space point-to-point
 //!    ([`crate::ptp::JointPath`]), Cartesian point-to-point ([`crate::ptp::CartesianPtp`]),
 //!    linear segments with blends in joint ([`crate::lswb::JointLswb`]) or Cartesian space
-//!    ([`crate::lswb::CartesianFit`], kept within the joint limits). The result is one
-//!    [`Motion`].
+//!    ([`crate::lswb::CartesianFit`], kept within the joint limits), or path-constrained
+//!    motion along the job's `[path]` ([`crate::pcm`]: the acceleration-limited bound and the
+//!    constant-bounds motion, module `pcm`). The result is one [`Motion`].
 //! 3. **Verify** (module `verify`): evaluate the motion on the job's sample grid, densified where
 //!    that grid is too coarse to judge it (at least 1000 rows, four per phase), and check every
 //!    row with the independent checker ([`crate::check`]) against the job's [`Limits`]. A motion
 //!    over a limit is reported infeasible with its worst sample, never exported as feasible.
+//!    A fitted Cartesian motion over a limit is slowed where it is over and verified again; a
+//!    path-constrained motion is slowed by the time factor that brings it within its limits.
 //! 4. **Events**: the time and sample of every I/O event.
 //!
 //! [`PlanOptions`] carry a cancel flag and a progress callback (for a UI planning on a worker

@@ -1,5 +1,5 @@
 //! Key events → the session's new state (the update of state / update / view). Edits go
-//! through the [`JobDocument`](super::document::JobDocument), which refuses invalid values
+//! through the [`JobDocument`], which refuses invalid values
 //! with a message and keeps the previous one; a change of the job sets
 //! [`Session::replan`](super::session::Session::replan) for the event loop.
 //!

@@ -408,7 +408,7 @@ pub struct Job {
     /// `start_joints`: where inverse kinematics starts in a Cartesian job.
     pub start_joints: Option<Vec<f64>>,
     /// `hold_joints`: the joints (by name) a redundant arm holds at their start value in a
-    /// Cartesian job (default: chosen by the planner, see [`crate::plan`]).
+    /// Cartesian job (default: chosen by the planner, see [`crate::plan`](mod@crate::plan)).
     pub hold_joints: Option<Vec<String>>,
     /// Process limits, if the job gives them (a one-element list applies to every task axis);
     /// without them the robot file's apply.

@@ -83,7 +83,7 @@ impl PathSpec {
 
 impl Job {
     /// The task path of the job's `[path]` for a robot whose task is `task`
-    /// ([`task_path`](crate::path::task_path)). Errors at `path` when the job has none, or when
+    /// ([`crate::path::task_path`]). Errors at `path` when the job has none, or when
     /// the path does not fit the task (an orientation for a position robot, none for a pose
     /// robot; [`Job::validate`] reports these at their keys first).
     pub fn task_path(&self, task: TaskKind) -> Result<TaskPath<AnyPath>, JobError> {
