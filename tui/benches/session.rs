@@ -12,12 +12,11 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use trajgen::plan::{PlanOptions, plan};
+use trajtui::app::screen;
 use trajtui::app::session::Session;
 use trajtui::app::worker::{DEFAULT_POINTS, PlanView};
-use trajtui::app::{open_session, screen, target};
 use trajtui::cli::RobotArgs;
 use trajtui::eval::Evaluation;
-use trajtui::robot;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots")
@@ -25,20 +24,8 @@ fn root() -> PathBuf {
 
 /// What `trajtui FILE` builds before its first frame.
 fn start(file: &Path) -> (Session, trajgen::RuntimeRobot) {
-    let target = match target::resolve(file) {
-        Ok(t) => t,
-        Err(e) => panic!("{e}"),
-    };
-    let args = RobotArgs {
-        tip: target.tip.clone(),
-        task: None,
-    };
-    let robot = match robot::load(&target.robot, &args) {
-        Ok(r) => r,
-        Err(e) => panic!("{e}"),
-    };
-    match open_session(target.job.as_deref(), &target.robot, &robot) {
-        Ok(s) => (s, robot),
+    match trajtui::app::open(file, &RobotArgs::default()) {
+        Ok(x) => x,
         Err(e) => panic!("{e}"),
     }
 }

@@ -108,7 +108,7 @@ pub struct CheckArgs {
 }
 
 /// Options that choose how a robot file is read.
-#[derive(Debug, Clone, Args)]
+#[derive(Debug, Clone, Default, Args)]
 pub struct RobotArgs {
     /// URDF robots: the tool link (default: the single leaf link).
     #[arg(long, value_name = "LINK")]

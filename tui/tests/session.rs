@@ -340,22 +340,9 @@ fn the_start_screen_is_usable_in_80_by_24() {
 
 /// A session on a bundled file opened as `trajtui FILE` opens it (nothing is edited).
 fn open_bundled(file: &str) -> (Session, RuntimeRobot) {
-    let path = robots().join(file);
-    let target = match trajtui::app::target::resolve(&path) {
-        Ok(t) => t,
-        Err(e) => panic!("{e}"),
-    };
-    let args = trajtui::cli::RobotArgs {
-        tip: target.tip.clone(),
-        task: None,
-    };
-    let robot = match trajtui::robot::load(&target.robot, &args) {
-        Ok(r) => r,
-        Err(e) => panic!("{e}"),
-    };
-    match open_session(target.job.as_deref(), &target.robot, &robot) {
-        Ok(s) => (s, robot),
-        Err(e) => panic!("{e}"),
+    match trajtui::app::open(&robots().join(file), &trajtui::cli::RobotArgs::default()) {
+        Ok(x) => x,
+        Err(e) => panic!("{file}: {e}"),
     }
 }
 

@@ -67,6 +67,63 @@ impl PathShape {
         ("waypoints", PathShape::Waypoints),
     ];
 
+    /// The keys of a job file's `[path]` table for this shape, in their documented order:
+    /// `shape`, the shape's parameters, then the orientation and the events (every shape takes
+    /// those). The job reader refuses any other key; the session's editor writes them in this
+    /// order.
+    pub fn keys(self) -> &'static [&'static str] {
+        match self {
+            PathShape::Line => &[
+                "shape",
+                "start",
+                "end",
+                "rpy",
+                "rpy_start",
+                "rpy_end",
+                "events",
+            ],
+            PathShape::Circle => &[
+                "shape",
+                "centre",
+                "radius",
+                "normal",
+                "start_angle",
+                "turns",
+                "rpy",
+                "rpy_start",
+                "rpy_end",
+                "events",
+            ],
+            PathShape::Helix => &[
+                "shape",
+                "centre",
+                "radius",
+                "normal",
+                "start_angle",
+                "turns",
+                "rise",
+                "rpy",
+                "rpy_start",
+                "rpy_end",
+                "events",
+            ],
+            PathShape::Spiral => &[
+                "shape",
+                "centre",
+                "normal",
+                "start_radius",
+                "end_radius",
+                "start_angle",
+                "turns",
+                "rpy",
+                "rpy_start",
+                "rpy_end",
+                "events",
+            ],
+            PathShape::Waypoints => &["shape", "points", "rpy", "rpy_start", "rpy_end", "events"],
+        }
+    }
+
     /// The name in job files.
     pub fn as_str(self) -> &'static str {
         match self {

@@ -4,6 +4,7 @@
 use std::time::Instant;
 
 use super::error::{PlanError, PlanErrorKind};
+use super::ms;
 use super::options::{PlanOptions, Stage};
 use super::task::locate;
 use crate::Kinematics;
@@ -43,10 +44,6 @@ fn point_at(path: &TaskPath<AnyPath>, s: f64) -> String {
     path.eval(s, &mut p);
     let v: Vec<String> = p.value()[..3].iter().map(|c| format!("{c:.4}")).collect();
     format!("[{}]", v.join(", "))
-}
-
-fn ms(since: Instant) -> f64 {
-    since.elapsed().as_secs_f64() * 1e3
 }
 
 /// A grid failure as a plan error at `path`, naming `s` and the point.
@@ -233,6 +230,8 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
     options: &PlanOptions,
 ) -> Result<PcmPlanned<'k, K>, PlanError> {
     let mut timings = PcmTimings::default();
+    let rows = pcm_rows_timed(job, robot, options, &mut timings)?;
+    let coarse = rows.coarse();
     let PcmRows {
         path,
         grid,
@@ -240,7 +239,7 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
         knots,
         fixed,
         notes,
-    } = pcm_rows_timed(job, robot, options, &mut timings)?;
+    } = rows;
     options.report(Stage::Planning, 0.3);
     let cancelled = || options.cancelled();
     if cancelled() {
@@ -249,7 +248,6 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
             "planning was cancelled",
         ));
     }
-    let coarse: Vec<KnotRows> = fine.iter().step_by(2).cloned().collect();
 
     let t = Instant::now();
     let mut solver = AutoSolver::new();

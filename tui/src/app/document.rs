@@ -241,60 +241,6 @@ fn target_key(target: &Target) -> &'static str {
     }
 }
 
-/// The keys of `[path]` for `shape` (as the job reader knows them).
-fn path_keys(shape: PathShape) -> &'static [&'static str] {
-    match shape {
-        PathShape::Line => &[
-            "shape",
-            "start",
-            "end",
-            "rpy",
-            "rpy_start",
-            "rpy_end",
-            "events",
-        ],
-        PathShape::Circle => &[
-            "shape",
-            "centre",
-            "radius",
-            "normal",
-            "start_angle",
-            "turns",
-            "rpy",
-            "rpy_start",
-            "rpy_end",
-            "events",
-        ],
-        PathShape::Helix => &[
-            "shape",
-            "centre",
-            "radius",
-            "normal",
-            "start_angle",
-            "turns",
-            "rise",
-            "rpy",
-            "rpy_start",
-            "rpy_end",
-            "events",
-        ],
-        PathShape::Spiral => &[
-            "shape",
-            "centre",
-            "normal",
-            "start_radius",
-            "end_radius",
-            "start_angle",
-            "turns",
-            "rpy",
-            "rpy_start",
-            "rpy_end",
-            "events",
-        ],
-        PathShape::Waypoints => &["shape", "points", "rpy", "rpy_start", "rpy_end", "events"],
-    }
-}
-
 /// The `[path]` keys holding three numbers.
 const VECTOR_KEYS: [&str; 7] = [
     "start",
@@ -1517,14 +1463,14 @@ fn set_shape(doc: &mut DocumentMut, job: &Job, name: &str, key: &str) -> Result<
     let Some(table) = edit::table_mut(doc, "", "path")? else {
         return Err(format!("{key}: the job has no [path]"));
     };
-    for old in path_keys(spec.shape()) {
+    for old in spec.shape().keys() {
         if !matches!(*old, "shape" | "rpy" | "rpy_start" | "rpy_end" | "events") {
             table.remove(old);
         }
     }
-    set_value(table, "shape", Value::from(name), path_keys(shape));
+    set_value(table, "shape", Value::from(name), shape.keys());
     for (k, v) in shape_values(&geometry) {
-        edit::insert_ordered(table, k, Item::Value(v), path_keys(shape));
+        edit::insert_ordered(table, k, Item::Value(v), shape.keys());
     }
     Ok(())
 }
@@ -1543,7 +1489,7 @@ fn set_path_key(
             "{key}: the job has no [path] (choose planner = \"pcm\" first)"
         ));
     };
-    let order = path_keys(spec.shape());
+    let order = spec.shape().keys();
     let Some(table) = edit::table_mut(doc, "", "path")? else {
         return Err(format!("{key}: the job has no [path]"));
     };
@@ -1653,7 +1599,7 @@ fn set_points(
     text: &str,
     key: &str,
 ) -> Result<(), String> {
-    let order = path_keys(PathShape::Waypoints);
+    let order = PathShape::Waypoints.keys();
     let point = |text: &str| -> Result<Vec<f64>, String> {
         let v = fields::parse_numbers(text, key)?;
         if v.len() == 3 {

@@ -85,8 +85,12 @@ pub fn open_session(
     Ok(session)
 }
 
-/// Run the session on a robot or job file.
-pub fn run(path: &Path, args: &RobotArgs) -> Result<(), Failure> {
+/// What `trajtui PATH` opens (a robot or job file, see [`target::resolve`]): the session and
+/// the robot it works on.
+///
+/// # Errors
+/// An unreadable or invalid robot or job file, with its file, line and key.
+pub fn open(path: &Path, args: &RobotArgs) -> Result<(Session, RuntimeRobot), Failure> {
     let target = target::resolve(path)?;
     let args = RobotArgs {
         tip: args.tip.clone().or(target.tip.clone()),
@@ -94,6 +98,12 @@ pub fn run(path: &Path, args: &RobotArgs) -> Result<(), Failure> {
     };
     let robot = robot::load(&target.robot, &args)?;
     let session = open_session(target.job.as_deref(), &target.robot, &robot)?;
+    Ok((session, robot))
+}
+
+/// Run the session on a robot or job file.
+pub fn run(path: &Path, args: &RobotArgs) -> Result<(), Failure> {
+    let (session, robot) = open(path, args)?;
     let stdout = std::io::stdout();
     if stdout.is_terminal() {
         interactive(robot, session)

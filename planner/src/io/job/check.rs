@@ -17,10 +17,10 @@ fn item_key(key: &str, len: usize, i: usize) -> String {
     }
 }
 
-/// Why `[path]` is refused for `planner` (any but pcm).
-pub(super) fn path_refused(planner: PlannerKind) -> String {
+/// Why the table `[table]` (`path`, `pcm`) is refused for `planner` (any but pcm).
+pub(super) fn pcm_only(table: &str, planner: PlannerKind) -> String {
     format!(
-        "[path] is for planner = \"pcm\" only (this job uses \"{}\")",
+        "[{table}] is for planner = \"pcm\" only (this job uses \"{}\")",
         planner.as_str()
     )
 }
@@ -90,10 +90,7 @@ impl Job {
                 return Err(self.error(
                     "pcm.knots",
                     JobErrorKind::Unknown,
-                    format!(
-                        "[pcm] is for planner = \"pcm\" only (this job uses \"{}\")",
-                        self.planner.as_str()
-                    ),
+                    pcm_only("pcm", self.planner),
                 ));
             }
             if !(MIN_PCM_KNOTS..=MAX_PCM_KNOTS).contains(&knots) {
@@ -147,7 +144,11 @@ impl Job {
         self.check_waypoints()?;
 
         if self.path.is_some() && self.planner != PlannerKind::Pcm {
-            return Err(self.error("path", JobErrorKind::Unknown, path_refused(self.planner)));
+            return Err(self.error(
+                "path",
+                JobErrorKind::Unknown,
+                pcm_only("path", self.planner),
+            ));
         }
         if let Some(spec) = &self.path {
             self.check_path(spec)?;

@@ -20,61 +20,6 @@ use super::{
 };
 use crate::path::{DEFAULT_NORMAL, DEFAULT_START_ANGLE, DEFAULT_TURNS};
 
-/// The keys of `[path]` for `shape`: `shape`, the shape's parameters, then the orientation
-/// and the events (every shape takes those).
-fn path_keys(shape: PathShape) -> &'static [&'static str] {
-    match shape {
-        PathShape::Line => &[
-            "shape",
-            "start",
-            "end",
-            "rpy",
-            "rpy_start",
-            "rpy_end",
-            "events",
-        ],
-        PathShape::Circle => &[
-            "shape",
-            "centre",
-            "radius",
-            "normal",
-            "start_angle",
-            "turns",
-            "rpy",
-            "rpy_start",
-            "rpy_end",
-            "events",
-        ],
-        PathShape::Helix => &[
-            "shape",
-            "centre",
-            "radius",
-            "normal",
-            "start_angle",
-            "turns",
-            "rise",
-            "rpy",
-            "rpy_start",
-            "rpy_end",
-            "events",
-        ],
-        PathShape::Spiral => &[
-            "shape",
-            "centre",
-            "normal",
-            "start_radius",
-            "end_radius",
-            "start_angle",
-            "turns",
-            "rpy",
-            "rpy_start",
-            "rpy_end",
-            "events",
-        ],
-        PathShape::Waypoints => &["shape", "points", "rpy", "rpy_start", "rpy_end", "events"],
-    }
-}
-
 /// The top-level keys of a job file.
 const JOB_KEYS: [&str; 12] = [
     "robot",
@@ -399,14 +344,14 @@ impl Reader<'_> {
     /// Refuse every key of `[path]` its shape does not take: a key of another shape names the
     /// shapes it belongs to, any other key is unknown; both list the keys the shape takes.
     fn path_keys(&self, t: &Table, shape: PathShape) -> Result<(), JobError> {
-        let keys = path_keys(shape);
+        let keys = shape.keys();
         for (name, value) in t.entries() {
             if keys.contains(&name) {
                 continue;
             }
             let owners: Vec<String> = PathShape::ALL
                 .iter()
-                .filter(|(_, s)| path_keys(*s).contains(&name))
+                .filter(|(_, s)| s.keys().contains(&name))
                 .map(|(n, _)| format!("\"{n}\""))
                 .collect();
             if owners.is_empty() {
@@ -718,7 +663,7 @@ impl Reader<'_> {
                     Some(&p.span()),
                     "path",
                     JobErrorKind::Unknown,
-                    super::check::path_refused(planner),
+                    super::check::pcm_only("path", planner),
                 ));
             }
             Some(p) => Some(self.path_spec(&p)?),
@@ -730,10 +675,7 @@ impl Reader<'_> {
                     Some(&p.span()),
                     "pcm",
                     JobErrorKind::Unknown,
-                    format!(
-                        "[pcm] is for planner = \"pcm\" only (this job uses \"{}\")",
-                        planner.as_str()
-                    ),
+                    super::check::pcm_only("pcm", planner),
                 ));
             }
             Some(p) => {
