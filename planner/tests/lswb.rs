@@ -24,7 +24,7 @@ use trajgen::lswb::{
 };
 use trajgen::path::TaskPathPoint;
 use trajgen::plan::{Motion, PlanOptions, cartesian_lswb, check_limits, plan};
-use trajgen::trajectory::TaskMotion;
+use trajgen::trajectory::{TaskMotion, Trajectory};
 use trajgen::trajectory::sample;
 
 type TestResult = Result<(), Box<dyn Error>>;
@@ -330,7 +330,16 @@ fn pick_and_place_beats_the_thesis_with_every_limit_held() -> TestResult {
     };
     let m = traj.motion().lswb();
     assert!((m.duration() - planned.duration).abs() < 1e-12);
-    let (_, fit) = cartesian_lswb(&job, &robot)?;
+    let (fitted, fit) = cartesian_lswb(&job, &robot)?;
+    // The fit's own measurement found the joint peaks (segment 3 -> 4 turns the base fastest
+    // between two measured instants): the verification did not have to slow the motion again.
+    assert_eq!(
+        fitted.duration().to_bits(),
+        planned.duration.to_bits(),
+        "fitted {} s, planned {} s",
+        fitted.duration(),
+        planned.duration
+    );
     for b in m.blends() {
         eprintln!(
             "  blend at waypoint {}: speed {:.4} m/s set by {} (bounds: velocity {:.4}, \

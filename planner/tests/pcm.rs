@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use trajgen::io::job::Job;
-use trajgen::pcm::solver::{ClarabelSolver, KnotLp, KnotSolver, Seidel};
+use trajgen::pcm::solver::{ClarabelSolver, EllipseSolver, KnotLp, KnotSolver, Seidel};
 use trajgen::pcm::{KnotRows, RowSource, acceleration_limited, reachability};
 use trajgen::plan::{PlanErrorKind, PlanOptions, pcm_rows, plan};
 use trajgen::trajectory::{IkTrajectory, JointState, PathAlong, PathTime, TimeLaw, Trajectory};
@@ -158,18 +158,27 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
 }
 
+/// The closed-form solvers (Seidel at knots of linear rows, the ellipse solver at knots with a
+/// magnitude cone) against Clarabel on every knot program of every bundled pcm job: the
+/// maximum velocity curve, both ends of the controllable sets and the forward pass.
 #[test]
-fn seidel_and_clarabel_agree_on_every_knot_of_the_bundled_jobs() -> TestResult {
+fn closed_form_solvers_and_clarabel_agree_on_every_knot_of_the_bundled_jobs() -> TestResult {
     let never = || false;
     let mut compared = 0;
+    let mut with_cones = 0;
     for (name, rows) in bundled_rows()? {
-        if rows.iter().any(|r| !r.cones.is_empty()) {
-            continue; // cones: Clarabel only, confirmed by the dense scan below
-        }
-        let mvc_s = reachability::max_velocity_curve(&rows, &mut Seidel::default())?;
+        let cones = rows.iter().map(|r| r.cones.len()).max().unwrap_or(0);
+        assert!(cones <= 1, "{name}: {cones} cones at a knot");
+        let fast = || -> Box<dyn KnotSolver> {
+            if cones == 0 {
+                Box::new(Seidel::default())
+            } else {
+                Box::new(EllipseSolver::default())
+            }
+        };
+        let mvc_s = reachability::max_velocity_curve(&rows, fast().as_mut())?;
         let mvc_c = reachability::max_velocity_curve(&rows, &mut ClarabelSolver::default())?;
-        let sets_s =
-            reachability::controllable_sets(&rows, &mvc_s, &mut Seidel::default(), &never)?;
+        let sets_s = reachability::controllable_sets(&rows, &mvc_s, fast().as_mut(), &never)?;
         let sets_c =
             reachability::controllable_sets(&rows, &mvc_s, &mut ClarabelSolver::default(), &never)?;
         for k in 0..rows.len() {
@@ -188,7 +197,7 @@ fn seidel_and_clarabel_agree_on_every_knot_of_the_bundled_jobs() -> TestResult {
                 );
             }
         }
-        let (x, _) = reachability::forward_pass(&rows, &sets_s, &mut Seidel::default(), &never)?;
+        let (x, _) = reachability::forward_pass(&rows, &sets_s, fast().as_mut(), &never)?;
         let (xc, _) =
             reachability::forward_pass(&rows, &sets_s, &mut ClarabelSolver::default(), &never)?;
         for k in 0..rows.len() {
@@ -200,8 +209,12 @@ fn seidel_and_clarabel_agree_on_every_knot_of_the_bundled_jobs() -> TestResult {
             );
         }
         compared += 1;
+        with_cones += usize::from(cones > 0);
     }
-    assert!(compared >= 3, "compared {compared} jobs");
+    assert!(
+        compared >= 4 && with_cones >= 1,
+        "compared {compared} jobs, {with_cones} with cones"
+    );
     Ok(())
 }
 

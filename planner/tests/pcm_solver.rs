@@ -7,7 +7,7 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use trajgen::pcm::solver::{
-    AutoSolver, ClarabelSettings, ClarabelSolver, KnotLp, KnotOptimum, KnotSolver, Seidel,
+    AutoSolver, ClarabelSettings, ClarabelSolver, EllipseSolver, KnotLp, KnotOptimum, KnotSolver, Seidel,
     SolverError,
 };
 use trajgen::pcm::{ConeRow, KnotRows, LinearRow, RowSource};
@@ -571,7 +571,9 @@ fn cones_against_a_scan() -> TestResult {
         polish: false,
         ..ClarabelSettings::default()
     });
+    let mut ellipse = EllipseSolver::new();
     let mut worst: (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut worst_closed: f64 = 0.0;
     let mut seen = 0;
     for trial in 0..30 {
         let mut rows = knot(vec![]);
@@ -603,11 +605,21 @@ fn cones_against_a_scan() -> TestResult {
             let p = lp(&rows, &extra, xr, ur, objective);
             let opt = some(&mut clarabel, &p)?;
             seen += scan(&p, &opt, 200, 1e-9);
-            assert_eq!(
-                auto.solve(&p)?,
-                Some(opt),
-                "auto is clarabel at a knot with cones"
-            );
+            if rows.cones.len() == 1 {
+                // One cone: the closed form, the same optimum, and what auto picks.
+                let closed = some(&mut ellipse, &p)?;
+                seen += scan(&p, &closed, 200, 1e-9);
+                let d = rel_diff(p.value(&closed), p.value(&opt));
+                worst_closed = worst_closed.max(d);
+                assert!(d <= AGREE, "ellipse {closed:?} vs clarabel {opt:?} on {p:?}");
+                assert_eq!(auto.solve(&p)?, Some(closed), "auto is the ellipse solver");
+            } else {
+                assert_eq!(
+                    auto.solve(&p)?,
+                    Some(opt),
+                    "auto is clarabel at a knot with more cones"
+                );
+            }
             // The polish moves the point onto its active constraints without losing objective.
             let raw = some(&mut unpolished, &p)?;
             let d = rel_diff(p.value(&raw), p.value(&opt));
@@ -619,7 +631,8 @@ fn cones_against_a_scan() -> TestResult {
     }
     assert!(seen > 1000, "the grids saw {seen} feasible points");
     eprintln!(
-        "cones: worst polished-raw difference {:e}, violation polished {:e}, raw {:e}",
+        "cones: worst polished-raw difference {:e}, violation polished {:e}, raw {:e}; \
+         ellipse-clarabel {worst_closed:e}",
         worst.0, worst.1, worst.2
     );
     Ok(())

@@ -58,6 +58,9 @@ const BRANCH_FINEST_STEP: f64 = 0.1;
 /// one; limit fitting refuses the rest, see [`JointGrid::joint_move_time`].)
 pub const SINGULAR_CONDITION: f64 = 1e-9;
 
+/// Instants added on each side of a peak by [`JointGrid::peak_ratios`].
+pub const PEAK_REFINEMENT: usize = 15;
+
 /// A curve in task space: the task vector and its first three derivatives with respect to the
 /// curve's parameter `u`.
 pub trait TaskCurve {
@@ -615,23 +618,54 @@ impl JointGrid {
     }
 
     /// The largest velocity, acceleration and jerk ratios against `limits` (joints and task
-    /// axes, [`ratios_along`]) of the curve travelled by a time law given at some instants as
-    /// `[u, u̇, ü, u⃛]`, the derivatives interpolated at each `u` ([`JointGrid::derivatives_at`]).
+    /// axes, [`ratios_along`]) of the curve travelled by a time law `law(τ) = [u, u̇, ü, u⃛]`,
+    /// the derivatives interpolated at each `u` ([`JointGrid::derivatives_at`]).
+    ///
+    /// The law is evaluated at the instants `times` and then, for each order, at
+    /// [`PEAK_REFINEMENT`] more instants on each side of the instant of its largest ratio (up to
+    /// the neighbouring instants): a peak that falls between two instants (a joint turning
+    /// fastest where the path passes closest to its axis) is found to within the square of
+    /// that finer spacing, and every value taken is one the motion has, so the result never
+    /// overstates it.
     pub fn peak_ratios(
         &self,
         limits: &Limits,
-        law: impl IntoIterator<Item = [f64; 4]>,
+        times: impl IntoIterator<Item = f64>,
+        law: impl Fn(f64) -> [f64; 4],
     ) -> [f64; 3] {
         let n = self.joints.first().map_or(0, |p| p.q.len());
         let m = self.task.first().map_or(0, TaskPathPoint::dim);
         let mut joint = vec![[0.0; 3]; n];
         let mut task = vec![[0.0; 3]; m];
-        let mut worst = [0.0f64; 3];
-        for [u, ud, udd, uddd] in law {
+        let mut ratios = |tau: f64| {
+            let [u, ud, udd, uddd] = law(tau);
             self.derivatives_at(u, &mut joint, &mut task);
-            let r = ratios_along(limits, &joint, &task, [ud, udd, uddd]);
+            ratios_along(limits, &joint, &task, [ud, udd, uddd])
+        };
+        let mut times: Vec<f64> = times.into_iter().collect();
+        times.sort_by(f64::total_cmp);
+        times.dedup();
+        let at: Vec<[f64; 3]> = times.iter().map(|&t| ratios(t)).collect();
+        let mut worst = [0.0f64; 3];
+        for r in &at {
             for (w, r) in worst.iter_mut().zip(r) {
-                *w = w.max(r);
+                *w = w.max(*r);
+            }
+        }
+        for order in 0..3 {
+            let Some(k) = (0..at.len()).max_by(|&a, &b| at[a][order].total_cmp(&at[b][order]))
+            else {
+                continue;
+            };
+            let (a, b) = (times[k.saturating_sub(1)], times[(k + 1).min(times.len() - 1)]);
+            let t = times[k];
+            for i in 1..=PEAK_REFINEMENT {
+                let f = i as f64 / (PEAK_REFINEMENT + 1) as f64;
+                for tau in [t + (a - t) * f, t + (b - t) * f] {
+                    for (w, r) in worst.iter_mut().zip(ratios(tau)) {
+                        *w = w.max(r);
+                    }
+                }
             }
         }
         worst

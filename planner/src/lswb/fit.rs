@@ -201,9 +201,9 @@ impl<'k, K: Kinematics + ?Sized> CartesianFit<'k, K> {
                 let grid = &self.grids[k];
                 match span.kind {
                     PieceKind::Blend => {
-                        let rate = 1.0 / span.duration;
-                        let law = grid.joints().iter().map(|p| [p.s, rate, 0.0, 0.0]);
-                        grid.peak_ratios(&self.limits, law)
+                        // At the knots (σ = τ/T: the derivatives there are exact).
+                        let times = grid.joints().iter().map(|p| p.s * span.duration);
+                        grid.peak_ratios(&self.limits, times, |tau| lswb.piece_timing(k, tau))
                     }
                     PieceKind::Segment => {
                         // Eight instants per profile phase, and four per knot interval of the
@@ -217,8 +217,9 @@ impl<'k, K: Kinematics + ?Sized> CartesianFit<'k, K> {
                         });
                         let spread =
                             (0..=uniform).map(|i| span.duration * (i as f64 / uniform as f64));
-                        let law = per_phase.chain(spread).map(|tau| lswb.piece_timing(k, tau));
-                        grid.peak_ratios(&self.limits, law)
+                        grid.peak_ratios(&self.limits, per_phase.chain(spread), |tau| {
+                            lswb.piece_timing(k, tau)
+                        })
                     }
                 }
             })

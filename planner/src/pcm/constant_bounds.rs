@@ -106,6 +106,9 @@ struct Coupling {
     acceleration: Vec<[f64; 3]>,
     /// `(|y_s|, |3 y_ss|, |y_sss|, limit)` of every jerk row and jerk cone.
     jerk: Vec<[f64; 4]>,
+    /// `(limit, |3 y_ss|, |y_sss|) / |y_s|` of those with `y_s ≠ 0` (the ones that bound `J`;
+    /// divided once here, as the search of step 3 evaluates `J_max` some 500 times).
+    jerk_per_s: Vec<[f64; 3]>,
     /// The largest `V` (step 2), where it is smallest, and the limit (with its derivative
     /// order) that sets it there.
     v_max: f64,
@@ -122,6 +125,7 @@ impl Coupling {
         let mut c = Coupling {
             acceleration: Vec::new(),
             jerk: Vec::new(),
+            jerk_per_s: Vec::new(),
             v_max: f64::INFINITY,
             v_max_s: rows.first().map_or(0.0, |r| r.s),
             v_max_source: None,
@@ -172,6 +176,12 @@ impl Coupling {
                 c.v_max_source = source;
             }
         }
+        c.jerk_per_s = c
+            .jerk
+            .iter()
+            .filter(|r| r[0] > 0.0)
+            .map(|&[s, ss3, sss, limit]| [limit / s, ss3 / s, sss / s])
+            .collect();
         c
     }
 
@@ -194,30 +204,34 @@ impl Coupling {
 
     /// The largest `J` at bounds `v`, `a`.
     fn j_max(&self, v: f64, a: f64) -> f64 {
-        let mut j = f64::INFINITY;
-        for &[s, ss3, sss, limit] in &self.jerk {
-            if s > 0.0 {
-                j = j.min((limit - ss3 * v * a - sss * v * v * v) / s);
-            }
-        }
-        j
+        let (va, v3) = (v * a, v * v * v);
+        self.jerk_per_s
+            .iter()
+            .fold(f64::INFINITY, |j, &[limit, ss3, sss]| {
+                j.min(limit - ss3 * va - sss * v3)
+            })
     }
 
     /// The bounds at the fractions `(α, β)` (step 3), or `None` where they are not all
-    /// positive and finite.
-    fn bounds(&self, alpha: f64, beta: f64) -> Option<(f64, f64, f64)> {
+    /// positive and finite; `a_max` is [`Coupling::a_max`] at `V = α V_max`.
+    fn bounds(&self, alpha: f64, a_max: f64, beta: f64) -> Option<(f64, f64, f64)> {
         let v = alpha * self.v_max;
-        let a = beta * self.a_max(v);
+        let a = beta * a_max;
         let j = self.j_max(v, a);
         let ok = |x: f64| x.is_finite() && x > 0.0;
         (ok(v) && ok(a) && ok(j)).then_some((v, a, j))
     }
 
     /// The profile's duration at `(α, β)`, `+∞` where there is none.
-    fn duration(&self, alpha: f64, beta: f64) -> f64 {
-        self.bounds(alpha, beta)
+    fn duration(&self, alpha: f64, a_max: f64, beta: f64) -> f64 {
+        self.bounds(alpha, a_max, beta)
             .and_then(|(v, a, j)| profile(v, a, j).ok())
             .map_or(f64::INFINITY, |p| p.duration())
+    }
+
+    /// [`Coupling::a_max`] at `V = α V_max`.
+    fn a_max_at(&self, alpha: f64) -> f64 {
+        self.a_max(alpha * self.v_max)
     }
 }
 
@@ -246,11 +260,14 @@ pub fn constant_bounds(rows: &[KnotRows]) -> Result<ConstantBounds, BoundsError>
     if !c.j_max(0.0, 0.0).is_finite() {
         return Err(BoundsError::NoJerkLimit);
     }
+    // `A_max(V)` depends on `α` alone: once per `α` (the rows are many, the profiles cheap).
     let mut best = (f64::INFINITY, 0.5, 0.5);
     for i in 1..=SCAN {
+        let alpha = i as f64 / (SCAN + 1) as f64;
+        let a_max = c.a_max_at(alpha);
         for k in 1..=SCAN {
-            let (alpha, beta) = (i as f64 / (SCAN + 1) as f64, k as f64 / (SCAN + 1) as f64);
-            let t = c.duration(alpha, beta);
+            let beta = k as f64 / (SCAN + 1) as f64;
+            let t = c.duration(alpha, a_max, beta);
             if t < best.0 {
                 best = (t, alpha, beta);
             }
@@ -260,6 +277,7 @@ pub fn constant_bounds(rows: &[KnotRows]) -> Result<ConstantBounds, BoundsError>
         return Err(BoundsError::NoSpeed { s: c.v_max_s });
     }
     let mut step = 0.5 / (SCAN + 1) as f64;
+    let mut best_a_max = c.a_max_at(best.1);
     for _ in 0..REFINE {
         let mut moved = false;
         for (da, db) in [(step, 0.0), (-step, 0.0), (0.0, step), (0.0, -step)] {
@@ -267,9 +285,15 @@ pub fn constant_bounds(rows: &[KnotRows]) -> Result<ConstantBounds, BoundsError>
             if !(alpha > 0.0 && alpha < 1.0 && beta > 0.0 && beta < 1.0) {
                 continue;
             }
-            let t = c.duration(alpha, beta);
+            let a_max = if da == 0.0 {
+                best_a_max
+            } else {
+                c.a_max_at(alpha)
+            };
+            let t = c.duration(alpha, a_max, beta);
             if t < best.0 {
                 best = (t, alpha, beta);
+                best_a_max = a_max;
                 moved = true;
             }
         }
@@ -277,7 +301,7 @@ pub fn constant_bounds(rows: &[KnotRows]) -> Result<ConstantBounds, BoundsError>
             step *= 0.5;
         }
     }
-    let Some((v, a, j)) = c.bounds(best.1, best.2) else {
+    let Some((v, a, j)) = c.bounds(best.1, best_a_max, best.2) else {
         return Err(BoundsError::NoSpeed { s: c.v_max_s });
     };
     Ok(ConstantBounds {

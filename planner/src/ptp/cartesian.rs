@@ -271,7 +271,7 @@ impl LinePlan {
         let uniform = 4 * GRID_INTERVALS;
         let spread = (0..=uniform).map(|i| p.duration() * (i as f64 / uniform as f64));
         let l = self.length;
-        let law = per_phase.chain(spread).map(|t| {
+        self.grid.peak_ratios(limits, per_phase.chain(spread), |t| {
             let st = p.state_at(t);
             [
                 st.position / l,
@@ -279,8 +279,7 @@ impl LinePlan {
                 st.acceleration / l,
                 st.jerk / l,
             ]
-        });
-        self.grid.peak_ratios(limits, law)
+        })
     }
 
     /// Slow the line for the ratios `r` (velocity by `1/ρ_v`, time by

@@ -12,9 +12,11 @@
 //! 2. a [`KnotSolver`] answers it: `Ok(Some(optimum))`, `Ok(None)` when the program is
 //!    infeasible, or a [`SolverError`] when the input is malformed or the solver fails;
 //! 3. the solvers are [`Seidel`] (exact closed-form 2-variable LP, linear rows only; the
-//!    default in TOPP-RA too), [`ClarabelSolver`] (the interior-point conic solver `clarabel`,
-//!    linear rows and second-order cones) and [`AutoSolver`], which picks Seidel at knots
-//!    without cones and Clarabel elsewhere.
+//!    default in TOPP-RA too), [`EllipseSolver`] (closed form for linear rows and one
+//!    second-order cone: the magnitude of the tool's acceleration), [`ClarabelSolver`] (the
+//!    interior-point conic solver `clarabel`, linear rows and any number of second-order
+//!    cones) and [`AutoSolver`], which picks Seidel at knots without cones, the ellipse solver
+//!    at knots with one, and Clarabel elsewhere.
 //!
 //! The variable order everywhere is `(x, u)`: `objective[0]` multiplies `x`, `objective[1]`
 //! multiplies `u`, and a [`LinearRow`] `lo ≤ a·u + b·x ≤ hi` has normal `(b, a)`.
@@ -23,9 +25,12 @@
 //! ignored here.
 
 pub mod clarabel;
+pub mod ellipse;
+mod geometry;
 pub mod seidel;
 
 pub use self::clarabel::{ClarabelSettings, ClarabelSolver};
+pub use self::ellipse::EllipseSolver;
 pub use self::seidel::Seidel;
 
 use crate::pcm::rows::{KnotRows, LinearRow};
@@ -123,12 +128,15 @@ pub enum SolverError {
     },
 }
 
-/// Seidel at knots without cone rows, Clarabel at the others.
+/// Seidel at knots without cone rows, the ellipse solver at knots with one, Clarabel at the
+/// others.
 #[derive(Debug, Default)]
 pub struct AutoSolver {
     /// The solver for knots without cones.
     pub seidel: Seidel,
-    /// The solver for knots with cones.
+    /// The solver for knots with one cone.
+    pub ellipse: EllipseSolver,
+    /// The solver for knots with more cones.
     pub clarabel: ClarabelSolver,
 }
 
@@ -145,10 +153,10 @@ impl KnotSolver for AutoSolver {
     }
 
     fn solve(&mut self, lp: &KnotLp<'_>) -> Result<Option<KnotOptimum>, SolverError> {
-        if lp.rows.cones.is_empty() {
-            self.seidel.solve(lp)
-        } else {
-            self.clarabel.solve(lp)
+        match lp.rows.cones.len() {
+            0 => self.seidel.solve(lp),
+            1 => self.ellipse.solve(lp),
+            _ => self.clarabel.solve(lp),
         }
     }
 }

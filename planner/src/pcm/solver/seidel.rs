@@ -87,31 +87,41 @@ impl KnotSolver for Seidel {
         };
         let halves = &mut self.halves;
         halves.clear();
-        let sides = [
-            ([1.0, 0.0], bx.x.1),
-            ([-1.0, 0.0], -bx.x.0),
-            ([0.0, 1.0], bx.u.1),
-            ([0.0, -1.0], -bx.u.0),
-        ];
-        for (n, d) in sides {
-            halves.push(Half {
-                n,
-                d,
-                tol: bx.tol(n, d),
-            });
-        }
+        box_halves(&bx, halves);
         if !row_halves(lp, &bx, halves) {
             return Ok(None);
         }
-        let c = lp.objective;
-        let z = if bx.x.0 == bx.x.1 {
-            fixed(halves, &bx, c, 0)
-        } else if bx.u.0 == bx.u.1 {
-            fixed(halves, &bx, c, 1)
-        } else {
-            incremental(halves, &bx, c)
-        };
+        let z = solve_halves(halves, &bx, lp.objective);
         Ok(z.map(|[x, u]| KnotOptimum { x, u }))
+    }
+}
+
+/// The four sides of the box as half-planes (the first four of every half-plane list here).
+pub(super) fn box_halves(bx: &CheckedBox, halves: &mut Vec<Half>) {
+    let sides = [
+        ([1.0, 0.0], bx.x.1),
+        ([-1.0, 0.0], -bx.x.0),
+        ([0.0, 1.0], bx.u.1),
+        ([0.0, -1.0], -bx.u.0),
+    ];
+    for (n, d) in sides {
+        halves.push(Half {
+            n,
+            d,
+            tol: bx.tol(n, d),
+        });
+    }
+}
+
+/// Steps 3–5 over `halves` (the box sides first, as [`box_halves`] gives them): the optimum
+/// of `c·z`, or `None` when the half-planes leave nothing.
+pub(super) fn solve_halves(halves: &[Half], bx: &CheckedBox, c: [f64; 2]) -> Option<[f64; 2]> {
+    if bx.x.0 == bx.x.1 {
+        fixed(halves, bx, c, 0)
+    } else if bx.u.0 == bx.u.1 {
+        fixed(halves, bx, c, 1)
+    } else {
+        incremental(halves, bx, c)
     }
 }
 
