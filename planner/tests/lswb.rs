@@ -24,8 +24,8 @@ use trajgen::lswb::{
 };
 use trajgen::path::TaskPathPoint;
 use trajgen::plan::{Motion, PlanOptions, cartesian_lswb, check_limits, plan};
-use trajgen::trajectory::{TaskMotion, Trajectory};
 use trajgen::trajectory::sample;
+use trajgen::trajectory::{TaskMotion, Trajectory};
 
 type TestResult = Result<(), Box<dyn Error>>;
 

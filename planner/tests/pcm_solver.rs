@@ -7,8 +7,8 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use trajgen::pcm::solver::{
-    AutoSolver, ClarabelSettings, ClarabelSolver, EllipseSolver, KnotLp, KnotOptimum, KnotSolver, Seidel,
-    SolverError,
+    AutoSolver, ClarabelSettings, ClarabelSolver, EllipseSolver, KnotLp, KnotOptimum, KnotSolver,
+    Seidel, SolverError,
 };
 use trajgen::pcm::{ConeRow, KnotRows, LinearRow, RowSource};
 
@@ -611,7 +611,10 @@ fn cones_against_a_scan() -> TestResult {
                 seen += scan(&p, &closed, 200, 1e-9);
                 let d = rel_diff(p.value(&closed), p.value(&opt));
                 worst_closed = worst_closed.max(d);
-                assert!(d <= AGREE, "ellipse {closed:?} vs clarabel {opt:?} on {p:?}");
+                assert!(
+                    d <= AGREE,
+                    "ellipse {closed:?} vs clarabel {opt:?} on {p:?}"
+                );
                 assert_eq!(auto.solve(&p)?, Some(closed), "auto is the ellipse solver");
             } else {
                 assert_eq!(

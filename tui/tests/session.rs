@@ -186,6 +186,33 @@ fn a_blend_radius_edit_changes_the_job_and_asks_for_a_plan() {
 }
 
 #[test]
+fn enter_on_a_default_choice_moves_to_the_next_and_a_default_number_edits_as_its_number() {
+    use trajgen::io::job::Transition;
+    let dir = scorbot_copy("defaults");
+    let (mut s, robot) = session(&dir);
+    // Waypoint 1's transition is the default (normal): Enter makes it special.
+    let right = [KeyCode::Right; 5];
+    press(&mut s, &robot, &[KeyCode::Down]);
+    press(&mut s, &robot, &right);
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert_eq!(
+        s.document.job().waypoints[1].transition,
+        Transition::Special,
+        "{:?}",
+        s.message
+    );
+    // The planner panel's seed (not in the job): its edit starts from the number alone.
+    press(&mut s, &robot, &[KeyCode::Tab, KeyCode::Tab]);
+    assert_eq!(s.panel, Panel::Planner);
+    press(&mut s, &robot, &[KeyCode::Down; 3]);
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert_eq!(s.edit.as_ref().map(|e| e.buffer.as_str()), Some("0"));
+    typed(&mut s, &robot, "7");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert_eq!(s.document.job().seed, 7, "{:?}", s.message);
+}
+
+#[test]
 fn an_invalid_entry_is_refused_at_the_cell_and_the_value_kept() {
     let dir = scorbot_copy("refuse");
     let (mut s, robot) = session(&dir);

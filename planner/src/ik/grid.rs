@@ -657,7 +657,10 @@ impl JointGrid {
             else {
                 continue;
             };
-            let (a, b) = (times[k.saturating_sub(1)], times[(k + 1).min(times.len() - 1)]);
+            let (a, b) = (
+                times[k.saturating_sub(1)],
+                times[(k + 1).min(times.len() - 1)],
+            );
             let t = times[k];
             for i in 1..=PEAK_REFINEMENT {
                 let f = i as f64 / (PEAK_REFINEMENT + 1) as f64;

@@ -120,6 +120,13 @@ pub enum Cell {
     SampleRate,
     /// `[pcm] knots` (a whole number; empty for the default).
     Knots,
+    /// `seed` (a whole number; empty for the default, 0).
+    Seed,
+    /// `start_joints` of a Cartesian job (numbers, one per joint; empty: the robot's home).
+    StartJoints,
+    /// `hold_joints` of a redundant arm's Cartesian job (joint names; empty: the planner's
+    /// choice).
+    HoldJoints,
     /// The kind of a waypoint's target: `position`, `cylindrical` or `joints` (converts it).
     Coordinates {
         /// Index of the waypoint.
@@ -627,6 +634,9 @@ impl JobDocument {
             Cell::Space => "space".into(),
             Cell::SampleRate => "sample_rate".into(),
             Cell::Knots => "pcm.knots".into(),
+            Cell::Seed => "seed".into(),
+            Cell::StartJoints => "start_joints".into(),
+            Cell::HoldJoints => "hold_joints".into(),
             Cell::Coordinates { waypoint } => wp(waypoint),
             Cell::Coordinate { waypoint, axis } => {
                 let kind = self
@@ -952,6 +962,31 @@ fn edit_cell(
             Ok(())
         }
         Cell::Knots => set_knots(doc, text, key),
+        Cell::Seed => set_seed(doc, text, key),
+        Cell::StartJoints => {
+            let root = doc.as_table_mut();
+            if text.trim().is_empty() {
+                root.remove("start_joints");
+            } else {
+                let q = fields::parse_numbers(text, key)?;
+                set_value(root, "start_joints", floats(&q), &edit::ROOT_KEYS);
+            }
+            Ok(())
+        }
+        Cell::HoldJoints => {
+            let root = doc.as_table_mut();
+            let names: Vec<&str> = text
+                .split(|c: char| c == ',' || c.is_whitespace())
+                .filter(|n| !n.is_empty())
+                .collect();
+            if names.is_empty() {
+                root.remove("hold_joints");
+            } else {
+                let list: toml_edit::Array = names.into_iter().collect();
+                set_value(root, "hold_joints", Value::Array(list), &edit::ROOT_KEYS);
+            }
+            Ok(())
+        }
         Cell::Coordinates { waypoint } => {
             set_target_kind(doc, job, *waypoint, choice(text, &TARGETS, key)?, key)
         }
@@ -1170,6 +1205,25 @@ fn set_knots(doc: &mut DocumentMut, text: &str, key: &str) -> Result<(), String>
     let table = edit::table_or_create(doc, "", "pcm", at)?;
     if table.get("knots").and_then(Item::as_integer) != Some(knots) {
         set_value(table, "knots", Value::from(knots), &["knots"]);
+    }
+    Ok(())
+}
+
+/// `seed`: a whole number >= 0, or no key (empty text).
+fn set_seed(doc: &mut DocumentMut, text: &str, key: &str) -> Result<(), String> {
+    let root = doc.as_table_mut();
+    let text = text.trim();
+    if text.is_empty() {
+        root.remove("seed");
+        return Ok(());
+    }
+    let seed: i64 = text
+        .parse()
+        .ok()
+        .filter(|s| *s >= 0)
+        .ok_or_else(|| format!("{key}: a whole number >= 0, got \"{text}\""))?;
+    if root.get("seed").and_then(Item::as_integer) != Some(seed) {
+        set_value(root, "seed", Value::from(seed), &edit::ROOT_KEYS);
     }
     Ok(())
 }

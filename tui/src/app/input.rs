@@ -25,7 +25,7 @@
 use crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use trajgen::RuntimeRobot;
 
-use super::document::JobDocument;
+use super::document::{JobDocument, fields};
 use super::session::{Edit, Overlay, Panel, Plot, Screen, Session};
 use super::update as jog;
 
@@ -239,21 +239,23 @@ fn start_edit(session: &mut Session, robot: &RuntimeRobot) {
     let Some(field) = session.selected(robot) else {
         return;
     };
+    // The value without the mark of where it comes from (the robot file, a default).
+    let value = [fields::FROM_ROBOT, fields::DEFAULT]
+        .iter()
+        .fold(field.value.trim(), |v, mark| {
+            v.strip_prefix(mark.trim_end()).unwrap_or(v).trim()
+        });
     if let Some(choices) = JobDocument::choices(&field.cell) {
         // A choice: the next one.
-        let at = choices.iter().position(|c| *c == field.value.trim());
+        let at = choices.iter().position(|c| *c == value);
         let next = choices[at.map_or(0, |i| (i + 1) % choices.len())];
         apply(session, &field.cell, next, robot);
         return;
     }
+    let buffer = if value == fields::NONE { "" } else { value };
     session.edit = Some(Edit {
         cell: field.cell,
-        buffer: field
-            .value
-            .trim()
-            .trim_start_matches("(robot)")
-            .trim()
-            .to_string(),
+        buffer: buffer.to_string(),
     });
 }
 

@@ -220,7 +220,7 @@ impl Session {
             Panel::Waypoints => Vec::new(),
             Panel::Path => self.document.path_fields(),
             Panel::Limits => self.document.limit_fields(robot),
-            Panel::Planner => self.document.planner_fields(),
+            Panel::Planner => self.document.planner_fields(robot),
         }
     }
 

@@ -50,10 +50,10 @@
 use ::clarabel::algebra::CscMatrix;
 use ::clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
+use super::geometry::{Ellipse, cone_alone, cones_meet, line_meets_cone, vertex};
 use super::{
     CheckedBox, FEASIBILITY_TOL, Half, KnotLp, KnotOptimum, KnotSolver, SolverError, check_lp,
 };
-use super::geometry::{Ellipse, cone_alone, cones_meet, line_meets_cone, vertex};
 use crate::pcm::rows::ConeRow;
 
 /// Clarabel's tolerances and the polish step.
@@ -491,4 +491,3 @@ impl Polish<'_> {
         }
     }
 }
-

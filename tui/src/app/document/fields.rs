@@ -360,9 +360,10 @@ impl JobDocument {
             .collect()
     }
 
-    /// The planner panel: planner, space, sample rate and (pcm only) knots; defaults marked
-    /// `(default) `.
-    pub fn planner_fields(&self) -> Vec<Field> {
+    /// The planner panel: planner, space, sample rate, (pcm only) knots, seed, and for a
+    /// Cartesian job where inverse kinematics starts (`start_joints`, else the robot's home)
+    /// and, for a redundant arm, the joints it holds; defaults marked `(default) `.
+    pub fn planner_fields(&self, robot: &RuntimeRobot) -> Vec<Field> {
         let given = |key: &str, value: String| {
             if self.gives(None, key) {
                 value
@@ -390,6 +391,33 @@ impl JobDocument {
                 "knots",
                 given("pcm.knots", knots.to_string()),
             ));
+        }
+        fields.push(field(
+            Cell::Seed,
+            "seed",
+            given("seed", self.job.seed.to_string()),
+        ));
+        if self.job.space == Space::Cartesian {
+            let start = match (&self.job.start_joints, robot.home()) {
+                (Some(q), _) => numbers(q),
+                (None, Some(home)) => format!("{FROM_ROBOT}{}", numbers(home)),
+                (None, None) => format!("{DEFAULT}{NONE}"),
+            };
+            let note = (self.job.start_joints.is_none() && robot.home().is_none())
+                .then_some("the planner's non-singular default start");
+            fields.push(noted(field(Cell::StartJoints, "start joints", start), note));
+            if robot.dof() > robot.task().dim() {
+                let held = match &self.job.hold_joints {
+                    Some(names) => names.join(", "),
+                    None => format!("{DEFAULT}{NONE}"),
+                };
+                let note = self
+                    .job
+                    .hold_joints
+                    .is_none()
+                    .then_some("the best-conditioned choice, noted when planned");
+                fields.push(noted(field(Cell::HoldJoints, "hold joints", held), note));
+            }
         }
         fields
     }

@@ -115,7 +115,7 @@ fn every_bundled_job_opens_unchanged_with_a_field_for_every_column() {
         for row in doc.waypoint_rows(&robot) {
             assert_eq!(row.len() + 1, header.len(), "{name}: {header:?}");
         }
-        let planner = doc.planner_fields();
+        let planner = doc.planner_fields(&robot);
         assert_eq!(
             planner.iter().any(|f| f.cell == Cell::Knots),
             doc.job().planner == PlannerKind::Pcm,
@@ -928,4 +928,74 @@ fn the_robot_files_name_their_default_jobs() {
         assert_eq!(named, std::fs::canonicalize(&file).ok(), "{robot}");
         assert!(r.dof() > 0);
     }
+}
+
+#[test]
+fn seed_start_joints_and_held_joints_are_cells_of_the_planner_panel() {
+    let dir = bundle();
+    let (mut doc, robot, _) = open(&dir, "pick-and-place.toml");
+    let cells: Vec<Cell> = doc
+        .planner_fields(&robot)
+        .into_iter()
+        .map(|f| f.cell)
+        .collect();
+    assert!(cells.contains(&Cell::Seed) && cells.contains(&Cell::StartJoints));
+    // The Scorbot is not redundant: nothing to hold.
+    assert!(!cells.contains(&Cell::HoldJoints), "{cells:?}");
+    let before = doc.text();
+    ok(doc.set(&Cell::Seed, "7", &robot));
+    assert_eq!(doc.job().seed, 7);
+    assert!(doc.text().contains("seed = 7\n"), "{}", doc.text());
+    assert_eq!(
+        doc.set(&Cell::Seed, "-1", &robot),
+        Err("seed: a whole number >= 0, got \"-1\"".to_string())
+    );
+    ok(doc.set(&Cell::Seed, "", &robot));
+    assert_eq!(doc.job().seed, 0);
+    assert_eq!(doc.text(), before);
+    // Where inverse kinematics starts: the job's, then the robot's home once removed.
+    ok(doc.set(&Cell::StartJoints, "-2.0, -0.5, 1.2", &robot));
+    assert_eq!(doc.job().start_joints, Some(vec![-2.0, -0.5, 1.2]));
+    let refused = doc.set(&Cell::StartJoints, "-2.0, -0.5", &robot);
+    assert!(
+        refused
+            .as_ref()
+            .is_err_and(|e| e.starts_with("start_joints")),
+        "{refused:?}"
+    );
+    assert_eq!(doc.job().start_joints, Some(vec![-2.0, -0.5, 1.2]));
+    ok(doc.set(&Cell::StartJoints, "", &robot));
+    assert_eq!(doc.job().start_joints, None);
+    let start = doc
+        .planner_fields(&robot)
+        .into_iter()
+        .find(|f| f.cell == Cell::StartJoints)
+        .map(|f| f.value);
+    assert!(
+        start.as_deref().is_some_and(|v| v.starts_with(FROM_ROBOT)),
+        "{start:?}"
+    );
+    // A redundant arm (7 joints, a 6-axis pose task) holds joints by name.
+    let file = dir.path().join("iiwa7.toml");
+    let iiwa = robot_file(&file, None);
+    let mut doc = JobDocument::generated(&file, &iiwa).unwrap_or_else(|e| panic!("{e}"));
+    let held = doc
+        .planner_fields(&iiwa)
+        .into_iter()
+        .find(|f| f.cell == Cell::HoldJoints);
+    assert!(
+        held.is_some_and(|f| f.note.is_some()),
+        "the planner's choice, noted"
+    );
+    ok(doc.set(&Cell::HoldJoints, "a3", &iiwa));
+    assert_eq!(doc.job().hold_joints, Some(vec!["a3".to_string()]));
+    let refused = doc.set(&Cell::HoldJoints, "elbow", &iiwa);
+    assert!(
+        refused
+            .as_ref()
+            .is_err_and(|e| e.starts_with("hold_joints")),
+        "{refused:?}"
+    );
+    ok(doc.set(&Cell::HoldJoints, "", &iiwa));
+    assert_eq!(doc.job().hold_joints, None);
 }
