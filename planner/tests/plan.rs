@@ -166,3 +166,62 @@ fn batch_joint_states_equal_per_time_evaluation() -> Result<(), Box<dyn std::err
     }
     Ok(())
 }
+
+/// The preview callback sees every bundled job's motion once, before its verification: at the
+/// instants asked for, equal to the verified motion there when the verification changed
+/// nothing, with the same events; its planning time is part of the plan's.
+#[test]
+fn the_preview_is_the_motion_before_its_verdict() -> Result<(), Box<dyn std::error::Error>> {
+    use std::sync::{Arc, Mutex};
+    use trajgen::plan::Preview;
+    use trajgen::trajectory::sample_at;
+    let mut unchanged = 0;
+    for name in [
+        "multi-waypoint.toml",
+        "pick-and-place.toml",
+        "scorbot-joint-ptp.toml",
+        "straight-line.toml",
+        "scorbot-helix.toml",
+        "ur5-pose-line.toml",
+    ] {
+        let (job, robot) = Job::load(&job_path(name))?;
+        let seen: Arc<Mutex<Vec<Preview>>> = Arc::default();
+        let sink = seen.clone();
+        let options = PlanOptions {
+            preview: Some(Arc::new(move |p| {
+                if let Ok(mut v) = sink.lock() {
+                    v.push(p);
+                }
+            })),
+            preview_points: 300,
+            ..PlanOptions::default()
+        };
+        let planned = plan(&job, &robot, &options)?;
+        let previews = seen.lock().map_err(|e| e.to_string())?;
+        assert_eq!(previews.len(), 1, "{name}: one preview");
+        let p = &previews[0];
+        assert_eq!(p.planner, planned.planner);
+        assert_eq!(p.samples.len(), 300, "{name}");
+        assert_eq!(p.samples.t(0), 0.0);
+        assert_eq!(p.samples.t(299), p.duration);
+        assert!(p.planning_ms <= planned.timings.planning_ms, "{name}");
+        assert!(planned.report.feasible, "{name}");
+        if p.duration.to_bits() == planned.duration.to_bits() {
+            let again = sample_at(&planned.motion, &robot, p.samples.times().to_vec())?;
+            assert_eq!(
+                again, p.samples,
+                "{name}: the preview is the motion verified"
+            );
+            let times = |e: &[trajgen::plan::EventTime]| -> Vec<(String, f64)> {
+                e.iter().map(|e| (e.name.clone(), e.time)).collect()
+            };
+            assert_eq!(times(&p.events), times(&planned.events), "{name}");
+            unchanged += 1;
+        }
+    }
+    assert!(
+        unchanged >= 5,
+        "{unchanged} motions the verification left as they were"
+    );
+    Ok(())
+}

@@ -4,6 +4,10 @@
 //! * `replan/multi-waypoint`: `trajgen::plan::plan`, `PlanView::from_plan` (decimated to the
 //!   default 1200 points) and rendering the plots — the four profile charts, the path canvas,
 //!   the margins and the status line ([`render_dashboard`]) — into a 120×40 `TestBackend`;
+//! * `replan/multi-waypoint-motion`: what the session shows first after an edit, the motion
+//!   before its verdict: `plan` up to its [`Preview`] (the plan is cancelled as the preview
+//!   arrives, before the verification), `PlanView::from_preview` and the same plots (the
+//!   verdict and the margins follow when the check ends: `replan/multi-waypoint`);
 //! * `replan/multi-waypoint-preview`: the same with the job planned at the worker's preview
 //!   rate of 250 Hz (`WorkerOptions::preview_rate`; the verdict still rests on at least 1000
 //!   rows and four per phase);
@@ -13,12 +17,14 @@
 //!   what the decimation costs).
 
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use trajgen::io::job::Job;
-use trajgen::plan::{PlanOptions, plan};
+use trajgen::plan::{PlanOptions, Preview, plan};
 use trajtui::app::plot::render_dashboard;
 use trajtui::app::worker::{DEFAULT_POINTS, PlanView, preview_rate};
 
@@ -60,6 +66,33 @@ fn replan(c: &mut Criterion) {
                 Err(e) => panic!("{e}"),
             };
             let view = PlanView::from_plan(&planned, &job, &robot, DEFAULT_POINTS);
+            draw(&mut term, &view);
+            std::hint::black_box(view.duration)
+        })
+    });
+    // What the session shows first: the motion before its verdict (the planner's preview,
+    // taken here by cancelling the plan as soon as it arrives).
+    group.bench_function("multi-waypoint-motion", |b| {
+        b.iter(|| {
+            let slot: Arc<Mutex<Option<Preview>>> = Arc::default();
+            let cancel = Arc::new(AtomicBool::new(false));
+            let (sink, stop) = (slot.clone(), cancel.clone());
+            let options = PlanOptions {
+                cancel: Some(cancel),
+                preview: Some(Arc::new(move |p: Preview| {
+                    if let Ok(mut s) = sink.lock() {
+                        *s = Some(p);
+                    }
+                    stop.store(true, Ordering::Relaxed);
+                })),
+                preview_points: DEFAULT_POINTS,
+                ..PlanOptions::default()
+            };
+            let _cancelled = plan(&job, &robot, &options);
+            let Some(p) = slot.lock().ok().and_then(|mut s| s.take()) else {
+                panic!("no preview");
+            };
+            let view = PlanView::from_preview(&p, &job, &robot);
             draw(&mut term, &view);
             std::hint::black_box(view.duration)
         })

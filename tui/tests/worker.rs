@@ -23,11 +23,46 @@ fn load(rel: &str) -> (Job, RuntimeRobot) {
     }
 }
 
+/// The next outcome with a verdict (previews of the motion before its check are skipped).
 fn outcome(worker: &mut Worker) -> Outcome {
-    match worker.wait(Duration::from_secs(120)) {
+    let deadline = Instant::now() + Duration::from_secs(120);
+    loop {
+        let left = deadline.saturating_duration_since(Instant::now());
+        match worker.wait(left) {
+            Some(o) if matches!(&o.result, Ok(v) if !v.checked) => continue,
+            Some(o) => return o,
+            None => panic!("no outcome within 120 s"),
+        }
+    }
+}
+
+#[test]
+fn the_motion_comes_before_its_verdict() {
+    // A joint-space motion (never slowed after its check), with enough rows to verify at
+    // 50 kHz that the preview is taken long before the verdict exists.
+    let (job, robot) = load("robots/jobs/scorbot-joint-ptp.toml");
+    let mut worker = Worker::spawn(Arc::new(robot));
+    let mut long = job.clone();
+    long.sample_rate = 50_000.0;
+    let generation = worker.submit(long);
+    let first = match worker.wait(Duration::from_secs(120)) {
         Some(o) => o,
         None => panic!("no outcome within 120 s"),
-    }
+    };
+    assert_eq!(first.generation, generation);
+    let preview = view_of(first);
+    assert!(!preview.checked && !preview.feasible && preview.margins.is_empty());
+    assert_eq!(preview.series.t.len(), DEFAULT_POINTS);
+    let last = view_of(outcome(&mut worker));
+    assert!(last.checked && last.feasible && !last.margins.is_empty());
+    assert_eq!(last.duration.to_bits(), preview.duration.to_bits());
+    // The same motion (the plots of the verdict take the verified grid's samples, the
+    // preview's are evenly spaced instants): the same start and end.
+    let ends = |v: &PlanView| -> Vec<[(f64, f64); 2]> {
+        v.series.q.iter().map(|q| [q[0], q[q.len() - 1]]).collect()
+    };
+    assert_eq!(ends(&last), ends(&preview));
+    assert_eq!(last.events, preview.events);
 }
 
 fn view_of(outcome: Outcome) -> PlanView {

@@ -19,8 +19,9 @@
 //!    path-constrained motion is slowed by the time factor that brings it within its limits.
 //! 4. **Events**: the time and sample of every I/O event.
 //!
-//! [`PlanOptions`] carry a cancel flag and a progress callback (for a UI planning on a worker
-//! thread). Errors are [`PlanError`]s at the job's key and line.
+//! [`PlanOptions`] carry a cancel flag, a progress callback and a [`Preview`] callback (for a
+//! UI planning on a worker thread: the motion before its verdict). Errors are [`PlanError`]s
+//! at the job's key and line.
 //!
 //! ```
 //! use std::path::Path;
@@ -39,6 +40,7 @@ mod events;
 mod motion;
 mod options;
 mod pcm;
+mod preview;
 mod start;
 mod task;
 mod verify;
@@ -50,6 +52,7 @@ pub use events::EventTime;
 pub use motion::{Motion, MotionScratch};
 pub use options::{PlanOptions, Progress, ProgressFn, Stage};
 pub use pcm::{PcmRows, PcmTrajectory, pcm_rows};
+pub use preview::{Preview, PreviewFn};
 pub use start::BRANCH_SEEDS;
 pub use verify::{MIN_ROWS, SHORTEST_PHASE};
 
@@ -225,6 +228,18 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
     }
     options.report(Stage::Planning, 1.0);
     let mut motion = motion;
+    preview::send(
+        options,
+        &motion,
+        robot,
+        preview::PreviewOf {
+            planner: job.planner,
+            events: &|| waypoint_events(job, &prepared, &motion),
+            notes: &notes,
+            pcm: None,
+            planning_ms,
+        },
+    );
     let mut verifying_ms = 0.0;
     let mut verified;
     let mut refits = 0;
@@ -296,9 +311,7 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
             )
         }));
     }
-    let grid = SampleGrid::new(motion.duration(), job.sample_rate)
-        .map_err(|e| PlanError::new(PlanErrorKind::Sampling, e.to_string()))?;
-    let events = events::event_times(job, &prepared.arrivals(&motion.arrival_times()), &grid);
+    let events = waypoint_events(job, &prepared, &motion);
     Ok(Plan {
         planner: job.planner,
         duration: motion.duration(),
@@ -318,6 +331,19 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
         pcm: None,
         samples: verified.samples,
     })
+}
+
+/// The I/O events of a waypoint motion on the job's sample grid (none when the grid cannot be
+/// built: the verification reports why).
+fn waypoint_events<K: Kinematics + ?Sized>(
+    job: &Job,
+    prepared: &Prepared,
+    motion: &Motion<'_, K>,
+) -> Vec<EventTime> {
+    match SampleGrid::new(motion.duration(), job.sample_rate) {
+        Ok(grid) => events::event_times(job, &prepared.arrivals(&motion.arrival_times()), &grid),
+        Err(_) => Vec::new(),
+    }
 }
 
 /// Most rounds of slowing a fitted Cartesian motion further after its verification.
@@ -357,6 +383,23 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
     let mut planned = pcm::pcm_motion(job, robot, options)?;
     let mut planning_ms = ms(started);
     options.report(Stage::Planning, 1.0);
+    preview::send(
+        options,
+        &planned.trajectory,
+        robot,
+        preview::PreviewOf {
+            planner: job.planner,
+            events: &|| {
+                SampleGrid::new(planned.trajectory.duration(), job.sample_rate)
+                    .ok()
+                    .and_then(|grid| events::path_event_times(job, &planned.trajectory, &grid).ok())
+                    .unwrap_or_default()
+            },
+            notes: &planned.notes,
+            pcm: Some(&planned.report),
+            planning_ms,
+        },
+    );
     let mut verifying_ms = 0.0;
     let mut rounds = 0;
     let verified = loop {

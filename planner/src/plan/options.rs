@@ -1,10 +1,12 @@
 //! [`PlanOptions`]: how a job is planned, beyond what the job itself says — a cancel flag, a
-//! progress callback, how many samples to keep, the checker's tolerances.
+//! progress callback, how many samples to keep, the checker's tolerances, a preview of the
+//! motion before its verdict.
 
 use std::fmt;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use super::preview::PreviewFn;
 use crate::check::CheckOptions;
 
 /// What the planner is doing when it reports progress.
@@ -54,6 +56,11 @@ pub struct PlanOptions {
     pub keep_samples: usize,
     /// Tolerances of the independent check (default: [`CheckOptions::default`]).
     pub check: CheckOptions,
+    /// Called once with the motion before its verification ([`Preview`](super::Preview)),
+    /// for a UI that shows it at once and the verdict when the check ends. Default: none.
+    pub preview: Option<PreviewFn>,
+    /// Instants a preview is evaluated at (default 1200, at least 2).
+    pub preview_points: usize,
 }
 
 impl Default for PlanOptions {
@@ -63,6 +70,8 @@ impl Default for PlanOptions {
             progress: None,
             keep_samples: 500_000,
             check: CheckOptions::default(),
+            preview: None,
+            preview_points: 1200,
         }
     }
 }
@@ -74,6 +83,8 @@ impl fmt::Debug for PlanOptions {
             .field("progress", &self.progress.as_ref().map(|_| "Fn(Progress)"))
             .field("keep_samples", &self.keep_samples)
             .field("check", &self.check)
+            .field("preview", &self.preview.as_ref().map(|_| "Fn(Preview)"))
+            .field("preview_points", &self.preview_points)
             .finish()
     }
 }

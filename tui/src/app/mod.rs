@@ -40,8 +40,13 @@ use worker::Worker;
 /// Derivative order the session needs (the Jacobian).
 const ORDER: usize = 1;
 
-/// How often the event loop wakes without input (to take a finished plan), ms.
+/// How often the event loop redraws without input (the progress of a running plan), ms.
 const TICK_MS: u64 = 50;
+
+/// How often the event loop looks for a plan's outcome while one runs, ms (it redraws only
+/// when one arrives, on input, or every [`TICK_MS`]): a plan is on screen within this of its
+/// end.
+const BUSY_TICK_MS: u64 = 1;
 
 /// The job file a robot file names as its `default_job`, resolved against the robot file.
 fn default_job(robot_file: &Path, robot: &RuntimeRobot) -> Option<PathBuf> {
@@ -179,6 +184,8 @@ fn event_loop(
     let mut worker = Worker::spawn(robot.clone());
     let mut evaluation = Evaluation::new(robot.as_ref(), &session.jog.q, ORDER);
     let mut latest = 0;
+    let mut drawn: Option<std::time::Instant> = None;
+    let mut changed = true;
     loop {
         if session.replan {
             session.replan = false;
@@ -195,16 +202,21 @@ fn event_loop(
                 }
                 Err(e) => session.plan_error = Some(e),
             }
+            changed = true;
         }
-        session.progress = if worker.busy() {
-            worker.progress()
-        } else {
-            None
-        };
-        terminal.draw(|frame| screen::draw(frame, &session, robot, &evaluation))?;
-        if !crossterm::event::poll(Duration::from_millis(TICK_MS))? {
+        let busy = worker.busy();
+        session.progress = if busy { worker.progress() } else { None };
+        let due = drawn.is_none_or(|t| t.elapsed() >= Duration::from_millis(TICK_MS));
+        if changed || due {
+            terminal.draw(|frame| screen::draw(frame, &session, robot, &evaluation))?;
+            drawn = Some(std::time::Instant::now());
+            changed = false;
+        }
+        let wait = if busy { BUSY_TICK_MS } else { TICK_MS };
+        if !crossterm::event::poll(Duration::from_millis(wait))? {
             continue;
         }
+        changed = true;
         let event = crossterm::event::read()?;
         let before = session.jog.q.clone();
         input::handle_event(&mut session, &event, robot);

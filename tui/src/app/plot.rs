@@ -544,7 +544,9 @@ impl Margins<'_> {
         header.push(Span::raw(" worst"));
         let mut lines =
             vec![Line::from(header).style(Style::default().add_modifier(Modifier::DIM))];
-        if view.margins.is_empty() {
+        if !view.checked {
+            lines.push(Line::from("checking the motion…"));
+        } else if view.margins.is_empty() {
             lines.push(Line::from("no limits checked"));
         }
         for m in &view.margins {
@@ -633,7 +635,8 @@ fn percent(p: Progress) -> f64 {
 }
 
 /// The status line: planner, motion time, compute time (`clock_ms` instead of the view's own,
-/// so snapshots are deterministic), feasible or not ([`VIOLATION`] too), the path-constrained
+/// so snapshots are deterministic), feasible or not ([`VIOLATION`] too; `checking…` for the
+/// motion before its verification), the path-constrained
 /// lower bound, the number of notes; `planning… 40 %` first while a plan runs.
 pub fn status_line(
     view: Option<&PlanView>,
@@ -665,7 +668,12 @@ pub fn status_line(
                 clock_ms.unwrap_or(v.compute_ms)
             )));
             spans.push(sep());
-            if v.feasible {
+            if !v.checked {
+                spans.push(Span::styled(
+                    "checking…",
+                    Style::default().add_modifier(Modifier::BOLD),
+                ));
+            } else if v.feasible {
                 spans.push(Span::styled("feasible", Style::default().fg(Color::Green)));
             } else {
                 spans.push(Span::styled(
@@ -950,6 +958,21 @@ mod tests {
             plain(status_line(Some(&preview), None, Some(1.25))),
             "lswb │ 4.0442 s (preview at 250 Hz) │ computed in 1.2 ms │ feasible │ 1 note"
         );
+        // The motion before its verification: no verdict yet, and the margins say so.
+        let mut unchecked = v.clone();
+        unchecked.checked = false;
+        unchecked.feasible = false;
+        unchecked.margins.clear();
+        assert_eq!(
+            plain(status_line(Some(&unchecked), None, Some(1.25))),
+            "lswb │ 4.0442 s │ computed in 1.2 ms │ checking… │ 0 notes"
+        );
+        let area = Rect::new(0, 0, 60, 4);
+        let mut buf = Buffer::empty(area);
+        margins(&unchecked).render(area, &mut buf);
+        let text: String = buf.content().iter().map(|c| c.symbol()).collect();
+        assert!(text.contains("checking the motion…"), "{text}");
+        assert!(!text.contains("no limits checked"), "{text}");
     }
 
     #[test]

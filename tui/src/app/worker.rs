@@ -33,11 +33,14 @@ use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use trajgen::check::CheckReport;
 use trajgen::check::{AxisReport, CheckOptions, Peak, RAMP_FRACTION};
+use trajgen::io::job::PlannerKind;
 use trajgen::io::job::{Job, Target};
 use trajgen::kinematics::description::JointKind;
 use trajgen::limits::cartesian_value;
-use trajgen::plan::{Motion, Plan, PlanOptions, Progress, Stage};
+use trajgen::pcm::PcmReport;
+use trajgen::plan::{EventTime, Motion, Plan, PlanOptions, Preview, Progress, Stage};
 use trajgen::trajectory::{Samples, TimeLaw, sample_at};
 use trajgen::{Kinematics, RuntimeRobot, TaskDerivatives};
 
@@ -137,6 +140,8 @@ struct Shared {
     running: Option<(u64, Arc<AtomicBool>)>,
     /// The newest finished outcome not yet returned.
     finished: Option<Outcome>,
+    /// The motion of the plan running before its verification, not yet returned.
+    preview: Option<Outcome>,
     /// Progress of the plan running.
     progress: Option<Progress>,
     /// The worker is to end.
@@ -227,9 +232,11 @@ impl Worker {
         generation
     }
 
-    /// The newest finished outcome not yet returned, without waiting (`None`: nothing new).
+    /// The newest outcome not yet returned, without waiting (`None`: nothing new): a finished
+    /// plan, else the preview of the one running (its view not `checked`).
     pub fn poll(&mut self) -> Option<Outcome> {
-        self.channel.lock().finished.take()
+        let mut shared = self.channel.lock();
+        shared.finished.take().or_else(|| shared.preview.take())
     }
 
     /// Wait up to `timeout` for an outcome (for tests and headless use; the UI polls).
@@ -237,7 +244,7 @@ impl Worker {
         let deadline = Instant::now() + timeout;
         let mut shared = self.channel.lock();
         loop {
-            if let Some(outcome) = shared.finished.take() {
+            if let Some(outcome) = shared.finished.take().or_else(|| shared.preview.take()) {
                 return Some(outcome);
             }
             let left = deadline.saturating_duration_since(Instant::now());
@@ -304,7 +311,7 @@ impl Drop for Worker {
 }
 
 /// The worker thread: wait for a job, plan it, publish the outcome if it is still the newest.
-fn run(channel: &Arc<Channel>, robot: &RuntimeRobot, options: WorkerOptions) {
+fn run(channel: &Arc<Channel>, robot: &Arc<RuntimeRobot>, options: WorkerOptions) {
     loop {
         let (generation, job, cancel) = {
             let mut shared = channel.lock();
@@ -327,10 +334,11 @@ fn run(channel: &Arc<Channel>, robot: &RuntimeRobot, options: WorkerOptions) {
                 };
             }
         };
-        let result = plan_view(channel, robot, job, cancel, options);
+        let result = plan_view(channel, robot, job, generation, cancel, options);
         let mut shared = channel.lock();
         shared.running = None;
         shared.progress = None;
+        shared.preview = None;
         // Older generations are discarded: a newer job is waiting or was submitted.
         if generation == shared.latest && !shared.quit {
             shared.finished = Some(Outcome { generation, result });
@@ -340,28 +348,50 @@ fn run(channel: &Arc<Channel>, robot: &RuntimeRobot, options: WorkerOptions) {
     }
 }
 
-/// Validate and plan `job`, and build its view; a panic of the planner is an error too.
+/// Validate and plan `job`, and build its view; a panic of the planner is an error too. The
+/// motion before its verification is published as a preview outcome (its view's `checked`
+/// is `false`) while it is the newest generation.
 fn plan_view(
     channel: &Arc<Channel>,
-    robot: &RuntimeRobot,
+    robot: &Arc<RuntimeRobot>,
     mut job: Job,
+    generation: u64,
     cancel: Arc<AtomicBool>,
     worker: WorkerOptions,
 ) -> Result<PlanView, String> {
-    job.validate(robot).map_err(|e| e.to_string())?;
+    job.validate(robot.as_ref()).map_err(|e| e.to_string())?;
     let job_rate = job.sample_rate;
     if let Some(wanted) = worker.preview_rate {
         job.sample_rate = preview_rate(&job, robot, wanted);
     }
     let preview = (job.sample_rate < job_rate).then_some(job.sample_rate);
     let progress = Arc::clone(channel);
+    let (previews, preview_job, preview_robot) =
+        (Arc::clone(channel), job.clone(), Arc::clone(robot));
     let options = PlanOptions {
         cancel: Some(cancel),
         progress: Some(Arc::new(move |p: Progress| {
             progress.lock().progress = Some(p);
         })),
+        preview: Some(Arc::new(move |p: Preview| {
+            let view = PlanView {
+                preview,
+                ..PlanView::from_preview(&p, &preview_job, &preview_robot)
+            };
+            let mut shared = previews.lock();
+            if shared.latest == generation && !shared.quit {
+                shared.preview = Some(Outcome {
+                    generation,
+                    result: Ok(view),
+                });
+                drop(shared);
+                previews.done.notify_all();
+            }
+        })),
+        preview_points: worker.points,
         ..PlanOptions::default()
     };
+    let robot: &RuntimeRobot = robot;
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         trajgen::plan::plan(&job, robot, &options)
             .map(|plan| PlanView {
@@ -480,8 +510,11 @@ pub struct PlanView {
     pub planner: String,
     /// Motion time, s.
     pub duration: f64,
-    /// Planning time (trajectory, evaluation and check), ms.
+    /// Planning time (trajectory, evaluation and check; of a preview, the planning so far), ms.
     pub compute_ms: f64,
+    /// The verdict and the margins are the independent check's; `false` for the motion before
+    /// its verification (a preview: no verdict, no margins yet).
+    pub checked: bool,
     /// The independent check accepted every verification row.
     pub feasible: bool,
     /// `"feasible"`, or the check report's verdict naming the worst violation.
@@ -516,6 +549,22 @@ pub struct PlanView {
     pub preview: Option<f64>,
 }
 
+/// What a [`PlanView`] is built from: a verified plan, or a preview of its motion.
+struct Parts<'a> {
+    planner: PlannerKind,
+    duration: f64,
+    compute_ms: f64,
+    /// The check of the verification rows (`None` for a preview).
+    report: Option<&'a CheckReport>,
+    notes: Vec<String>,
+    /// The samples for the plots, at most the view's points.
+    samples: Option<&'a Samples>,
+    events: &'a [EventTime],
+    /// A `pcm` job's report, with the motion whose time law it ended with (a preview has the
+    /// constant-bounds profile's).
+    pcm: Option<(&'a PcmReport, Option<&'a Motion<'a, RuntimeRobot>>)>,
+}
+
 /// `len` indices into `0..total`, evenly spread, the first 0 and the last `total - 1`.
 fn spread(total: usize, points: usize) -> Vec<usize> {
     if total <= points {
@@ -541,7 +590,6 @@ impl PlanView {
         points: usize,
     ) -> PlanView {
         let points = points.max(2);
-        let n = robot.dof();
         let mut notes = plan.notes.clone();
         let decimated;
         let samples: Option<&Samples> = match plan.samples() {
@@ -570,7 +618,46 @@ impl PlanView {
                 }
             }
         };
-        let series = samples.map_or_else(Series::default, |s| series(s, robot));
+        PlanView::build(
+            Parts {
+                planner: plan.planner,
+                duration: plan.duration,
+                compute_ms: plan.compute_ms,
+                report: Some(&plan.report),
+                notes,
+                samples,
+                events: &plan.events,
+                pcm: plan.pcm.as_ref().map(|r| (r, Some(&plan.motion))),
+            },
+            job,
+            robot,
+        )
+    }
+
+    /// The view of the motion of `job` before its verification (`checked` is `false`: no
+    /// verdict, no margins yet), from the planner's [`Preview`].
+    pub fn from_preview(preview: &Preview, job: &Job, robot: &RuntimeRobot) -> PlanView {
+        PlanView::build(
+            Parts {
+                planner: preview.planner,
+                duration: preview.duration,
+                compute_ms: preview.planning_ms,
+                report: None,
+                notes: preview.notes.clone(),
+                samples: Some(&preview.samples),
+                events: &preview.events,
+                pcm: preview.pcm.as_ref().map(|r| (r, None)),
+            },
+            job,
+            robot,
+        )
+    }
+
+    fn build(parts: Parts<'_>, job: &Job, robot: &RuntimeRobot) -> PlanView {
+        let n = robot.dof();
+        let series = parts
+            .samples
+            .map_or_else(Series::default, |s| series(s, robot));
         let limits = job.limits(robot);
         let joint_limits = (0..n)
             .map(|j| {
@@ -586,21 +673,22 @@ impl PlanView {
             .filter(|c| c.norm)
             .and_then(|c| c.velocity.as_ref()?.first().copied());
         let tolerance = CheckOptions::default().ratio_tolerance;
-        let margins = plan
-            .report
-            .joints
-            .iter()
-            .map(|a| Margin::from_axis(a, tolerance))
-            .chain(
-                plan.report
-                    .axes
-                    .iter()
-                    .filter(|a| {
-                        a.velocity.is_some() || a.acceleration.is_some() || a.jerk.is_some()
-                    })
-                    .map(|a| Margin::from_axis(a, tolerance)),
-            )
-            .collect();
+        let margins = parts.report.map_or_else(Vec::new, |report| {
+            report
+                .joints
+                .iter()
+                .map(|a| Margin::from_axis(a, tolerance))
+                .chain(
+                    report
+                        .axes
+                        .iter()
+                        .filter(|a| {
+                            a.velocity.is_some() || a.acceleration.is_some() || a.jerk.is_some()
+                        })
+                        .map(|a| Margin::from_axis(a, tolerance)),
+                )
+                .collect()
+        });
         let mut d = TaskDerivatives::for_robot(robot, 0);
         let waypoints = job
             .waypoints
@@ -615,18 +703,22 @@ impl PlanView {
             })
             .collect();
         let blends = job.waypoints.iter().map(|w| w.blend).collect();
-        let pcm = pcm_curves(plan, &series);
+        let pcm = parts
+            .pcm
+            .map(|(report, motion)| pcm_curves(report, motion, &series));
+        let feasible = parts.report.is_some_and(|r| r.feasible);
         PlanView {
-            planner: plan.planner.as_str().to_string(),
-            duration: plan.duration,
-            compute_ms: plan.compute_ms,
-            feasible: plan.report.feasible,
-            verdict: if plan.report.feasible {
-                "feasible".to_string()
-            } else {
-                plan.report.to_string()
+            planner: parts.planner.as_str().to_string(),
+            duration: parts.duration,
+            compute_ms: parts.compute_ms,
+            checked: parts.report.is_some(),
+            feasible,
+            verdict: match parts.report {
+                Some(r) if !r.feasible => r.to_string(),
+                Some(_) => "feasible".to_string(),
+                None => "not checked yet".to_string(),
             },
-            notes,
+            notes: parts.notes,
             joint_names: (0..n).map(|j| robot.joint_name(j).to_string()).collect(),
             joint_units: robot
                 .description()
@@ -644,7 +736,7 @@ impl PlanView {
             margins,
             waypoints,
             blends,
-            events: plan
+            events: parts
                 .events
                 .iter()
                 .map(|e| (e.name.clone(), e.time))
@@ -762,13 +854,17 @@ fn series(samples: &Samples, robot: &RuntimeRobot) -> Series {
 }
 
 /// The curves of a `pcm` plan: the knots' maximum velocity curve and acceleration-limited
-/// profile as `ṡ`, and the motion's `ṡ(s)` at the series' times (from its time law).
-fn pcm_curves(plan: &Plan<'_, RuntimeRobot>, series: &Series) -> Option<PcmCurves> {
-    let report = plan.pcm.as_ref()?;
+/// profile as `ṡ`, and the motion's `ṡ(s)` at the series' times (from its time law, or
+/// before the verification from the constant bounds' profile).
+fn pcm_curves(
+    report: &PcmReport,
+    motion: Option<&Motion<'_, RuntimeRobot>>,
+    series: &Series,
+) -> PcmCurves {
     let bound = &report.acceleration_limited;
     let root = |x: f64| x.max(0.0).sqrt();
-    let motion = match &plan.motion {
-        Motion::Pcm(traj) => {
+    let motion = match motion {
+        Some(Motion::Pcm(traj)) => {
             let law = traj.motion().law();
             series
                 .t
@@ -779,7 +875,7 @@ fn pcm_curves(plan: &Plan<'_, RuntimeRobot>, series: &Series) -> Option<PcmCurve
                 })
                 .collect()
         }
-        // Not reached for a pcm plan; the profile of the constant bounds gives the same law.
+        // Before the verification (a preview): the law is the constant bounds' profile.
         _ => {
             let profile = &report.bounds.profile;
             series
@@ -792,7 +888,7 @@ fn pcm_curves(plan: &Plan<'_, RuntimeRobot>, series: &Series) -> Option<PcmCurve
                 .collect()
         }
     };
-    Some(PcmCurves {
+    PcmCurves {
         s: bound.s.clone(),
         max_velocity: bound
             .s
@@ -810,5 +906,5 @@ fn pcm_curves(plan: &Plan<'_, RuntimeRobot>, series: &Series) -> Option<PcmCurve
         bound: bound.duration,
         refined_bound: report.refined_duration,
         method: report.method.to_string(),
-    })
+    }
 }
