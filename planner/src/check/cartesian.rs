@@ -7,7 +7,7 @@ use super::peak::PeakTracker;
 use super::report::AxisReport;
 use super::rounding::{EPS, TASK_ROUNDING, jitter};
 use super::violations::Violations;
-use super::window::Window;
+use super::window::{SPAN, Window};
 use crate::limits::{CartesianLimits, cartesian_axis};
 
 /// What a task coordinate is, for its rounding scale.
@@ -55,6 +55,63 @@ impl Axis {
 struct Derived {
     value: f64,
     allowance: f64,
+}
+
+/// The newest rows of one coordinate, as its stencils read them (see
+/// [`Task::stencil_rows`]): oldest first, `len` of them.
+#[derive(Debug, Clone, Copy)]
+struct StencilRows {
+    t: [f64; SPAN],
+    round: [f64; SPAN],
+    /// The secant from the row before (row 0's is not used).
+    secant: [f64; SPAN],
+    len: usize,
+}
+
+impl StencilRows {
+    /// The order-`order` divided difference over the last `order + 1` rows, times `order!`,
+    /// with its rounding allowance.
+    fn derive(&self, order: usize) -> Derived {
+        let off = self.len - 1 - order;
+        let t = |r: usize| self.t[off + r];
+        let v = |r: usize| self.secant[off + 1 + r];
+        let vmax = (0..order).fold(0.0_f64, |a, r| a.max(v(r).abs()));
+        // Error of each position: its rounding, and the time jitter times the velocity (twice
+        // the stencil's largest secant).
+        let mut rho = [0.0; SPAN];
+        for (r, rho) in rho.iter_mut().enumerate().take(order + 1) {
+            *rho = self.round[off + r] + 2.0 * vmax * jitter(t(r));
+        }
+        let mut ev = [0.0; 3];
+        for r in 0..order {
+            ev[r] = (rho[r] + rho[r + 1]) / (t(r + 1) - t(r)) + EPS * v(r).abs();
+        }
+        if order == 1 {
+            return Derived {
+                value: v(0),
+                allowance: ev[0],
+            };
+        }
+        let mut a = [0.0; 2];
+        let mut ea = [0.0; 2];
+        for r in 0..order - 1 {
+            let span = t(r + 2) - t(r);
+            a[r] = 2.0 * (v(r + 1) - v(r)) / span;
+            ea[r] = 2.0 * (ev[r] + ev[r + 1]) / span + 2.0 * EPS * a[r].abs();
+        }
+        if order == 2 {
+            return Derived {
+                value: a[0],
+                allowance: ea[0],
+            };
+        }
+        let span = t(3) - t(0);
+        let j = 3.0 * (a[1] - a[0]) / span;
+        Derived {
+            value: j,
+            allowance: 3.0 * (ea[0] + ea[1]) / span + 2.0 * EPS * j.abs(),
+        }
+    }
 }
 
 /// The task-axis checks.
@@ -182,102 +239,73 @@ impl Task {
         }
     }
 
-    /// The order-`order` divided difference of coordinate `i` over window rows
-    /// `first ..= first + order`, times `order!`, with its rounding allowance.
-    fn derive(&self, w: &Window, first: usize, order: usize, i: usize) -> Derived {
+    /// The newest rows of coordinate `i` (at most [`SPAN`] of them, oldest first): times,
+    /// roundings and secants, each read once for every stencil that ends at the newest row.
+    fn stencil_rows(&self, w: &Window, i: usize) -> StencilRows {
         let m = self.kinds.len();
         let (round_col, secant_col) = (self.width + i, self.width + m + i);
-        // The stencil's rows read once (times, secants, roundings).
-        let mut ts = [0.0; 4];
-        let mut round = [0.0; 4];
-        let mut v = [0.0; 3];
-        for r in 0..=order {
+        let len = w.len().min(SPAN);
+        let first = w.len() - len;
+        let mut rows = StencilRows {
+            t: [0.0; SPAN],
+            round: [0.0; SPAN],
+            secant: [0.0; SPAN],
+            len,
+        };
+        for r in 0..len {
             let row = w.row(first + r);
-            ts[r] = row[0];
-            round[r] = row[round_col];
-            if r > 0 {
-                v[r - 1] = row[secant_col];
-            }
+            rows.t[r] = row[0];
+            rows.round[r] = row[round_col];
+            rows.secant[r] = row[secant_col];
         }
-        let t = |r: usize| ts[r];
-        let vmax = v[..order].iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-        // Error of each position: its rounding, and the time jitter times the velocity (twice
-        // the stencil's largest secant).
-        let mut rho = [0.0; 4];
-        for r in 0..=order {
-            rho[r] = round[r] + 2.0 * vmax * jitter(ts[r]);
-        }
-        let mut ev = [0.0; 3];
-        for r in 0..order {
-            ev[r] = (rho[r] + rho[r + 1]) / (t(r + 1) - t(r)) + EPS * v[r].abs();
-        }
-        if order == 1 {
-            return Derived {
-                value: v[0],
-                allowance: ev[0],
-            };
-        }
-        let mut a = [0.0; 2];
-        let mut ea = [0.0; 2];
-        for r in 0..order - 1 {
-            let span = t(r + 2) - t(r);
-            a[r] = 2.0 * (v[r + 1] - v[r]) / span;
-            ea[r] = 2.0 * (ev[r] + ev[r + 1]) / span + 2.0 * EPS * a[r].abs();
-        }
-        if order == 2 {
-            return Derived {
-                value: a[0],
-                allowance: ea[0],
-            };
-        }
-        let span = t(3) - t(0);
-        let j = 3.0 * (a[1] - a[0]) / span;
-        Derived {
-            value: j,
-            allowance: 3.0 * (ea[0] + ea[1]) / span + 2.0 * EPS * j.abs(),
-        }
-    }
-
-    /// The order-`order` stencil over window rows `first ..= first + order`, reported at
-    /// (`index`, `time`).
-    fn stencil(&mut self, w: &Window, first: usize, order: usize, index: usize, time: f64) {
-        if self.norm.is_some() {
-            let d = [0, 1, 2].map(|i| self.derive(w, first, order, i));
-            let value = d.iter().map(|d| d.value * d.value).sum::<f64>().sqrt();
-            let allowance = d
-                .iter()
-                .map(|d| d.allowance * d.allowance)
-                .sum::<f64>()
-                .sqrt();
-            if let Some(axis) = &mut self.norm {
-                axis.tracker(order).offer(index, time, value, allowance);
-            }
-        }
-        for k in 0..self.axes.len() {
-            let i = self.axes[k].0;
-            let d = self.derive(w, first, order, i);
-            self.axes[k]
-                .1
-                .tracker(order)
-                .offer(index, time, d.value, d.allowance);
-        }
+        rows
     }
 
     /// The stencils that end at the newest row of the window: velocity on the last interval,
     /// acceleration at the row before, jerk on the interval before that.
     pub(super) fn newest(&mut self, w: &Window) {
         let n = w.len();
-        if n >= 2 {
-            let f = n - 2;
-            self.stencil(w, f, 1, w.index(f), 0.5 * (w.t(f) + w.t(f + 1)));
+        if n < 2 {
+            return;
         }
-        if n >= 3 {
-            let f = n - 3;
-            self.stencil(w, f, 2, w.index(f + 1), w.t(f + 1));
+        // (order, sample index and time it is reported at)
+        let mut stencils = [(0, 0, 0.0); 3];
+        let mut count = 0;
+        for order in 1..=3.min(n - 1) {
+            let f = n - 1 - order;
+            let (index, time) = match order {
+                1 => (w.index(f), 0.5 * (w.t(f) + w.t(f + 1))),
+                2 => (w.index(f + 1), w.t(f + 1)),
+                _ => (w.index(f + 1), 0.5 * (w.t(f + 1) + w.t(f + 2))),
+            };
+            stencils[count] = (order, index, time);
+            count += 1;
         }
-        if n >= 4 {
-            let f = n - 4;
-            self.stencil(w, f, 3, w.index(f + 1), 0.5 * (w.t(f + 1) + w.t(f + 2)));
+        let stencils = &stencils[..count];
+        if self.norm.is_some() {
+            let rows = [0, 1, 2].map(|i| self.stencil_rows(w, i));
+            for &(order, index, time) in stencils {
+                let d = rows.each_ref().map(|r| r.derive(order));
+                let value = d.iter().map(|d| d.value * d.value).sum::<f64>().sqrt();
+                let allowance = d
+                    .iter()
+                    .map(|d| d.allowance * d.allowance)
+                    .sum::<f64>()
+                    .sqrt();
+                if let Some(axis) = &mut self.norm {
+                    axis.tracker(order).offer(index, time, value, allowance);
+                }
+            }
+        }
+        for k in 0..self.axes.len() {
+            let rows = self.stencil_rows(w, self.axes[k].0);
+            for &(order, index, time) in stencils {
+                let d = rows.derive(order);
+                self.axes[k]
+                    .1
+                    .tracker(order)
+                    .offer(index, time, d.value, d.allowance);
+            }
         }
     }
 
