@@ -107,6 +107,9 @@ pub struct JobDocument {
     saved: String,
     style: Style,
     history: History,
+    /// The `[path]` parameters of each shape left by a shape change, by shape name: a shape
+    /// chosen again gets them back instead of its defaults.
+    shapes: Vec<(&'static str, Vec<(String, Value)>)>,
 }
 
 /// Which editable value a field is.
@@ -531,6 +534,7 @@ impl JobDocument {
             style: Style::of(&text),
             saved: text,
             history: History::new(),
+            shapes: Vec::new(),
         })
     }
 
@@ -568,6 +572,7 @@ impl JobDocument {
                         saved: text,
                         style: Style::default(),
                         history: History::new(),
+                        shapes: Vec::new(),
                     });
                 }
                 (Err(e), _) => last = Some(e.to_string()),
@@ -722,9 +727,49 @@ impl JobDocument {
     pub fn set(&mut self, cell: &Cell, text: &str, robot: &RuntimeRobot) -> Result<(), String> {
         let key = self.cell_key(cell);
         let text = text.trim();
+        if *cell == Cell::PathShape {
+            return self.set_shape(choice(text, &SHAPES, &key)?, robot, &key);
+        }
         self.apply(robot, |doc, job| {
             edit_cell(doc, job, robot, cell, text, &key)
         })
+    }
+
+    /// `[path] shape`: the new shape's parameters are the ones it had when it was left (in this
+    /// session), else defaults fitted to the current path's ends; the parameters of the shape
+    /// left are remembered.
+    fn set_shape(&mut self, name: &str, robot: &RuntimeRobot, key: &str) -> Result<(), String> {
+        let leaving = self.job.path.as_ref().map(|spec| {
+            let shape = spec.shape();
+            let values = match self.doc.get("path").and_then(Item::as_table_like) {
+                Some(table) => shape
+                    .keys()
+                    .iter()
+                    .filter(|k| !SHARED_PATH_KEYS.contains(*k))
+                    .filter_map(|k| {
+                        let v = table.get(k)?.as_value()?.clone();
+                        Some(((*k).to_string(), v))
+                    })
+                    .collect(),
+                None => Vec::new(),
+            };
+            (shape_name(shape), values)
+        });
+        let remembered = self
+            .shapes
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v.clone());
+        self.apply(robot, |doc, job| {
+            set_shape(doc, job, name, key, remembered.as_deref())
+        })?;
+        if let Some((left, values)) = leaving
+            && left != name
+        {
+            self.shapes.retain(|(n, _)| *n != left);
+            self.shapes.push((left, values));
+        }
+        Ok(())
     }
 
     /// Add a waypoint after waypoint `after` (`None`: before the first): a copy of that
@@ -1088,7 +1133,7 @@ fn edit_cell(
         Cell::JointLimit { order, joint } => {
             set_joint_limit(doc, job, robot, *order, *joint, text, key)
         }
-        Cell::PathShape => set_shape(doc, job, choice(text, &SHAPES, key)?, key),
+        Cell::PathShape => set_shape(doc, job, choice(text, &SHAPES, key)?, key, None),
         Cell::PathKey { key: name, index } => set_path_key(doc, job, name, *index, text, key),
     }
 }
@@ -1492,7 +1537,26 @@ fn set_joint_limit(
 }
 
 /// `[path] shape`: the old shape's keys replaced by values around its start.
-fn set_shape(doc: &mut DocumentMut, job: &Job, name: &str, key: &str) -> Result<(), String> {
+/// Keys of `[path]` that belong to every shape (kept by a shape change).
+const SHARED_PATH_KEYS: [&str; 5] = ["shape", "rpy", "rpy_start", "rpy_end", "events"];
+
+/// The name of a shape, as `[path] shape` spells it.
+fn shape_name(shape: PathShape) -> &'static str {
+    PathShape::ALL
+        .iter()
+        .find(|(_, s)| *s == shape)
+        .map_or("line", |(n, _)| *n)
+}
+
+/// `[path] shape = name` with the shape's defaults fitted to the current path's ends, then the
+/// `remembered` parameters over them.
+fn set_shape(
+    doc: &mut DocumentMut,
+    job: &Job,
+    name: &str,
+    key: &str,
+    remembered: Option<&[(String, Value)]>,
+) -> Result<(), String> {
     let Some(spec) = &job.path else {
         return Err(format!(
             "{key}: the job has no [path] (choose planner = \"pcm\" first)"
@@ -1518,13 +1582,16 @@ fn set_shape(doc: &mut DocumentMut, job: &Job, name: &str, key: &str) -> Result<
         return Err(format!("{key}: the job has no [path]"));
     };
     for old in spec.shape().keys() {
-        if !matches!(*old, "shape" | "rpy" | "rpy_start" | "rpy_end" | "events") {
+        if !SHARED_PATH_KEYS.contains(old) {
             table.remove(old);
         }
     }
     set_value(table, "shape", Value::from(name), shape.keys());
     for (k, v) in shape_values(&geometry) {
         edit::insert_ordered(table, k, Item::Value(v), shape.keys());
+    }
+    for (k, v) in remembered.unwrap_or_default() {
+        set_value(table, k, v.clone(), shape.keys());
     }
     Ok(())
 }

@@ -999,3 +999,29 @@ fn seed_start_joints_and_held_joints_are_cells_of_the_planner_panel() {
     ok(doc.set(&Cell::HoldJoints, "", &iiwa));
     assert_eq!(doc.job().hold_joints, None);
 }
+
+#[test]
+fn a_shape_chosen_again_gets_its_parameters_back() {
+    let dir = bundle();
+    let (mut doc, robot, _) = open(&dir, "scorbot-helix.toml");
+    let helix = doc.job().path.as_ref().map(|p| p.geometry.clone());
+    ok(doc.set(&Cell::PathShape, "line", &robot));
+    ok(doc.set(
+        &Cell::PathKey {
+            key: "end".to_string(),
+            index: None,
+        },
+        "0.3, 0.1, 0.3",
+        &robot,
+    ));
+    ok(doc.set(&Cell::PathShape, "circle", &robot));
+    ok(doc.set(&Cell::PathShape, "helix", &robot));
+    assert_eq!(doc.job().path.as_ref().map(|p| p.geometry.clone()), helix);
+    assert!(doc.text().contains("# the base axis"), "{}", doc.text());
+    // The line comes back with the end it was given.
+    ok(doc.set(&Cell::PathShape, "line", &robot));
+    match doc.job().path.as_ref().map(|p| &p.geometry) {
+        Some(PathGeometry::Line { end, .. }) => assert_eq!(*end, [0.3, 0.1, 0.3]),
+        other => panic!("{other:?}"),
+    }
+}
