@@ -12,7 +12,7 @@
 //! and at evaluation (any `t`, any order, on any thread with its own [`IkScratch`]):
 //!
 //! 2. IK seeded with the Taylor prediction `q + q̇·h + ½q̈·h² + ⅙q⃛·h³` from the nearest knot
-//!    (the third-order term saves a Newton step at about one sample in six: sampling 10–13 %
+//!    (with the third-order term fewer samples need a second Newton step: sampling 10–13 %
 //!    faster, `benches/plan.rs`), polished to rounding ([`POLISH_TOLERANCE`]); the result
 //!    depends on `t` alone;
 //! 3. `q̇`, `q̈`, `q⃛` from the Jacobian and its tensors, never by differencing `q`.
