@@ -7,14 +7,17 @@
 //!   (maximum velocity curve, controllable sets, forward pass) with Seidel, on `N` knot
 //!   intervals (TOPP-RA's `gridpoints = N + 1`); the grid (inverse kinematics, derivatives) is
 //!   built in setup, as TOPP-RA's spline is;
-//! * `pcm_grid/N`: building that grid (continuation IK and the exact derivatives at every knot).
+//! * `pcm_grid/N`: building that grid (continuation IK and the exact derivatives at every knot);
+//! * `pcm_bound_cone/{ellipse,clarabel}`: the same passes for the helix with the limits on the
+//!   magnitude (`norm = true`: a second-order cone at every knot) on 200 intervals, with the
+//!   closed-form one-cone solver and with Clarabel.
 
 use std::path::Path;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use trajgen::ik::{IkSettings, JointGrid};
 use trajgen::io::job::Job;
-use trajgen::pcm::solver::Seidel;
+use trajgen::pcm::solver::{ClarabelSolver, EllipseSolver, Seidel};
 use trajgen::pcm::{Constraints, acceleration_limited};
 use trajgen::{Kinematics, RuntimeRobot};
 
@@ -93,6 +96,30 @@ fn bound(c: &mut Criterion) {
             })
         });
     }
+    group.finish();
+    let mut group = c.benchmark_group("pcm_bound_cone");
+    let mut norm = job.clone();
+    if let Some(c) = norm.cartesian.as_mut() {
+        c.norm = true;
+    }
+    let cones = Constraints::from_limits(&norm.limits(&robot), robot.task().dim());
+    let rows = cones.rows(&grid(&norm, &robot, 200));
+    assert!(rows.iter().all(|r| r.cones.len() == 1), "one cone per knot");
+    group.bench_function("ellipse", |b| {
+        let mut solver = EllipseSolver::default();
+        b.iter(|| match acceleration_limited(&rows, &mut solver, &never) {
+            Ok(a) => std::hint::black_box(a.duration),
+            Err(e) => panic!("{e}"),
+        })
+    });
+    group.sample_size(10);
+    group.bench_function("clarabel", |b| {
+        let mut solver = ClarabelSolver::default();
+        b.iter(|| match acceleration_limited(&rows, &mut solver, &never) {
+            Ok(a) => std::hint::black_box(a.duration),
+            Err(e) => panic!("{e}"),
+        })
+    });
     group.finish();
     let mut group = c.benchmark_group("pcm_grid");
     group.sample_size(20);
