@@ -41,9 +41,14 @@
 //!   waypoint's tool point to the second's, or a short line at the tool point of the start);
 //!   away from `pcm` removes `[path]` and `[pcm]` (the job format refuses them for other
 //!   planners), adding the path's start and end as waypoints when fewer than two are left.
-//! * [`Cell::PathShape`] replaces the shape's keys by values around the old path's start (a
-//!   circle or helix of radius 0.05 m starting there, a spiral centred there, ...); the
-//!   orientation and the events stay.
+//! * [`Cell::PathShape`] replaces the shape's keys by the ones that shape had when it was left
+//!   earlier in the session, else by values around the old path's start (a circle or helix of
+//!   radius 0.05 m starting there, a spiral centred there, ...); the orientation and the events
+//!   stay.
+//! * A waypoint edit (a cell, add, delete, duplicate, move) in a job whose waypoints are an
+//!   inline array (`waypoints = [{ ... }, ...]`) first rewrites them as `[[waypoints]]` tables
+//!   at the end of the file, their keys and values as they were (comments inside the inline
+//!   array are not kept; undo restores the text).
 //! * A Cartesian limit or `norm` edited in a job without `[limits.cartesian]` creates it with
 //!   the robot file's values (the job's table replaces the robot file's as a whole).
 //! * [`Cell::JointLimit`] writes `[limits.joint]` as one value per joint, the other joints
@@ -846,11 +851,8 @@ impl JobDocument {
     /// the copy's index. The planner merges consecutive equal waypoints, with a note.
     pub fn duplicate_waypoint(&mut self, i: usize, robot: &RuntimeRobot) -> Result<usize, String> {
         let count = self.job.waypoints.len();
-        let table = match self.doc.get("waypoints") {
-            Some(Item::ArrayOfTables(list)) => list.get(i).cloned(),
-            Some(_) => return Err(edit::inline("waypoints")),
-            None => None,
-        };
+        let mut tables = self.doc.clone();
+        let table = edit::waypoints_mut(&mut tables)?.and_then(|list| list.get(i).cloned());
         let Some(mut table) = table else {
             return Err(format!(
                 "waypoints[{i}]: no such waypoint (the job has {count})"

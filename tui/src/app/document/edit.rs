@@ -328,17 +328,41 @@ pub(super) fn remove_table(doc: &mut DocumentMut, parent: &str, name: &str) {
     }
 }
 
-/// The `[[waypoints]]` array of tables; `None` when the job has no waypoints; an error when
-/// they are written as an inline array.
+/// Waypoints written as an inline array of inline tables (`waypoints = [{ ... }, ...]`)
+/// rewritten as `[[waypoints]]` tables, in their order, after everything else in the file
+/// (the values and keys as they were; comments inside the inline array are not kept). Nothing
+/// happens to `[[waypoints]]` tables or a job without waypoints.
+pub(super) fn waypoints_as_tables(doc: &mut DocumentMut) -> Result<(), String> {
+    let inline = matches!(doc.get("waypoints"), Some(Item::Value(Value::Array(a)))
+        if a.iter().all(Value::is_inline_table));
+    if !inline {
+        return match doc.get("waypoints") {
+            None | Some(Item::ArrayOfTables(_)) => Ok(()),
+            Some(_) => Err(
+                "waypoints: neither [[waypoints]] tables nor an inline array of tables".to_string(),
+            ),
+        };
+    }
+    let Some(item) = doc.remove("waypoints") else {
+        return Ok(());
+    };
+    let mut list = item
+        .into_array_of_tables()
+        .map_err(|_| "waypoints: cannot be written as [[waypoints]] tables".to_string())?;
+    for table in list.iter_mut() {
+        *table.decor_mut() = toml_edit::Decor::new("\n", "");
+    }
+    doc.insert("waypoints", Item::ArrayOfTables(list));
+    Ok(())
+}
+
+/// The `[[waypoints]]` array of tables (an inline array is rewritten as tables first, see
+/// [`waypoints_as_tables`]); `None` when the job has no waypoints.
 pub(super) fn waypoints_mut(doc: &mut DocumentMut) -> Result<Option<&mut ArrayOfTables>, String> {
+    waypoints_as_tables(doc)?;
     match doc.get_mut("waypoints") {
-        None => Ok(None),
         Some(Item::ArrayOfTables(a)) => Ok(Some(a)),
-        Some(_) => Err(
-            "waypoints: written as an inline array; the session edits [[waypoints]] tables \
-             only (edit the file by hand)"
-                .to_string(),
-        ),
+        _ => Ok(None),
     }
 }
 

@@ -1025,3 +1025,29 @@ fn a_shape_chosen_again_gets_its_parameters_back() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn inline_waypoints_become_tables_at_the_first_waypoint_edit() {
+    let dir = bundle();
+    let path = dir.path().join("jobs/inline.toml");
+    let text = "# a job written by a script\nrobot = \"../scorbot.toml\"\nplanner = \"lswb\"\n\
+                start_joints = [-2.0, -0.6, 1.2]\nwaypoints = [\n  { position = [-0.2, -0.4, 0.15] },\n  \
+                { position = [-0.2, -0.4, 0.3], blend = 0.0 },\n]\n\n[limits.cartesian]  # Table 6.2\n\
+                velocity = 0.37\nacceleration = 0.89\njerk = 4.45\n";
+    assert!(std::fs::write(&path, text).is_ok());
+    let (mut doc, robot, _) = open(&dir, "inline.toml");
+    let before = doc.job().waypoints.clone();
+    ok(doc.set(&Cell::Blend { waypoint: 1 }, "0.01", &robot));
+    let after = doc.text();
+    assert!(after.contains("[[waypoints]]"), "{after}");
+    assert!(!after.contains("waypoints = ["), "{after}");
+    assert!(after.contains("# a job written by a script") && after.contains("# Table 6.2"));
+    assert_eq!(doc.job().waypoints.len(), 2);
+    assert_eq!(doc.job().waypoints[0].target, before[0].target);
+    assert_eq!(doc.job().waypoints[1].blend, 0.01);
+    // Duplicate and delete work on the tables too; undo gives the inline text back.
+    ok(doc.duplicate_waypoint(0, &robot).map(|_| ()));
+    assert_eq!(doc.job().waypoints.len(), 3);
+    assert!(doc.undo(&robot) && doc.undo(&robot));
+    assert_eq!(doc.text(), text);
+}
