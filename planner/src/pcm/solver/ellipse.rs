@@ -28,8 +28,8 @@
 //! [`FEASIBILITY_TOL`]: super::FEASIBILITY_TOL
 
 use super::geometry::{Ellipse, cone_alone, line_meets_cone, vertex};
-use super::seidel::{box_halves, solve_halves};
-use super::{Half, KnotLp, KnotOptimum, KnotSolver, SolverError, check_lp, row_halves};
+use super::seidel::{program_halves, solve_halves};
+use super::{Half, KnotLp, KnotOptimum, KnotSolver, SolverError};
 
 /// The closed-form solver for linear rows and at most one cone row (see the module docs).
 #[derive(Debug, Clone, Default)]
@@ -58,15 +58,10 @@ impl KnotSolver for EllipseSolver {
                 cones: cones.len(),
             });
         }
-        let Some(bx) = check_lp(lp)? else {
+        let halves = &mut self.halves;
+        let Some(bx) = program_halves(lp, halves)? else {
             return Ok(None);
         };
-        let halves = &mut self.halves;
-        halves.clear();
-        box_halves(&bx, halves);
-        if !row_halves(lp, &bx, halves) {
-            return Ok(None);
-        }
         let c = lp.objective;
         let done = |z: Option<[f64; 2]>| Ok(z.map(|[x, u]| KnotOptimum { x, u }));
         // Step 1.

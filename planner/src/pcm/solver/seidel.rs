@@ -82,18 +82,27 @@ impl KnotSolver for Seidel {
                 cones: lp.rows.cones.len(),
             });
         }
-        let Some(bx) = check_lp(lp)? else {
+        let Some(bx) = program_halves(lp, &mut self.halves)? else {
             return Ok(None);
         };
-        let halves = &mut self.halves;
-        halves.clear();
-        box_halves(&bx, halves);
-        if !row_halves(lp, &bx, halves) {
-            return Ok(None);
-        }
-        let z = solve_halves(halves, &bx, lp.objective);
+        let z = solve_halves(&self.halves, &bx, lp.objective);
         Ok(z.map(|[x, u]| KnotOptimum { x, u }))
     }
+}
+
+/// Steps 1 and 2: check the program and fold its box, then its box sides and linear rows as
+/// half-planes into `halves` (cleared first); `Ok(None)` when the box is empty or a degenerate
+/// row makes the program infeasible.
+pub(super) fn program_halves(
+    lp: &KnotLp<'_>,
+    halves: &mut Vec<Half>,
+) -> Result<Option<CheckedBox>, SolverError> {
+    let Some(bx) = check_lp(lp)? else {
+        return Ok(None);
+    };
+    halves.clear();
+    box_halves(&bx, halves);
+    Ok(row_halves(lp, &bx, halves).then_some(bx))
 }
 
 /// The four sides of the box as half-planes (the first four of every half-plane list here).
