@@ -499,3 +499,31 @@ fn every_bundled_robot_and_job_opens() {
         assert!(text.contains("feasible"), "{file}:\n{text}");
     }
 }
+
+#[test]
+fn a_preview_is_shown_until_its_verdict_and_an_error_brings_the_last_checked_plan_back() {
+    let dir = scorbot_copy("deliver");
+    let (mut s, _robot) = session(&dir);
+    let Some(checked) = s.view.clone() else {
+        panic!("no first plan");
+    };
+    assert!(checked.checked);
+    let mut preview = checked.clone();
+    preview.checked = false;
+    preview.feasible = false;
+    preview.margins.clear();
+    preview.duration = checked.duration + 1.0;
+    s.deliver(Ok(preview.clone()));
+    assert_eq!(s.view.as_ref(), Some(&preview));
+    // The verdict replaces the preview.
+    s.deliver(Ok(checked.clone()));
+    assert_eq!(s.view.as_ref(), Some(&checked));
+    // A preview, then an error: the last checked plan is shown with the error.
+    s.deliver(Ok(preview));
+    s.deliver(Err("waypoints[2]: out of reach".to_string()));
+    assert_eq!(s.view.as_ref(), Some(&checked));
+    assert_eq!(s.plan_error.as_deref(), Some("waypoints[2]: out of reach"));
+    // An error after a checked plan keeps that plan.
+    s.deliver(Err("again".to_string()));
+    assert_eq!(s.view.as_ref(), Some(&checked));
+}

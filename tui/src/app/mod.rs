@@ -194,14 +194,7 @@ fn event_loop(
         if let Some(outcome) = worker.poll()
             && outcome.generation == latest
         {
-            match outcome.result {
-                Ok(view) => {
-                    session.cursor = session.cursor.min(view.duration);
-                    session.view = Some(view);
-                    session.plan_error = None;
-                }
-                Err(e) => session.plan_error = Some(e),
-            }
+            session.deliver(outcome.result);
             changed = true;
         }
         let busy = worker.busy();

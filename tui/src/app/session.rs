@@ -171,6 +171,9 @@ pub struct Session {
     pub quit: bool,
     /// A fixed compute time for the status line (tests), instead of the plan's.
     pub clock_ms: Option<f64>,
+    /// The last checked view while `view` is the preview of a newer plan (shown again if
+    /// that plan ends in an error).
+    checked: Option<PlanView>,
 }
 
 impl Session {
@@ -202,6 +205,34 @@ impl Session {
             replan: true,
             quit: false,
             clock_ms: None,
+            checked: None,
+        }
+    }
+
+    /// Take in the outcome of the newest plan: a checked view replaces what is shown; the
+    /// preview of a motion before its verdict is shown in the meantime (the last checked view
+    /// kept aside); an error is shown with the last checked view, never with a preview left
+    /// `checking…`.
+    pub fn deliver(&mut self, result: Result<PlanView, String>) {
+        match result {
+            Ok(view) => {
+                if !view.checked {
+                    if let Some(shown) = self.view.take().filter(|v| v.checked) {
+                        self.checked = Some(shown);
+                    }
+                } else {
+                    self.checked = None;
+                }
+                self.cursor = self.cursor.min(view.duration);
+                self.view = Some(view);
+                self.plan_error = None;
+            }
+            Err(e) => {
+                if self.view.as_ref().is_some_and(|v| !v.checked) {
+                    self.view = self.checked.take();
+                }
+                self.plan_error = Some(e);
+            }
         }
     }
 
