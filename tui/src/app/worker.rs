@@ -5,10 +5,12 @@
 //! job and returns the job's *generation* (1, 2, …); a newer submit cancels the plan running
 //! (through [`PlanOptions::cancel`]) and replaces any job still waiting, so only the newest job
 //! is planned and the jobs in between are dropped unplanned. [`Worker::poll`] never blocks: it
-//! returns the newest finished [`Outcome`] not yet returned; outcomes of generations older than
-//! the newest submitted are discarded on the worker thread and never returned. The UI thread
-//! therefore never waits for a plan: it submits on every edit and polls on every frame, drawing
-//! [`Worker::progress`] while [`Worker::busy`].
+//! returns the newest [`Outcome`] not yet returned — the finished plan, or before it the view of
+//! the motion as planned, before its verification ([`PlanOptions::preview`]; the view is not
+//! [`checked`](PlanView::checked)); outcomes of generations older than the newest submitted are
+//! discarded on the worker thread and never returned. The UI thread therefore never waits for
+//! a plan: it submits on every edit and polls on every frame, drawing [`Worker::progress`]
+//! while [`Worker::busy`].
 //!
 //! ```no_run
 //! use std::path::Path;
@@ -20,9 +22,15 @@
 //! let (job, robot) = Job::load(Path::new("robots/jobs/multi-waypoint.toml"))?;
 //! let mut worker = Worker::spawn(Arc::new(robot));
 //! let generation = worker.submit(job);
-//! let outcome = worker.wait(Duration::from_secs(10)).ok_or("no outcome")?;
-//! assert_eq!(outcome.generation, generation);
-//! let view = outcome.result?;
+//! let view = loop {
+//!     let outcome = worker.wait(Duration::from_secs(10)).ok_or("no outcome")?;
+//!     assert_eq!(outcome.generation, generation);
+//!     let view = outcome.result?;
+//!     if view.checked {
+//!         break view;
+//!     }
+//!     println!("{} s, checking…", view.duration);
+//! };
 //! println!("{} s, feasible: {}", view.duration, view.feasible);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -119,13 +127,14 @@ const _: () = {
     shareable::<PlanView>();
 };
 
-/// The result of one submitted job.
+/// The result of one submitted job: first, while it is verified, the view of its motion before
+/// the verdict (`checked` is `false`), then the view of the checked plan or why there is none.
 #[derive(Debug, Clone)]
 pub struct Outcome {
     /// The generation [`Worker::submit`] returned for the job.
     pub generation: u64,
-    /// The view of the plan, or why there is none: the job's or the planner's error as it
-    /// displays (`file:line: key: message`).
+    /// The view of the plan (or of its motion before the verdict), or why there is none: the
+    /// job's or the planner's error as it displays (`file:line: key: message`).
     pub result: Result<PlanView, String>,
 }
 
