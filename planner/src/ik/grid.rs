@@ -622,7 +622,7 @@ impl JointGrid {
     /// the derivatives interpolated at each `u` ([`JointGrid::derivatives_at`]).
     ///
     /// The law is evaluated at the instants `times` and then, for each order, at
-    /// [`PEAK_REFINEMENT`] more instants on each side of the instant of its largest ratio (up to
+    /// `PEAK_REFINEMENT` (15) more instants on each side of the instant of its largest ratio (up to
     /// the neighbouring instants): a peak that falls between two instants (a joint turning
     /// fastest where the path passes closest to its axis) is found to within the square of
     /// that finer spacing, and every value taken is one the motion has, so the result never
