@@ -149,6 +149,25 @@ impl TaskDerivatives {
         let base = self.m + self.m * self.n + self.m * sym2_len(self.n);
         self.data[base + i * sym3_len(self.n) + sym3_index(self.n, j, k, l)]
     }
+
+    /// The unique entries ∂²xᵢ/∂q_j∂q_k of coordinate `i`, `j ≤ k`, in storage order
+    /// (`(0,0), (0,1), …, (0,n-1), (1,1), …`; [`sym2_index`]): for contractions that walk
+    /// them in that order.
+    pub fn hessian_row(&self, i: usize) -> &[f64] {
+        debug_assert!(self.order >= 2);
+        let len = sym2_len(self.n);
+        let base = self.m + self.m * self.n + i * len;
+        &self.data[base..base + len]
+    }
+
+    /// The unique entries ∂³xᵢ/∂q_j∂q_k∂q_l of coordinate `i`, `j ≤ k ≤ l`, in lexicographic
+    /// (storage) order ([`sym3_index`]).
+    pub fn third_row(&self, i: usize) -> &[f64] {
+        debug_assert!(self.order >= 3);
+        let len = sym3_len(self.n);
+        let base = self.m + self.m * self.n + self.m * sym2_len(self.n) + i * len;
+        &self.data[base..base + len]
+    }
 }
 
 /// Tool position, orientation and geometric Jacobian at one configuration.

@@ -2,18 +2,23 @@
 //!
 //! The tensors are stored by their unique entries (`j ≤ k`, `j ≤ k ≤ l`, see
 //! [`TaskDerivatives`]); the forms below sum over the full symmetric tensors by weighting each
-//! unique entry with its multiplicity.
+//! unique entry with its multiplicity, walking a coordinate's entries in their storage order
+//! (looking each entry's index up anew made sampling an IK trajectory 5–23 % slower, most for
+//! six joints; `benches/plan.rs`, same results bit for bit).
 
 use crate::TaskDerivatives;
 
 /// `H(a, b)ᵢ = Σⱼₖ Hᵢⱼₖ aⱼ bₖ` over the full symmetric second-derivative tensor.
 pub(crate) fn hessian_form(d: &TaskDerivatives, i: usize, a: &[f64], b: &[f64]) -> f64 {
     let n = a.len();
+    // The loops visit the unique entries in their storage order.
+    let mut h = d.hessian_row(i).iter();
+    let mut next = || h.next().copied().unwrap_or(0.0);
     let mut sum = 0.0;
     for j in 0..n {
-        sum += d.hessian(i, j, j) * a[j] * b[j];
+        sum += next() * a[j] * b[j];
         for k in j + 1..n {
-            sum += d.hessian(i, j, k) * (a[j] * b[k] + a[k] * b[j]);
+            sum += next() * (a[j] * b[k] + a[k] * b[j]);
         }
     }
     sum
@@ -23,6 +28,8 @@ pub(crate) fn hessian_form(d: &TaskDerivatives, i: usize, a: &[f64], b: &[f64]) 
 /// unique entry `j ≤ k ≤ l` counted 1, 3 or 6 times).
 pub(crate) fn third_form(d: &TaskDerivatives, i: usize, a: &[f64]) -> f64 {
     let n = a.len();
+    // The loops visit the unique entries in their storage (lexicographic) order.
+    let mut t = d.third_row(i).iter();
     let mut sum = 0.0;
     for j in 0..n {
         for k in j..n {
@@ -34,7 +41,7 @@ pub(crate) fn third_form(d: &TaskDerivatives, i: usize, a: &[f64]) -> f64 {
                 } else {
                     6.0
                 };
-                sum += mult * d.third(i, j, k, l) * a[j] * a[k] * a[l];
+                sum += mult * t.next().copied().unwrap_or(0.0) * a[j] * a[k] * a[l];
             }
         }
     }
