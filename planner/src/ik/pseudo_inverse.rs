@@ -92,8 +92,11 @@ impl Damping {
 /// square-root-free form) of a (padded) 6×6 symmetric positive definite matrix, and on request
 /// `trace(A⁻¹)`.
 ///
-/// The matrix is padded with the identity beyond its dimension `k`, so every loop has the
-/// fixed length 6 and unrolls.
+/// The loops run over the dimension `k` factorised (the matrix was padded to 6 with the
+/// identity and every loop ran to 6, so that it unrolled: the padded terms are exact zeros, so
+/// the results are the same bit for bit, and a 3-joint arm's factorisation is about an eighth
+/// of the work: sampling the bundled 2- and 3-joint IK trajectories 8–15 % faster, the
+/// 6-joint UR5's as before; `benches/plan.rs`).
 ///
 /// Hand-written rather than nalgebra's `Cholesky` (on a `Matrix6`, same padding), which is
 /// correct but costs more: counted by callgrind on the UR5 benchmark
@@ -106,6 +109,8 @@ struct Factor {
     l: [[f64; MAX_TASK]; MAX_TASK],
     /// `1/Dᵢ`.
     inv_d: [f64; MAX_TASK],
+    /// The dimension factorised.
+    k: usize,
 }
 
 impl Factor {
@@ -113,6 +118,7 @@ impl Factor {
         Factor {
             l: [[0.0; MAX_TASK]; MAX_TASK],
             inv_d: [0.0; MAX_TASK],
+            k: 0,
         }
     }
 
@@ -121,16 +127,16 @@ impl Factor {
     // Triangular index arithmetic over two rows of `l` at once reads best as index loops.
     #[allow(clippy::needless_range_loop)]
     fn factor(&mut self, a: &[[f64; MAX_TASK]; MAX_TASK], k: usize, shift: f64) -> bool {
+        let k = k.min(MAX_TASK);
+        self.k = k;
         let l = &mut self.l;
         // Work row by row: l[i][j] holds (L D)[i][j] until row i is finished.
         let mut d = [0.0; MAX_TASK];
-        for i in 0..MAX_TASK {
-            for j in 0..i {
-                l[i][j] = if i < k { a[i][j] } else { 0.0 };
-            }
-            d[i] = if i < k { a[i][i] + shift } else { 1.0 };
+        for i in 0..k {
+            l[i][..i].copy_from_slice(&a[i][..i]);
+            d[i] = a[i][i] + shift;
         }
-        for i in 0..MAX_TASK {
+        for i in 0..k {
             for j in 0..i {
                 // (L D)[i][j] = A[i][j] − Σ_{p<j} (L D)[i][p] L[j][p].
                 let mut s = l[i][j];
@@ -179,18 +185,19 @@ impl Factor {
 
     /// `y = A⁻¹ x` (zero beyond `k` in, zero beyond `k` out): `L t = x`, `Lᵀ y = D⁻¹ t`.
     fn solve(&self, x: &[f64; MAX_TASK], y: &mut [f64; MAX_TASK]) {
-        let l = &self.l;
+        let (l, k) = (&self.l, self.k);
         let mut t = [0.0; MAX_TASK];
-        for i in 0..MAX_TASK {
+        for i in 0..k {
             let mut s = x[i];
             for j in 0..i {
                 s -= l[i][j] * t[j];
             }
             t[i] = s;
         }
-        for i in (0..MAX_TASK).rev() {
+        y[k..].fill(0.0);
+        for i in (0..k).rev() {
             let mut s = t[i] * self.inv_d[i];
-            for j in i + 1..MAX_TASK {
+            for j in i + 1..k {
                 s -= l[j][i] * y[j];
             }
             y[i] = s;
