@@ -89,7 +89,7 @@ impl Damping {
 }
 
 /// Cholesky factorisation `A = L D Lᵀ` (`L` unit lower triangular, `D` diagonal; the
-/// square-root-free form) of a (padded) 6×6 symmetric positive definite matrix, and on request
+/// square-root-free form) of a `k`×`k` (`k` ≤ 6) symmetric positive definite matrix, and on request
 /// `trace(A⁻¹)`.
 ///
 /// The loops run over the dimension `k` factorised (the matrix was padded to 6 with the
