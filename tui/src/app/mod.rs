@@ -191,13 +191,15 @@ fn event_loop(
             session.replan = false;
             latest = worker.submit(session.document.job().clone());
         }
+        // Busy is read before the poll: a plan that ends between the two is taken at the next
+        // look, 1 ms later, not after an idle tick.
+        let busy = worker.busy();
         if let Some(outcome) = worker.poll()
             && outcome.generation == latest
         {
             session.deliver(outcome.result);
             changed = true;
         }
-        let busy = worker.busy();
         session.progress = if busy { worker.progress() } else { None };
         let due = drawn.is_none_or(|t| t.elapsed() >= Duration::from_millis(TICK_MS));
         if changed || due {
