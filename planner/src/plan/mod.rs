@@ -346,6 +346,16 @@ fn waypoint_events<K: Kinematics + ?Sized>(
     }
 }
 
+/// The I/O events of a path-constrained motion on the job's sample grid.
+fn path_events<K: Kinematics + ?Sized>(
+    job: &Job,
+    trajectory: &PcmTrajectory<'_, K>,
+) -> Result<Vec<EventTime>, PlanError> {
+    let grid = SampleGrid::new(trajectory.duration(), job.sample_rate)
+        .map_err(|e| PlanError::new(PlanErrorKind::Sampling, e.to_string()))?;
+    events::path_event_times(job, trajectory, &grid)
+}
+
 /// Most rounds of slowing a fitted Cartesian motion further after its verification.
 const MAX_REFITS: usize = 4;
 
@@ -389,12 +399,7 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
         robot,
         preview::PreviewOf {
             planner: job.planner,
-            events: &|| {
-                SampleGrid::new(planned.trajectory.duration(), job.sample_rate)
-                    .ok()
-                    .and_then(|grid| events::path_event_times(job, &planned.trajectory, &grid).ok())
-                    .unwrap_or_default()
-            },
+            events: &|| path_events(job, &planned.trajectory).unwrap_or_default(),
             notes: &planned.notes,
             pcm: Some(&planned.report),
             planning_ms,
@@ -451,9 +456,7 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
             planned.point_at(planned.report.bounds.speed_set_at)
         ));
     }
-    let grid = SampleGrid::new(duration, job.sample_rate)
-        .map_err(|e| PlanError::new(PlanErrorKind::Sampling, e.to_string()))?;
-    let events = events::path_event_times(job, &planned.trajectory, &grid)?;
+    let events = path_events(job, &planned.trajectory)?;
     Ok(Plan {
         planner: job.planner,
         duration,

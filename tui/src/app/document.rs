@@ -758,7 +758,7 @@ impl JobDocument {
                     .collect(),
                 None => Vec::new(),
             };
-            (shape_name(shape), values)
+            (shape.as_str(), values)
         });
         let remembered = self
             .shapes
@@ -1541,14 +1541,6 @@ fn set_joint_limit(
 /// `[path] shape`: the old shape's keys replaced by values around its start.
 /// Keys of `[path]` that belong to every shape (kept by a shape change).
 const SHARED_PATH_KEYS: [&str; 5] = ["shape", "rpy", "rpy_start", "rpy_end", "events"];
-
-/// The name of a shape, as `[path] shape` spells it.
-fn shape_name(shape: PathShape) -> &'static str {
-    PathShape::ALL
-        .iter()
-        .find(|(_, s)| *s == shape)
-        .map_or("line", |(n, _)| *n)
-}
 
 /// `[path] shape = name` with the shape's defaults fitted to the current path's ends, then the
 /// `remembered` parameters over them.
