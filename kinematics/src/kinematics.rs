@@ -9,6 +9,7 @@
 //! * pose: `[position (3) | rotation (9, row-major) | geometric jacobian (6×n, row-major)]`.
 
 use crate::description::{CartesianLimits, JointLimits, TaskKind};
+use crate::jet::Jet;
 
 /// Number of unique entries of a symmetric n×n tensor: n(n+1)/2.
 pub const fn sym2_len(n: usize) -> usize {
@@ -170,6 +171,147 @@ impl TaskDerivatives {
     }
 }
 
+impl TaskDerivatives {
+    /// `H(a, b)ᵢ = Σⱼₖ Hᵢⱼₖ aⱼ bₖ` over the full symmetric second-derivative tensor of
+    /// coordinate `i` (each unique entry weighted by its multiplicity).
+    ///
+    /// The loops walk the unique entries in their storage order: looking each entry's index up
+    /// anew made sampling an IK trajectory 5–23 % slower, most for six joints
+    /// (`planner/benches/plan.rs`, same results bit for bit).
+    pub fn hessian_form(&self, i: usize, a: &[f64], b: &[f64]) -> f64 {
+        let n = a.len();
+        let mut h = self.hessian_row(i).iter();
+        let mut next = || h.next().copied().unwrap_or(0.0);
+        let mut sum = 0.0;
+        for j in 0..n {
+            sum += next() * a[j] * b[j];
+            for k in j + 1..n {
+                sum += next() * (a[j] * b[k] + a[k] * b[j]);
+            }
+        }
+        sum
+    }
+
+    /// `T(a, a, a)ᵢ = Σⱼₖₗ Tᵢⱼₖₗ aⱼ aₖ aₗ` over the full symmetric third-derivative tensor of
+    /// coordinate `i` (each unique entry `j ≤ k ≤ l` counted 1, 3 or 6 times), walking the
+    /// unique entries in their storage (lexicographic) order.
+    pub fn third_form(&self, i: usize, a: &[f64]) -> f64 {
+        let n = a.len();
+        let mut t = self.third_row(i).iter();
+        let mut sum = 0.0;
+        for j in 0..n {
+            for k in j..n {
+                for l in k..n {
+                    let mult = if j == l {
+                        1.0
+                    } else if j == k || k == l {
+                        3.0
+                    } else {
+                        6.0
+                    };
+                    sum += mult * t.next().copied().unwrap_or(0.0) * a[j] * a[k] * a[l];
+                }
+            }
+        }
+        sum
+    }
+}
+
+/// The task vector and its first three time derivatives at one instant of a joint motion, as
+/// [`Kinematics::task_rates`] writes them: for each task coordinate `i`, `x`, `ẋ`, `ẍ`, `x⃛`.
+///
+/// Allocated once per robot ([`TaskRates::for_robot`]) and overwritten by each evaluation; it
+/// holds the evaluation's scratch, so evaluating allocates nothing once it has run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskRates {
+    n: usize,
+    task: Vec<Jet>,
+    /// The joints' jets (the runtime tape's input).
+    pub(crate) joints: Vec<Jet>,
+    /// Registers of the runtime tape.
+    pub(crate) regs: Vec<Jet>,
+    /// The tensors of the default implementation, allocated on first use.
+    derivatives: Option<TaskDerivatives>,
+}
+
+impl TaskRates {
+    /// Buffers for `m` task coordinates and `n` joints.
+    pub fn new(m: usize, n: usize) -> TaskRates {
+        TaskRates {
+            n,
+            task: vec![Jet::default(); m],
+            joints: vec![Jet::default(); n],
+            regs: Vec::new(),
+            derivatives: None,
+        }
+    }
+
+    /// Buffers sized for `kin`.
+    pub fn for_robot<K: Kinematics + ?Sized>(kin: &K) -> TaskRates {
+        TaskRates::new(kin.task().dim(), kin.dof())
+    }
+
+    /// Task dimension m.
+    pub fn task_dim(&self) -> usize {
+        self.task.len()
+    }
+
+    /// Number of joints n.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+
+    /// `[x, ẋ, ẍ, x⃛]` of task coordinate `i`.
+    pub fn derivatives(&self, i: usize) -> [f64; 4] {
+        self.task[i].derivatives()
+    }
+
+    /// The value `x` of task coordinate `i`.
+    pub fn value(&self, i: usize) -> f64 {
+        self.task[i].value()
+    }
+
+    /// The jets of the task coordinates, for a back end to write.
+    pub fn task_mut(&mut self) -> &mut [Jet] {
+        &mut self.task
+    }
+
+    /// Set the joints' jets from the joint state (`q`, `q̇`, `q̈`, `q⃛`).
+    fn set_joints(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], qddd: &[f64]) {
+        for (j, jet) in self.joints.iter_mut().enumerate() {
+            *jet = Jet::from_derivatives(q[j], qd[j], qdd[j], qddd[j]);
+        }
+    }
+}
+
+/// [`Kinematics::task_rates`] through the derivative tensors: `ẋ = J q̇`,
+/// `ẍ = J q̈ + H(q̇, q̇)`, `x⃛ = J q⃛ + 3 H(q̈, q̇) + T(q̇, q̇, q̇)` (the default for back ends
+/// without a Taylor evaluation, such as the code `robot!` generates).
+fn task_rates_by_tensors<K: Kinematics + ?Sized>(
+    kin: &K,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    qddd: &[f64],
+    out: &mut TaskRates,
+) {
+    let mut d = out
+        .derivatives
+        .take()
+        .unwrap_or_else(|| TaskDerivatives::for_robot(kin, 3));
+    kin.evaluate(q, &mut d);
+    let n = q.len();
+    for (i, jet) in out.task.iter_mut().enumerate() {
+        let row = &d.jacobian_rows()[i * n..(i + 1) * n];
+        let dot = |v: &[f64]| row.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
+        let xd = dot(qd);
+        let xdd = dot(qdd) + d.hessian_form(i, qd, qd);
+        let xddd = dot(qddd) + 3.0 * d.hessian_form(i, qdd, qd) + d.third_form(i, qd);
+        *jet = Jet::from_derivatives(d.value()[i], xd, xdd, xddd);
+    }
+    out.derivatives = Some(d);
+}
+
 /// Tool position, orientation and geometric Jacobian at one configuration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PoseData {
@@ -265,6 +407,53 @@ pub trait Kinematics: Sync {
     /// # Panics
     /// If `q.len() != self.dof()` or `out` was sized for another robot.
     fn pose(&self, q: &[f64], out: &mut PoseData);
+
+    /// The task vector and its first three time derivatives at an instant where the joints
+    /// are at `q` with velocity `qd`, acceleration `qdd` and jerk `qddd` — exact, whatever the
+    /// sample rate. The default goes through the derivative tensors of [`evaluate`]
+    /// (`ẋ = J q̇`, `ẍ = J q̈ + H(q̇, q̇)`, `x⃛ = J q⃛ + 3 H(q̈, q̇) + T(q̇, q̇, q̇)`);
+    /// [`crate::RuntimeRobot`] carries the joint motion's Taylor coefficients through its
+    /// forward-kinematics tape instead ([`crate::Tape::eval_jet`]: a route independent of the
+    /// tensors, and 3–6× cheaper than the third-order tape). Where the task's rates are
+    /// unbounded (a pose task at pitch ±90°) the derivatives are not finite.
+    ///
+    /// [`evaluate`]: Kinematics::evaluate
+    ///
+    /// # Panics
+    /// If a slice does not have one entry per joint or `out` was sized for another robot.
+    fn task_rates(&self, q: &[f64], qd: &[f64], qdd: &[f64], qddd: &[f64], out: &mut TaskRates) {
+        check_rates_input(self, [q, qd, qdd, qddd], out);
+        task_rates_by_tensors(self, q, qd, qdd, qddd, out);
+    }
+}
+
+/// The sizes [`Kinematics::task_rates`] needs (for back ends that override it, too).
+pub(crate) fn check_rates_input<K: Kinematics + ?Sized>(
+    kin: &K,
+    joints: [&[f64]; 4],
+    out: &TaskRates,
+) {
+    let n = kin.dof();
+    assert!(
+        joints.iter().all(|v| v.len() == n),
+        "expected {n} joint values per derivative"
+    );
+    assert_eq!(
+        (out.task_dim(), out.dof()),
+        (kin.task().dim(), n),
+        "buffers sized for another robot"
+    );
+}
+
+/// [`Kinematics::task_rates`] of a back end with a forward-kinematics [`crate::Tape`]: the
+/// joints' jets through the tape.
+pub(crate) fn task_rates_by_tape(tape: &crate::Tape, joints: [&[f64]; 4], out: &mut TaskRates) {
+    let [q, qd, qdd, qddd] = joints;
+    out.set_joints(q, qd, qdd, qddd);
+    let TaskRates {
+        task, joints, regs, ..
+    } = out;
+    tape.eval_jet(joints, regs, task);
 }
 
 #[cfg(test)]

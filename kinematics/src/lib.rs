@@ -9,6 +9,7 @@
 pub mod codegen;
 pub mod description;
 pub mod expr;
+pub mod jet;
 pub mod kinematics;
 pub mod model;
 pub mod runtime;
@@ -16,8 +17,10 @@ pub mod schedule;
 pub mod tape;
 
 pub use description::{RobotDescription, TaskKind};
+pub use jet::Jet;
 pub use kinematics::{
-    Kinematics, PoseData, TaskDerivatives, derivatives_len, pose_len, sym2_index, sym2_len,
-    sym3_index, sym3_len,
+    Kinematics, PoseData, TaskDerivatives, TaskRates, derivatives_len, pose_len, sym2_index,
+    sym2_len, sym3_index, sym3_len,
 };
 pub use runtime::RuntimeRobot;
+pub use tape::Tape;

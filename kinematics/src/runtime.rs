@@ -6,7 +6,9 @@ use std::sync::OnceLock;
 use crate::description::{
     CartesianLimits, DescriptionError, JointLimits, LoadOptions, RobotDescription, TaskKind,
 };
-use crate::kinematics::{Kinematics, PoseData, TaskDerivatives};
+use crate::kinematics::{
+    Kinematics, PoseData, TaskDerivatives, TaskRates, check_rates_input, task_rates_by_tape,
+};
 use crate::model::{MAX_ORDER, SymbolicModel};
 use crate::schedule::Program;
 use crate::tape::Tape;
@@ -127,5 +129,12 @@ impl Kinematics for RuntimeRobot {
         let mut scratch = std::mem::take(&mut out.scratch);
         tape.eval(q, &mut scratch, out.as_mut_slice());
         out.scratch = scratch;
+    }
+
+    /// The joint motion's jets through the forward-kinematics tape ([`Tape::eval_jet`]).
+    fn task_rates(&self, q: &[f64], qd: &[f64], qdd: &[f64], qddd: &[f64], out: &mut TaskRates) {
+        let joints = [q, qd, qdd, qddd];
+        check_rates_input(self, joints, out);
+        task_rates_by_tape(self.derivative_tape(0), joints, out);
     }
 }

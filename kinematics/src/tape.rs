@@ -7,6 +7,7 @@
 //! independent instructions. Every instruction still computes exactly what the program says,
 //! from the same operands, so the tape agrees with the generated code bit for bit.
 
+use crate::jet::Jet;
 use crate::schedule::{Instr, Operand, Program, Reg};
 
 /// The operation of a batch.
@@ -240,6 +241,75 @@ impl Tape {
             *o = match *operand {
                 Operand::Reg(k) => r[k as usize],
                 Operand::Const(c) => c,
+            };
+        }
+    }
+
+    /// Evaluate along a joint motion: `q[j]` is the [`Jet`] of joint `j` (its value and first
+    /// three time derivatives), `out` receives the jet of every output — the outputs' values and
+    /// their first three time derivatives, by Taylor arithmetic through the same program. The
+    /// values are those of [`eval`](Tape::eval) bit for bit (each operation's value term is the
+    /// plain operation on the operands' values).
+    ///
+    /// # Panics
+    /// If `q` is shorter than the robot's joint count or `out` shorter than the outputs.
+    pub fn eval_jet(&self, q: &[Jet], regs: &mut Vec<Jet>, out: &mut [Jet]) {
+        assert!(
+            q.len() >= self.program.dof,
+            "expected {} joint values, got {}",
+            self.program.dof,
+            q.len()
+        );
+        assert!(
+            out.len() >= self.program.outputs.len(),
+            "output buffer too short"
+        );
+        regs.resize(self.program.instrs.len(), Jet::default());
+        let r = regs.as_mut_slice();
+        for leaf in &self.leaves {
+            let x = q[leaf.joint];
+            if let Some(k) = leaf.q {
+                r[k as usize] = x;
+            }
+            if leaf.sin.is_some() || leaf.cos.is_some() {
+                let (s, c) = x.sin_cos();
+                if let Some(a) = leaf.sin {
+                    r[a as usize] = s;
+                }
+                if let Some(b) = leaf.cos {
+                    r[b as usize] = c;
+                }
+            }
+        }
+        for batch in &self.batches {
+            let ops = &self.ops[batch.start..batch.end];
+            macro_rules! run {
+                (|$op:ident| $e:expr) => {
+                    for $op in ops {
+                        r[$op.dst as usize] = $e;
+                    }
+                };
+            }
+            match batch.kind {
+                Kind::Q | Kind::Sin | Kind::Cos => unreachable!("leaves are evaluated first"),
+                Kind::Add => run!(|o| r[o.a as usize] + r[o.b as usize]),
+                Kind::Sub => run!(|o| r[o.a as usize] - r[o.b as usize]),
+                Kind::Mul => run!(|o| r[o.a as usize] * r[o.b as usize]),
+                Kind::Div => run!(|o| r[o.a as usize] / r[o.b as usize]),
+                Kind::Recip => run!(|o| r[o.a as usize].recip()),
+                Kind::Neg => run!(|o| -r[o.a as usize]),
+                Kind::Scale => run!(|o| r[o.a as usize].scale(o.c)),
+                Kind::AddScaled => run!(|o| r[o.a as usize] + r[o.b as usize].scale(o.c)),
+                Kind::SubScaled => run!(|o| r[o.a as usize] - r[o.b as usize].scale(o.c)),
+                Kind::AddConst => run!(|o| r[o.a as usize].add_const(o.c)),
+                Kind::Sqrt => run!(|o| r[o.a as usize].sqrt()),
+                Kind::Atan2 => run!(|o| r[o.a as usize].atan2(r[o.b as usize])),
+            }
+        }
+        for (o, operand) in out.iter_mut().zip(&self.program.outputs) {
+            *o = match *operand {
+                Operand::Reg(k) => r[k as usize],
+                Operand::Const(c) => Jet::constant(c),
             };
         }
     }

@@ -74,7 +74,9 @@ fn end_to_end(c: &mut Criterion) {
         let table = SampleTable::from_samples(&samples);
         let limits = check_limits(&job, &robot);
         group.bench_function("check", |b| {
-            b.iter(|| std::hint::black_box(check(&table, &limits, &CheckOptions::default())))
+            b.iter(|| {
+                std::hint::black_box(check(&table, &robot, &limits, &CheckOptions::default()))
+            })
         });
         group.finish();
     }

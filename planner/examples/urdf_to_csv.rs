@@ -74,10 +74,12 @@ fn main() -> Result<(), Box<dyn Error>> {
     writer.commit()?;
     println!("wrote {rows} samples to {}", output.display());
 
-    // The file alone, judged against the job's limits by the independent checker.
+    // The file alone, judged against the job's limits by the independent checker (the task
+    // quantities from its joint columns through the robot's kinematics).
     let table = read_csv(&output)?;
     let report = check(
         &table,
+        &robot,
         &check_limits(&job, &robot),
         &CheckOptions::default(),
     );

@@ -39,5 +39,5 @@ mod numeric;
 pub use plan::plan;
 pub use trajgen_kinematics as kinematics;
 pub use trajgen_kinematics::description::{JointLimits, LoadOptions, RobotDescription, TaskKind};
-pub use trajgen_kinematics::{Kinematics, PoseData, RuntimeRobot, TaskDerivatives};
+pub use trajgen_kinematics::{Kinematics, PoseData, RuntimeRobot, TaskDerivatives, TaskRates};
 pub use trajgen_macros::robot;

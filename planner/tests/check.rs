@@ -1,18 +1,19 @@
-//! The independent checker on its own: local allowances (a one-sample spike is caught whatever
-//! the rest of the table looks like), long motions, sparse tables, and the streaming
-//! [`Checker`] against the table check. The first checker tests (limits, continuity,
-//! consistency, structural problems) are in `trajectory.rs`.
+//! The independent checker on its own: local allowances (a one-sample error is caught whatever
+//! the rest of the table looks like), task quantities from the joints at any sample rate, long
+//! motions, sparse tables, and the streaming [`Checker`] against the table check. The first
+//! checker tests (limits, continuity, consistency, structural problems) are in
+//! `trajectory.rs`.
 
 use std::path::Path;
 
-use trajgen::check::{CheckOptions, CheckReport, Checker, ViolationKind, check};
+use trajgen::check::{CheckOptions, CheckReport, Checker, ViolationKind, check, check_joints};
 use trajgen::io::csv::{SampleTable, column_names};
 use trajgen::io::job::Job;
 use trajgen::limits::{CartesianLimits, JointLimits, Limits};
 use trajgen::lswb::{JointLswb, LswbWaypoint, Transition};
 use trajgen::plan::{PlanOptions, check_limits, plan};
 use trajgen::trajectory::{DEFAULT_SAMPLE_RATE, JointRows, Trajectory, sample_times};
-use trajgen::{LoadOptions, RuntimeRobot};
+use trajgen::{Kinematics, LoadOptions, PoseData, RuntimeRobot, TaskDerivatives, TaskKind};
 
 type TestResult = Result<(), Box<dyn std::error::Error>>;
 
@@ -76,6 +77,55 @@ impl Phases {
     }
 }
 
+/// A one-joint "robot" whose tool runs along the line of the profiles' task:
+/// `x = 0.3 + 0.1 q`, `y = −0.2 + 0.05 q`, `z = 0.4` (its task rates by the tensors of
+/// `Kinematics::task_rates`' default).
+struct LineRobot;
+
+impl Kinematics for LineRobot {
+    fn name(&self) -> &str {
+        "line"
+    }
+    fn dof(&self) -> usize {
+        1
+    }
+    fn task(&self) -> TaskKind {
+        TaskKind::Position
+    }
+    fn joint_limits(&self) -> &[JointLimits] {
+        &[JointLimits {
+            position: None,
+            velocity: None,
+            acceleration: None,
+            jerk: None,
+        }]
+    }
+    fn joint_name(&self, _: usize) -> &str {
+        "q1"
+    }
+    fn cartesian_limits(&self) -> Option<&CartesianLimits> {
+        None
+    }
+    fn evaluate(&self, q: &[f64], out: &mut TaskDerivatives) {
+        let order = out.order();
+        let d = out.as_mut_slice();
+        d.fill(0.0);
+        d[..3].copy_from_slice(&[0.3 + 0.1 * q[0], -0.2 + 0.05 * q[0], 0.4]);
+        if order >= 1 {
+            d[3..6].copy_from_slice(&[0.1, 0.05, 0.0]);
+        }
+    }
+    fn pose(&self, q: &[f64], out: &mut PoseData) {
+        let d = out.as_mut_slice();
+        d.fill(0.0);
+        d[..3].copy_from_slice(&[0.3 + 0.1 * q[0], -0.2 + 0.05 * q[0], 0.4]);
+        for i in 0..3 {
+            d[3 + 4 * i] = 1.0;
+        }
+        d[12..15].copy_from_slice(&[0.1, 0.05, 0.0]);
+    }
+}
+
 /// The joint limits of the profiles (acceleration `j/10` and jerk `j` exactly: the shortest
 /// acceleration ramp is 0.1 s), and Cartesian limits with the jerk of `x` and `y` exactly at the
 /// line's.
@@ -107,13 +157,12 @@ fn has(report: &CheckReport, kind: ViolationKind, column: &str) -> bool {
         .any(|v| v.kind == kind && v.column == column)
 }
 
-/// A one-sample error of `1e-13` m in `x`, which the task jerk (a third difference) turns into
-/// `3e-13/h³ = 2.4e-3` m/s³ at 2 kHz, 0.24 % of the limit, is caught on a table whose last
-/// interval is a quarter period (the duration is not a whole number of periods), and on one
-/// whose last interval is 1e-7 s. (A table-wide allowance taken at the shortest interval grew
-/// as 1/h³ and hid it: 72 times at a quarter period, 10¹⁶ times at 1e-7 s.)
+/// The task columns are compared with the forward kinematics of the joint columns sample by
+/// sample: an error of 1e-8 m in one sample of `x` is a task-column violation at that sample
+/// (and nothing else), on a table whose last interval is a quarter period and on one whose
+/// last interval is 1e-7 s; the Cartesian jerk, from the joints, is exactly at its limit.
 #[test]
-fn one_sample_cartesian_jerk_spike_is_caught_whatever_the_last_interval() -> TestResult {
+fn a_task_column_off_at_one_sample_is_caught_whatever_the_last_interval() -> TestResult {
     let j = 10.0;
     let profile = Phases::rest_to_rest(j);
     let limits = line_limits(j);
@@ -125,23 +174,106 @@ fn one_sample_cartesian_jerk_spike_is_caught_whatever_the_last_interval() -> Tes
     tiny.push(times[n - 1] + 1e-7);
     for times in [&mut times, &mut tiny] {
         let mut table = profile.table(times)?;
-        let clean = check(&table, &limits, &defaults());
+        let clean = check(&table, &LineRobot, &limits, &defaults());
         assert!(clean.feasible, "{clean}\n{:#?}", clean.violations);
         let ratio = clean.max_ratio.cartesian_jerk.ok_or("no Cartesian jerk")?;
-        assert!(ratio > 0.999 && ratio <= 1.0, "{ratio}");
+        assert!((ratio - 1.0).abs() < 1e-14, "{ratio}");
 
-        // Sample 100 (t = 0.05 s) is in the first jerk phase, where x jerks at its limit.
         let k = 100;
-        *table.get_mut(k, table.task_col(0)) += 1e-13;
-        let spiked = check(&table, &limits, &defaults());
-        assert!(!spiked.feasible, "{spiked}");
-        let v = spiked
-            .violations
-            .iter()
-            .find(|v| v.column == "xddd")
-            .ok_or_else(|| format!("{:#?}", spiked.violations))?;
-        assert_eq!(v.kind, ViolationKind::Limit);
-        assert!(v.index.abs_diff(k) <= 2 && v.severity > 1.0005, "{v:?}");
+        *table.get_mut(k, table.task_col(0)) += 1e-8;
+        let off = check(&table, &LineRobot, &limits, &defaults());
+        assert_eq!(off.violations.len(), 1, "{:#?}", off.violations);
+        let v = &off.violations[0];
+        assert_eq!(
+            (v.kind, v.column.as_str(), v.index, v.count),
+            (ViolationKind::TaskColumn, "x", k, 1),
+            "{v:?}"
+        );
+        assert!((v.value - 1e-8).abs() < 1e-15, "{v:?}");
+    }
+    Ok(())
+}
+
+/// A violation of 0.1 % is caught at 1 kHz, 10 kHz and 100 kHz, and the clean motion passes at
+/// all three: a Cartesian or joint jerk 0.1 % over its limit (read from the joint columns), and
+/// tables forged to hide it — the jerk column, the acceleration and jerk columns, or every
+/// derivative column scaled by 0.999 so that every sampled value is within its limit — which
+/// the consistency of the columns gives away.
+#[test]
+fn a_violation_of_a_tenth_of_a_percent_is_caught_at_every_rate() -> TestResult {
+    let j = 10.0;
+    let profile = Phases::rest_to_rest(j);
+    let limits = line_limits(j);
+    let scaled = |f: &dyn Fn(&mut Limits)| {
+        let mut l = limits.clone();
+        f(&mut l);
+        l
+    };
+    let x_jerk = scaled(&|l| {
+        if let Some(c) = &mut l.cartesian
+            && let Some(jerk) = &mut c.jerk
+        {
+            jerk[0] *= 0.999;
+        }
+    });
+    let joint_jerk = scaled(&|l| l.joint[0].jerk = Some(0.999 * j));
+    // Both jerk limits at 0.999 of the motion's: the forged tables' columns are within them.
+    let both = scaled(&|l| {
+        l.joint[0].jerk = Some(0.999 * j);
+        if let Some(c) = &mut l.cartesian
+            && let Some(jerk) = &mut c.jerk
+        {
+            jerk[0] *= 0.999;
+            jerk[1] *= 0.999;
+        }
+    });
+    for rate in [1e3, 1e4, 1e5] {
+        let times = sample_times(profile.duration(), rate)?;
+        let table = profile.table(&times)?;
+        let clean = check(&table, &LineRobot, &limits, &defaults());
+        assert!(clean.feasible, "{rate} Hz: {clean}");
+
+        let over = check(&table, &LineRobot, &x_jerk, &defaults());
+        let v = over.worst_violation().ok_or("no violation")?;
+        assert_eq!((v.kind, v.column.as_str()), (ViolationKind::Limit, "xddd"));
+        assert!((v.severity - 1.0 / 0.999).abs() < 1e-12, "{rate} Hz: {v:?}");
+        let over = check(&table, &LineRobot, &joint_jerk, &defaults());
+        let v = over.worst_violation().ok_or("no violation")?;
+        assert_eq!((v.kind, v.column.as_str()), (ViolationKind::Limit, "qddd1"));
+
+        // Forged: the columns from `first` on scaled by 0.999; each is caught by the level that
+        // integrates the scaled column into the one before it.
+        for (first, column) in [(3, "qddd1"), (2, "qdd1"), (1, "qd1")] {
+            let mut forged = table.clone();
+            for k in 0..forged.len() {
+                for c in first..=3 {
+                    *forged.get_mut(k, 1 + c) *= 0.999;
+                }
+            }
+            let report = check(&forged, &LineRobot, &both, &defaults());
+            assert_eq!(report.max_ratio.joint_jerk, Some(1.0), "{rate} Hz");
+            assert!(
+                report
+                    .max_ratio
+                    .cartesian_jerk
+                    .is_some_and(|r| r <= 1.0 + 1e-12),
+                "{rate} Hz: {report}"
+            );
+            assert!(!report.feasible, "{rate} Hz, from column {first}: {report}");
+            assert!(
+                report.violations.iter().all(|v| matches!(
+                    v.kind,
+                    ViolationKind::Consistency | ViolationKind::Continuity
+                )),
+                "{rate} Hz: {:#?}",
+                report.violations
+            );
+            assert!(
+                has(&report, ViolationKind::Consistency, column),
+                "{rate} Hz, from column {first}: {:#?}",
+                report.violations
+            );
+        }
     }
     Ok(())
 }
@@ -158,7 +290,7 @@ fn a_wrong_jerk_sample_does_not_widen_the_bounds_elsewhere() -> TestResult {
     *table.get_mut(1000, table.qddd_col(0)) = 1e6;
     let col = table.qd_col(0);
     *table.get_mut(333, col) *= 1.01;
-    let report = check(&table, &limits, &defaults());
+    let report = check(&table, &LineRobot, &limits, &defaults());
     assert!(has(&report, ViolationKind::Limit, "qddd1"), "{report}");
     let found = report
         .violations
@@ -189,7 +321,7 @@ fn a_jerk_pulse_shorter_than_a_period_is_accepted() -> TestResult {
             ],
         };
         let times = sample_times(profile.duration(), DEFAULT_SAMPLE_RATE)?;
-        let report = check(&profile.table(&times)?, &limits, &defaults());
+        let report = check(&profile.table(&times)?, &LineRobot, &limits, &defaults());
         assert!(
             report.feasible,
             "offset {offset}: {report}\n{:#?}",
@@ -208,7 +340,12 @@ fn a_table_too_sparse_to_judge_is_refused() -> TestResult {
     let limits = line_limits(j);
 
     // A 0.23 ms piece sampled at its two ends: nothing to difference.
-    let two = check(&profile.table(&[0.0, 0.00023])?, &limits, &defaults());
+    let two = check(
+        &profile.table(&[0.0, 0.00023])?,
+        &LineRobot,
+        &limits,
+        &defaults(),
+    );
     assert!(!two.feasible);
     let v = two.worst_violation().ok_or("no violation")?;
     assert_eq!(
@@ -224,7 +361,12 @@ fn a_table_too_sparse_to_judge_is_refused() -> TestResult {
         ..limits.clone()
     };
     let times: Vec<f64> = (0..=10).map(|k| k as f64 / 10.0).collect();
-    let sparse = check(&profile.table(&times)?, &joint_only, &defaults());
+    let sparse = check(
+        &profile.table(&times)?,
+        &LineRobot,
+        &joint_only,
+        &defaults(),
+    );
     assert!(!sparse.feasible);
     let v = sparse.worst_violation().ok_or("no violation")?;
     assert_eq!((v.kind, v.count), (ViolationKind::TooSparse, 10), "{v:?}");
@@ -237,7 +379,12 @@ fn a_table_too_sparse_to_judge_is_refused() -> TestResult {
 
     // The same at 2 kHz is dense enough.
     let times = sample_times(profile.duration(), DEFAULT_SAMPLE_RATE)?;
-    let dense = check(&profile.table(&times)?, &joint_only, &defaults());
+    let dense = check(
+        &profile.table(&times)?,
+        &LineRobot,
+        &joint_only,
+        &defaults(),
+    );
     assert!(dense.feasible, "{dense}");
     Ok(())
 }
@@ -322,7 +469,7 @@ fn a_long_joint_lswb_passes_and_a_tiny_error_of_one_sample_is_still_found() -> T
     let traj = JointLswb::plan(&waypoints, &limits.joint)?;
     assert!(traj.duration() > 3900.0, "{}", traj.duration());
     let table = joint_table(&traj, 2317.0, 2337.0)?;
-    let report = check(&table, &limits, &defaults());
+    let report = check_joints(&table, &limits, &defaults());
     assert!(report.feasible, "{report}\n{:#?}", report.violations);
     let r = report.max_ratio;
     for v in [r.joint_velocity, r.joint_acceleration, r.joint_jerk] {
@@ -343,7 +490,7 @@ fn a_long_joint_lswb_passes_and_a_tiny_error_of_one_sample_is_still_found() -> T
     for col in [table.q_col(j), table.qd_col(j)] {
         let mut nudged = table.clone();
         *nudged.get_mut(k, col) *= 1.0 + 1e-7;
-        let report = check(&nudged, &limits, &defaults());
+        let report = check_joints(&nudged, &limits, &defaults());
         let v = report
             .worst_violation()
             .ok_or_else(|| format!("{} nudged at {k}: {report}", table.header()[col]))?;
@@ -372,12 +519,12 @@ fn streaming_check_equals_the_table_check_on_the_bundled_jobs() -> TestResult {
         let s = planned.samples().ok_or("no samples kept")?;
         let limits = check_limits(&job, &robot);
         let table = SampleTable::from_samples(s);
-        let from_table = check(&table, &limits, &defaults());
+        let from_table = check(&table, &robot, &limits, &defaults());
         let names: Vec<&str> = table.header()[table.task_col(0)..]
             .iter()
             .map(String::as_str)
             .collect();
-        let mut checker = Checker::new(s.dof(), &names, &limits, &defaults());
+        let mut checker = Checker::new(&robot, &names, &limits, &defaults());
         let mut row = Vec::with_capacity(table.width());
         for k in 0..s.len() {
             row.clear();
@@ -407,7 +554,7 @@ fn bad_rows_end_a_run_without_false_alarms_around_them() -> TestResult {
     let limits = line_limits(j);
     let times = sample_times(profile.duration(), DEFAULT_SAMPLE_RATE)?;
     let table = profile.table(&times)?;
-    let mut checker = Checker::new(1, &["x", "y", "z"], &limits, &defaults());
+    let mut checker = Checker::new(&LineRobot, &["x", "y", "z"], &limits, &defaults());
     for k in 0..table.len() {
         match k {
             500 => checker.push(&table.row(k)[..5]),

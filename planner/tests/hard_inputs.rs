@@ -106,15 +106,28 @@ fn cartesian_ptp_slows_a_line_to_keep_the_joint_limits() -> TestResult {
     Ok(())
 }
 
-/// A 10 Hz sample rate: the export has a few dozen samples, the verdict still rests on at least
-/// 1000 rows and four in every phase of the profiles.
+/// A 10 Hz sample rate puts the samples 0.1 s apart, four times what the check of the exported
+/// samples accepts (a quarter of the Scorbot's shortest acceleration ramp, 0.1 s): refused up
+/// front, naming `sample_rate` and the slowest rate that works. At that rate, 40 Hz, the
+/// export has a few hundred samples and the verdict still rests on at least 1000 rows and four
+/// in every phase of the profiles.
 #[test]
 fn verdict_rests_on_enough_rows_whatever_the_sample_rate() -> TestResult {
     let (job, robot) = Job::load(&robots().join("jobs/scorbot-joint-ptp.toml"))?;
     let mut coarse = job.clone();
     coarse.sample_rate = 10.0;
+    let e = plan(&coarse, &robot, &PlanOptions::default())
+        .err()
+        .ok_or("10 Hz was planned")?;
+    assert_eq!(e.key, "sample_rate", "{e}");
+    assert!(
+        e.to_string().contains("0.025 s") && e.to_string().contains("sample at 40 Hz"),
+        "{e}"
+    );
+    coarse.sample_rate = 40.0;
     let p = plan(&coarse, &robot, &PlanOptions::default())?;
-    assert!(p.sample_count < 40, "{} samples", p.sample_count);
+    assert!(p.report.feasible, "{}", p.report);
+    assert!(p.sample_count < 400, "{} samples", p.sample_count);
     assert!(p.verified_rows >= 1000, "{} rows", p.verified_rows);
     let mut phases = Vec::new();
     trajgen::trajectory::Trajectory::phase_times(&p.motion, &mut phases);

@@ -499,6 +499,7 @@ fn smaller_acceleration_compensation_brings_pick_and_place_under_five_seconds() 
     let samples = sample(&traj, &robot, job.sample_rate)?;
     let report = check(
         &SampleTable::from_samples(&samples),
+        &robot,
         &check_limits(&job, &robot),
         &CheckOptions::default(),
     );
@@ -1056,6 +1057,7 @@ fn pose_robot_lswb_through_ik_is_feasible() -> TestResult {
     let samples = sample(&traj, &robot, 2000.0)?;
     let report = check(
         &SampleTable::from_samples(&samples),
+        &robot,
         &trajgen::limits::Limits {
             cartesian: Some(limits.clone()),
             ..trajgen::limits::Limits::from_robot(&robot)

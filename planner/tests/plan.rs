@@ -91,6 +91,7 @@ fn ur5_joint_job_is_feasible_and_its_csv_passes_the_check() -> Result<(), Box<dy
     let table = read_csv(&file)?;
     let again = check(
         &table,
+        &robot,
         &check_limits(&job, &robot),
         &CheckOptions::default(),
     );

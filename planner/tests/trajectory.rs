@@ -503,8 +503,9 @@ fn read_csv_errors_name_file_line_and_column() -> TestResult {
 
 /// Limits a little above the maxima of the samples (joint columns and analytic task derivatives).
 ///
-/// The true task maxima can lie between samples, slightly above the sampled ones: the Cartesian
-/// limits get another 0.1 %.
+/// The Cartesian limits get another 0.1 %: the checker's task rates (by Taylor arithmetic
+/// through the forward kinematics) and `task_derivatives` (through the tensors) agree to
+/// rounding, not bit for bit.
 fn limits_above(s: &Samples, kin: &RuntimeRobot, factor: f64) -> Limits {
     let task = task_derivatives(s, kin);
     let colmax =
@@ -544,20 +545,25 @@ fn smooth_table() -> Result<(Samples, SampleTable), Box<dyn std::error::Error>> 
 fn checker_accepts_a_smooth_trajectory_within_limits() -> TestResult {
     let (samples, table) = smooth_table()?;
     let limits = limits_above(&samples, &robot("scorbot.toml"), 1.0);
-    let report = check(&table, &limits, &CheckOptions::default());
+    let report = check(
+        &table,
+        &robot("scorbot.toml"),
+        &limits,
+        &CheckOptions::default(),
+    );
     assert!(report.feasible, "{report}\n{:#?}", report.violations);
     let r = report.max_ratio;
     // Joint ratios come straight from the columns: exactly 1 at the limit.
     assert_eq!(r.joint_velocity, Some(1.0));
     assert_eq!(r.joint_jerk, Some(1.0));
-    // Differenced task derivatives never exceed the true maxima, and come close.
+    // The task rates at the samples, against limits 0.1 % above their maxima.
     for v in [
         r.cartesian_velocity,
         r.cartesian_acceleration,
         r.cartesian_jerk,
     ] {
         let v = v.ok_or("missing value")?;
-        assert!(v <= 1.0 && v > 0.99, "{v}");
+        assert!((v - 1.0 / 1.001).abs() < 1e-12, "{v}");
     }
     assert!(report.to_string().starts_with("feasible"), "{report}");
 
@@ -571,10 +577,15 @@ fn checker_accepts_a_smooth_trajectory_within_limits() -> TestResult {
         (&mut c.jerk, 1e4),
     ] {
         if let Some(v) = v {
-            v[0] = value;
+            v[..3].fill(value);
         }
     }
-    let report = check(&table, &norm, &CheckOptions::default());
+    let report = check(
+        &table,
+        &robot("scorbot.toml"),
+        &norm,
+        &CheckOptions::default(),
+    );
     assert!(report.feasible, "{report}");
     assert_eq!(report.axes.len(), 1);
     assert_eq!(report.axes[0].name, "|xyz|");
@@ -603,7 +614,12 @@ fn checker_accepts_a_smooth_trajectory_within_limits() -> TestResult {
         joint: vec![JointLimits::default(); 3],
         cartesian: None,
     };
-    let report = check(&table, &bare, &CheckOptions::default());
+    let report = check(
+        &table,
+        &robot("scorbot.toml"),
+        &bare,
+        &CheckOptions::default(),
+    );
     assert!(report.feasible);
     assert!(serde_json::to_value(&report)?["max_ratio"]["joint_velocity"].is_null());
     Ok(())
@@ -619,7 +635,12 @@ fn checker_rejects_a_velocity_one_percent_over() -> TestResult {
         .map(|k| (k, table.get(k, col).abs()))
         .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
     limits.joint[j].velocity = Some(v_max / 1.01);
-    let report = check(&table, &limits, &CheckOptions::default());
+    let report = check(
+        &table,
+        &robot("scorbot.toml"),
+        &limits,
+        &CheckOptions::default(),
+    );
     assert!(!report.feasible);
     let ratio = report.max_ratio.joint_velocity.ok_or("missing value")?;
     assert!((ratio - 1.01).abs() < 1e-12, "{ratio}");
@@ -651,7 +672,12 @@ fn checker_rejects_a_jump_in_acceleration() -> TestResult {
     for k in k0..table.len() {
         *table.get_mut(k, col) += jump;
     }
-    let report = check(&table, &limits, &CheckOptions::default());
+    let report = check(
+        &table,
+        &robot("scorbot.toml"),
+        &limits,
+        &CheckOptions::default(),
+    );
     assert!(!report.feasible);
     let cont = report
         .violations
@@ -676,7 +702,12 @@ fn checker_rejects_an_inconsistent_velocity_column() -> TestResult {
     for k in 0..table.len() {
         *table.get_mut(k, col) *= 1.01;
     }
-    let report = check(&table, &limits, &CheckOptions::default());
+    let report = check(
+        &table,
+        &robot("scorbot.toml"),
+        &limits,
+        &CheckOptions::default(),
+    );
     assert!(!report.feasible);
     assert!(
         report
@@ -691,15 +722,30 @@ fn checker_rejects_an_inconsistent_velocity_column() -> TestResult {
     // The worst mismatch is where |qd| peaks (the middle of the motion).
     assert!((v.index as i64 - 800).abs() <= 2, "{v:?}");
 
-    // A single corrupted sample is found too.
+    // A single corrupted sample is found too, by both levels that read qd: q against qd
+    // (reported on qd1) and qd against qdd and qddd (reported on qdd1).
     let (_, mut table) = smooth_table()?;
     let col = table.qd_col(0);
     *table.get_mut(333, col) *= 1.01;
-    let report = check(&table, &limits, &CheckOptions::default());
-    let v = report.worst_violation().ok_or("missing value")?;
+    let report = check(
+        &table,
+        &robot("scorbot.toml"),
+        &limits,
+        &CheckOptions::default(),
+    );
+    let found: Vec<(ViolationKind, &str, usize, usize)> = report
+        .violations
+        .iter()
+        .map(|v| (v.kind, v.column.as_str(), v.index, v.count))
+        .collect();
     assert_eq!(
-        (v.kind, v.column.as_str(), v.index),
-        (ViolationKind::Consistency, "qd1", 333)
+        found,
+        [
+            (ViolationKind::Consistency, "qdd1", 333, 1),
+            (ViolationKind::Consistency, "qd1", 333, 1)
+        ],
+        "{:#?}",
+        report.violations
     );
     Ok(())
 }
@@ -710,7 +756,12 @@ fn checker_flags_time_nonfinite_and_layout_problems() -> TestResult {
     let limits = limits_above(&samples, &robot("scorbot.toml"), 1.1);
     let mut t = table.clone();
     *t.get_mut(10, 0) = t.get(9, 0);
-    let r = check(&t, &limits, &CheckOptions::default());
+    let r = check(
+        &t,
+        &robot("scorbot.toml"),
+        &limits,
+        &CheckOptions::default(),
+    );
     assert_eq!(
         r.worst_violation().ok_or("missing value")?.kind,
         ViolationKind::Time
@@ -718,7 +769,12 @@ fn checker_flags_time_nonfinite_and_layout_problems() -> TestResult {
 
     let mut t = table.clone();
     *t.get_mut(20, 3) = f64::NAN;
-    let r = check(&t, &limits, &CheckOptions::default());
+    let r = check(
+        &t,
+        &robot("scorbot.toml"),
+        &limits,
+        &CheckOptions::default(),
+    );
     assert!(!r.feasible);
     assert_eq!(
         r.worst_violation().ok_or("missing value")?.kind,
@@ -727,7 +783,12 @@ fn checker_flags_time_nonfinite_and_layout_problems() -> TestResult {
 
     let mut few = limits.clone();
     few.joint.pop();
-    let r = check(&table, &few, &CheckOptions::default());
+    let r = check(
+        &table,
+        &robot("scorbot.toml"),
+        &few,
+        &CheckOptions::default(),
+    );
     assert_eq!(
         r.worst_violation().ok_or("missing value")?.kind,
         ViolationKind::Layout
@@ -735,7 +796,12 @@ fn checker_flags_time_nonfinite_and_layout_problems() -> TestResult {
 
     let mut narrow = limits.clone();
     narrow.joint[0].position = Some([0.0, 0.9]);
-    let r = check(&table, &narrow, &CheckOptions::default());
+    let r = check(
+        &table,
+        &robot("scorbot.toml"),
+        &narrow,
+        &CheckOptions::default(),
+    );
     let v = r.worst_violation().ok_or("missing value")?;
     assert_eq!(
         (v.kind, v.column.as_str()),
@@ -820,7 +886,12 @@ fn checker_accepts_a_piecewise_constant_jerk_profile_at_its_limits() -> TestResu
     for (l, s) in limits.joint.iter_mut().zip(&traj.scale) {
         l.jerk = Some(j * s.abs());
     }
-    let report = check(&table, &limits, &CheckOptions::default());
+    let report = check(
+        &table,
+        &robot("scorbot.toml"),
+        &limits,
+        &CheckOptions::default(),
+    );
     assert!(report.feasible, "{report}\n{:#?}", report.violations);
     assert_eq!(report.max_ratio.joint_jerk, Some(1.0));
     Ok(())

@@ -5,7 +5,9 @@
 use std::path::{Path, PathBuf};
 
 use trajgen::kinematics::{sym2_index, sym3_index};
-use trajgen::{Kinematics, LoadOptions, PoseData, RobotDescription, RuntimeRobot, TaskDerivatives};
+use trajgen::{
+    Kinematics, LoadOptions, PoseData, RobotDescription, RuntimeRobot, TaskDerivatives, TaskRates,
+};
 use trajgen_integration::{finite_difference_errors, max_relative_difference, random_configs};
 
 trajgen::robot!(struct Scorbot from "../robots/scorbot.toml");
@@ -118,6 +120,94 @@ fn generated_code_and_tape_agree() {
                 "{file} pose at {q:?}: generated and tape differ by {d:e}"
             );
         }
+    }
+}
+
+/// `Kinematics::task_rates` of every bundled robot by both routes — the generated code's
+/// default through the derivative tensors, the tape's Taylor arithmetic through forward
+/// kinematics — agree with each other, and with finite differences of the task value along the
+/// joint motion `q(t) = q + q̇t + q̈t²/2 + q⃛t³/6`; the tape's value is its order-0 evaluation
+/// bit for bit (the checker's task columns are compared with it).
+#[test]
+fn task_rates_by_tensors_and_by_taylor_arithmetic_agree_with_finite_differences() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    for (generated, file, tip, task) in bundled() {
+        let (desc, runtime) = load(file, tip, task);
+        let (n, m) = (desc.dof(), runtime.task().dim());
+        let mut by_tensors = TaskRates::for_robot(generated.as_ref());
+        let mut by_taylor = TaskRates::for_robot(&runtime);
+        let mut value = TaskDerivatives::for_robot(&runtime, 0);
+        let mut worst = [0.0f64; 3];
+        for q in random_configs(&desc, CONFIGS, 4) {
+            let mut rate = || -> Vec<f64> { (0..n).map(|_| rng.random_range(-2.0..2.0)).collect() };
+            let (qd, qdd, qddd) = (rate(), rate(), rate());
+            generated.task_rates(&q, &qd, &qdd, &qddd, &mut by_tensors);
+            runtime.task_rates(&q, &qd, &qdd, &qddd, &mut by_taylor);
+            runtime.evaluate(&q, &mut value);
+            // Near pitch ±90° the roll and yaw rates grow without bound and differences of a
+            // fixed step say nothing: the agreement of the two routes is still asserted there.
+            let near_gimbal_lock =
+                m == 6 && value.value()[4].abs() > std::f64::consts::FRAC_PI_2 - 0.3;
+            // x(t) along the cubic joint motion, for differences of step h.
+            let at = |t: f64, out: &mut TaskDerivatives| {
+                let qt: Vec<f64> = (0..n)
+                    .map(|j| q[j] + t * (qd[j] + t * (qdd[j] / 2.0 + t * qddd[j] / 6.0)))
+                    .collect();
+                runtime.evaluate(&qt, out);
+                out.value().to_vec()
+            };
+            // Central differences of steps h and 2h, combined by Richardson extrapolation
+            // (truncation O(h⁴)); angles unwrapped against the middle value.
+            let h = 1e-3;
+            let mut scratch = TaskDerivatives::for_robot(&runtime, 0);
+            let x: Vec<Vec<f64>> = (-4..=4).map(|k| at(k as f64 * h, &mut scratch)).collect();
+            for (i, &fk) in value.value().iter().enumerate() {
+                let a = by_tensors.derivatives(i);
+                let b = by_taylor.derivatives(i);
+                assert_eq!(
+                    b[0].to_bits(),
+                    fk.to_bits(),
+                    "{file}: the Taylor value of coordinate {i} is not the order-0 evaluation"
+                );
+                for o in 1..4 {
+                    let scale = 1.0 + a[o].abs();
+                    assert!(
+                        (a[o] - b[o]).abs() <= 1e-10 * scale,
+                        "{file} coordinate {i} order {o} at q = {q:?}: tensors {} vs Taylor {}",
+                        a[o],
+                        b[o]
+                    );
+                }
+                let tau = std::f64::consts::TAU;
+                let u = |k: i32| {
+                    let d = x[(k + 4) as usize][i] - x[4][i];
+                    x[4][i] + d - tau * (d / tau).round()
+                };
+                let diffs = |s: i32| {
+                    let hs = s as f64 * h;
+                    [
+                        (u(s) - u(-s)) / (2.0 * hs),
+                        (u(s) - 2.0 * u(0) + u(-s)) / (hs * hs),
+                        (u(2 * s) - 2.0 * u(s) + 2.0 * u(-s) - u(-2 * s)) / (2.0 * hs * hs * hs),
+                    ]
+                };
+                let (fine, coarse) = (diffs(1), diffs(2));
+                let fd: [f64; 3] = std::array::from_fn(|o| (4.0 * fine[o] - coarse[o]) / 3.0);
+                for o in 0..3 {
+                    let err = (fd[o] - b[o + 1]).abs() / (1.0 + b[o + 1].abs());
+                    if !near_gimbal_lock {
+                        worst[o] = worst[o].max(err);
+                    }
+                }
+            }
+        }
+        // Measured worst (UR5): 1.5e-8, 4.6e-8, 1.3e-6 (the jerk's third difference carries
+        // the rounding of x over h³).
+        assert!(
+            worst[0] <= 1e-6 && worst[1] <= 1e-6 && worst[2] <= 1e-5,
+            "{file}: finite differences differ from the Taylor rates by {worst:?}"
+        );
     }
 }
 

@@ -193,10 +193,7 @@ pub fn export(
     let events = check_outputs(output, job, job_file).map_err(|e| e.to_string())?;
     let result = plan(job, robot, &PlanOptions::default()).map_err(|e| e.to_string())?;
     if !result.report.feasible {
-        return Err(format!(
-            "the trajectory violates its limits: {}",
-            result.report
-        ));
+        return Err(format!("the trajectory is {}", result.report));
     }
     write_outputs(&result, output, &events).map_err(|e| e.to_string())?;
     Ok(format!(
@@ -257,7 +254,7 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
             if summary.feasible {
                 "feasible".to_string()
             } else {
-                format!("INFEASIBLE: {}", result.report)
+                result.report.to_string()
             }
         );
         if let Some(p) = &result.pcm {
@@ -293,7 +290,7 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
     written(writeln!(out, "{text}"))?;
     if !result.report.feasible {
         return Err(Failure::File(format!(
-            "{}: the trajectory violates its limits: {}",
+            "{}: the trajectory is {}",
             args.job.display(),
             result.report
         )));

@@ -322,15 +322,6 @@ fn missing_and_malformed_files_are_file_errors() {
     failing(&["robots/no-such-robot.toml"], 1);
 }
 
-/// The start configuration of the session: the middle of each position range, 0 when unlimited.
-fn home(robot: &RuntimeRobot) -> Vec<f64> {
-    robot
-        .joint_limits()
-        .iter()
-        .map(|l| l.position.map_or(0.0, |[lo, hi]| 0.5 * (lo + hi)))
-        .collect()
-}
-
 /// The three numbers after `label` on its line of `text`.
 fn numbers_after(text: &str, label: &str) -> Vec<f64> {
     let line = text
@@ -354,8 +345,17 @@ fn the_session_prints_text_once_without_a_terminal() {
             Ok(r) => r,
             Err(e) => panic!("{e}"),
         };
+    // The tool where the motion starts: the Scorbot's default job, the pick and place, gives
+    // its start_joints (not the middle of every joint's range: a singular pose).
+    let job =
+        match trajgen::io::job::Job::from_file(&root().join("robots/jobs/pick-and-place.toml")) {
+            Ok(j) => j,
+            Err(e) => panic!("{e}"),
+        };
+    let start = job.start_joints.unwrap_or_default();
+    assert_eq!(start, [-2.0, -0.6, 1.2]);
     let mut pose = PoseData::new(robot.dof());
-    robot.pose(&home(&robot), &mut pose);
+    robot.pose(&start, &mut pose);
     let shown = numbers_after(&text, "tool position");
     assert_eq!(shown.len(), 3, "{text}");
     for (got, want) in shown.iter().zip(pose.position()) {
@@ -395,6 +395,71 @@ fn a_job_file_shows_its_robot() {
         out.contains("plan: lswb, duration ") && out.contains("feasible"),
         "{out}"
     );
+}
+
+/// Without a terminal the session exits as `trajtui plan` does: 1 (after the summary) for a job
+/// whose plan fails or is infeasible; the tool is shown at the robot's `home` when the job
+/// gives no start.
+#[test]
+fn the_session_without_a_terminal_exits_1_when_the_plan_fails() {
+    let dir = std::env::temp_dir().join(format!("trajtui-failing-{}", std::process::id()));
+    assert!(std::fs::create_dir_all(&dir).is_ok());
+    let robot = root().join("robots/scorbot.toml");
+    // Out of reach: the plan fails (the job itself is valid).
+    let job = dir.join("unreachable.toml");
+    let text = format!(
+        "robot = {:?}\nplanner = \"lswb\"\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n\
+         [[waypoints]]\nposition = [3.0, 0.2, 0.5]\n",
+        robot.to_string_lossy()
+    );
+    assert!(std::fs::write(&job, text).is_ok());
+    let o = trajtui(&[&job.to_string_lossy()]);
+    let (out, err) = (stdout(&o), stderr(&o));
+    assert_eq!(o.status.code(), Some(1), "{out}\n{err}");
+    assert!(out.contains("plan failed: "), "{out}");
+    assert!(
+        err.starts_with("error: ") && !err.contains("panicked"),
+        "{err}"
+    );
+
+    // A job that plans but not within a limit its sample rate can honour is refused too (a
+    // rate of 1 Hz: refused up front, naming sample_rate).
+    let job = dir.join("slow-rate.toml");
+    let text = format!(
+        "robot = {:?}\nplanner = \"lswb\"\nsample_rate = 1.0\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n\
+         [[waypoints]]\nposition = [0.4, 0.2, 0.5]\n",
+        robot.to_string_lossy()
+    );
+    assert!(std::fs::write(&job, text).is_ok());
+    let o = trajtui(&[&job.to_string_lossy()]);
+    let (out, err) = (stdout(&o), stderr(&o));
+    assert_eq!(o.status.code(), Some(1), "{out}\n{err}");
+    assert!(err.contains("sample_rate"), "{err}");
+
+    // No start_joints: the tool at the robot file's home.
+    let scorbot = match RuntimeRobot::from_file(&robot, &LoadOptions::default()) {
+        Ok(r) => r,
+        Err(e) => panic!("{e}"),
+    };
+    let home = scorbot.home().unwrap_or_default().to_vec();
+    assert_eq!(home, [0.0, -0.6, 1.2]);
+    let job = dir.join("home.toml");
+    let text = format!(
+        "robot = {:?}\nplanner = \"lswb\"\n[[waypoints]]\nposition = [0.4, -0.1, 0.3]\n\
+         [[waypoints]]\nposition = [0.4, 0.2, 0.5]\n",
+        robot.to_string_lossy()
+    );
+    assert!(std::fs::write(&job, text).is_ok());
+    let o = trajtui(&[&job.to_string_lossy()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let mut pose = PoseData::new(scorbot.dof());
+    scorbot.pose(&home, &mut pose);
+    let shown = numbers_after(&stdout(&o), "tool position");
+    assert_eq!(shown.len(), 3);
+    for (got, want) in shown.iter().zip(pose.position()) {
+        assert_close(*got, want, 1e-6, "tool position");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A job opened in the session is checked as `trajtui plan` checks it: a job that cannot be

@@ -202,7 +202,8 @@ fn straight_line_cartesian_job_plans_feasible_and_check_accepts_its_csv() {
         "cartesian_jerk",
     ] {
         let r = s["max_ratio"][key].as_f64().unwrap_or(f64::NAN);
-        assert!(r <= 1.0, "{key} = {r}");
+        // At the limit to rounding (the task rates are exact, not differenced).
+        assert!(r <= 1.0 + 1e-12, "{key} = {r}");
     }
     let o = trajtui(&[
         "check",

@@ -1,24 +1,30 @@
-//! Task axes: velocity, acceleration and jerk derived from the task positions by divided
-//! differences on each stencil, with a rounding allowance of that stencil alone; per component
-//! or as the norm of the translational part.
+//! Task axes: the tool's velocity, acceleration and jerk at every sample from the joint columns
+//! through the robot's kinematics ([`Kinematics::task_rates`]: exact, whatever the sample
+//! rate), against the Cartesian limits per component or on the norm of the translational part;
+//! and the table's own task columns, where it has them, against the forward kinematics of its
+//! joint columns.
+
+use rayon::prelude::*;
 
 use super::CheckOptions;
 use super::peak::PeakTracker;
-use super::report::AxisReport;
-use super::rounding::{EPS, TASK_ROUNDING, jitter};
-use super::violations::Violations;
-use super::window::{SPAN, Window};
+use super::report::{AxisReport, ViolationKind};
+use super::rounding::{EPS, TASK_ROUNDING};
+use super::violations::{Found, Violations};
+use crate::io::csv::task_column_names;
 use crate::limits::{CartesianLimits, cartesian_axis};
+use crate::{Kinematics, TaskDerivatives, TaskRates};
 
-/// What a task coordinate is, for its rounding scale.
+/// Rows whose task quantities are evaluated by one worker of [`TaskEval::block`].
+const ROWS_PER_WORKER: usize = 256;
+
+/// What a task coordinate is, for its agreement check.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Coordinate {
-    /// `x`, `y` or `z`: scale the distance of the tool point from the origin.
+    /// `x`, `y` or `z`: its rounding scale is the distance of the tool point from the origin.
     Translation,
-    /// `roll`, `pitch` or `yaw` (unwrapped): scale `max(|angle|, π)`.
+    /// `roll`, `pitch` or `yaw`: compared modulo 2π, rounding scale π.
     Angle,
-    /// Anything else: scale its own magnitude.
-    Other,
 }
 
 /// Peaks of one task axis or of the translational norm.
@@ -41,271 +47,307 @@ impl Axis {
         }
     }
 
-    fn tracker(&mut self, order: usize) -> &mut PeakTracker {
-        match order {
-            1 => &mut self.velocity,
-            2 => &mut self.acceleration,
-            _ => &mut self.jerk,
+    /// Offer the axis's velocity, acceleration and jerk at sample `k`.
+    fn offer(&mut self, k: usize, t: f64, [v, a, j]: [f64; 3]) {
+        self.velocity.offer(k, t, v, 0.0);
+        self.acceleration.offer(k, t, a, 0.0);
+        self.jerk.offer(k, t, j, 0.0);
+    }
+
+    fn is_limited(&self) -> bool {
+        self.velocity.is_limited() || self.acceleration.is_limited() || self.jerk.is_limited()
+    }
+
+    fn finish(self) -> AxisReport {
+        AxisReport {
+            name: self.name,
+            velocity: self.velocity.finish(),
+            acceleration: self.acceleration.finish(),
+            jerk: self.jerk.finish(),
         }
     }
 }
 
-/// A derived quantity on one stencil: the divided-difference value and its rounding allowance.
-#[derive(Debug, Clone, Copy)]
-struct Derived {
-    value: f64,
-    allowance: f64,
+/// The evaluation of the task quantities of a row: the robot and its scratch.
+#[derive(Debug)]
+pub(super) struct TaskEval<'k, K: Kinematics + ?Sized> {
+    robot: &'k K,
+    dof: usize,
+    /// Rates are needed (some Cartesian limit); otherwise only the task values.
+    rates: bool,
+    scratch: Scratch,
+    /// `[x, ẋ, ẍ, x⃛]` per task coordinate of each row of the last block.
+    block: Vec<[f64; 4]>,
 }
 
-/// The newest rows of one coordinate, as its stencils read them (see
-/// [`Task::stencil_rows`]): oldest first, `len` of them.
-#[derive(Debug, Clone, Copy)]
-struct StencilRows {
-    t: [f64; SPAN],
-    round: [f64; SPAN],
-    /// The secant from the row before (row 0's is not used).
-    secant: [f64; SPAN],
-    len: usize,
+/// One worker's evaluation buffers.
+#[derive(Debug, Clone)]
+struct Scratch {
+    rates: TaskRates,
+    values: TaskDerivatives,
 }
 
-impl StencilRows {
-    /// The order-`order` divided difference over the last `order + 1` rows, times `order!`,
-    /// with its rounding allowance.
-    fn derive(&self, order: usize) -> Derived {
-        let off = self.len - 1 - order;
-        let t = |r: usize| self.t[off + r];
-        let v = |r: usize| self.secant[off + 1 + r];
-        let vmax = (0..order).fold(0.0_f64, |a, r| a.max(v(r).abs()));
-        // Error of each position: its rounding, and the time jitter times the velocity (twice
-        // the stencil's largest secant).
-        let mut rho = [0.0; SPAN];
-        for (r, rho) in rho.iter_mut().enumerate().take(order + 1) {
-            *rho = self.round[off + r] + 2.0 * vmax * jitter(t(r));
+impl Scratch {
+    fn new<K: Kinematics + ?Sized>(robot: &K) -> Scratch {
+        Scratch {
+            rates: TaskRates::for_robot(robot),
+            values: TaskDerivatives::for_robot(robot, 0),
         }
-        let mut ev = [0.0; 3];
-        for r in 0..order {
-            ev[r] = (rho[r] + rho[r + 1]) / (t(r + 1) - t(r)) + EPS * v(r).abs();
+    }
+}
+
+impl<'k, K: Kinematics + ?Sized> TaskEval<'k, K> {
+    fn new(robot: &'k K, rates: bool) -> TaskEval<'k, K> {
+        TaskEval {
+            robot,
+            dof: robot.dof(),
+            rates,
+            scratch: Scratch::new(robot),
+            block: Vec::new(),
         }
-        if order == 1 {
-            return Derived {
-                value: v(0),
-                allowance: ev[0],
-            };
+    }
+
+    /// Task dimension of the robot.
+    fn dim(&self) -> usize {
+        self.robot.task().dim()
+    }
+
+    /// `[x, ẋ, ẍ, x⃛]` of every task coordinate at `row` (`t, q.., qd.., qdd.., qddd..`) into
+    /// `out`; NaN for a row whose joint values are not all finite (it is reported as such).
+    fn row(
+        robot: &K,
+        dof: usize,
+        rates: bool,
+        scratch: &mut Scratch,
+        row: &[f64],
+        out: &mut [[f64; 4]],
+    ) {
+        let joints = &row[1..1 + 4 * dof];
+        if joints.iter().any(|v| !v.is_finite()) {
+            out.fill([f64::NAN; 4]);
+            return;
         }
-        let mut a = [0.0; 2];
-        let mut ea = [0.0; 2];
-        for r in 0..order - 1 {
-            let span = t(r + 2) - t(r);
-            a[r] = 2.0 * (v(r + 1) - v(r)) / span;
-            ea[r] = 2.0 * (ev[r] + ev[r + 1]) / span + 2.0 * EPS * a[r].abs();
+        let q = &joints[..dof];
+        if rates {
+            let (qd, rest) = joints[dof..].split_at(dof);
+            let (qdd, qddd) = rest.split_at(dof);
+            robot.task_rates(q, qd, qdd, qddd, &mut scratch.rates);
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = scratch.rates.derivatives(i);
+            }
+        } else {
+            robot.evaluate(q, &mut scratch.values);
+            for (o, &x) in out.iter_mut().zip(scratch.values.value()) {
+                *o = [x, 0.0, 0.0, 0.0];
+            }
         }
-        if order == 2 {
-            return Derived {
-                value: a[0],
-                allowance: ea[0],
-            };
-        }
-        let span = t(3) - t(0);
-        let j = 3.0 * (a[1] - a[0]) / span;
-        Derived {
-            value: j,
-            allowance: 3.0 * (ea[0] + ea[1]) / span + 2.0 * EPS * j.abs(),
-        }
+    }
+
+    /// Evaluate one row into the block buffer; the result is [`row_values`](Self::row_values)`(0)`.
+    pub(super) fn one(&mut self, row: &[f64]) {
+        let m = self.dim();
+        self.block.resize(m, [0.0; 4]);
+        Self::row(
+            self.robot,
+            self.dof,
+            self.rates,
+            &mut self.scratch,
+            row,
+            &mut self.block,
+        );
+    }
+
+    /// Evaluate the rows of `rows` (each `width` long, back to back) on every core into the
+    /// block buffer: row `r`'s quantities are [`row_values`](Self::row_values)`(r)`. Each row
+    /// depends on itself alone, so the result is the same on any number of threads.
+    pub(super) fn block(&mut self, rows: &[f64], width: usize) {
+        let m = self.dim();
+        let count = rows.len() / width;
+        self.block.resize(count * m, [0.0; 4]);
+        let (robot, dof, rates) = (self.robot, self.dof, self.rates);
+        rows.par_chunks(width * ROWS_PER_WORKER)
+            .zip(self.block.par_chunks_mut(m * ROWS_PER_WORKER))
+            .for_each_init(
+                || Scratch::new(robot),
+                |scratch, (rows, out)| {
+                    for (row, out) in rows.chunks(width).zip(out.chunks_mut(m)) {
+                        Self::row(robot, dof, rates, scratch, row, out);
+                    }
+                },
+            );
+    }
+
+    /// The quantities of row `r` of the last evaluation.
+    pub(super) fn row_values(&self, r: usize) -> &[[f64; 4]] {
+        let m = self.dim();
+        &self.block[r * m..(r + 1) * m]
     }
 }
 
 /// The task-axis checks.
-#[derive(Debug, Clone)]
-pub(super) struct Task {
-    /// Width of a row (the per-row task quantities are stored after it).
-    width: usize,
+#[derive(Debug)]
+pub(super) struct Task<'k, K: Kinematics + ?Sized> {
+    eval: TaskEval<'k, K>,
     /// Column of the first task coordinate in a row.
     first_col: usize,
+    /// Names of the robot's task coordinates.
+    names: &'static [&'static str],
     kinds: Vec<Coordinate>,
-    /// Positions in the task of `x`, `y`, `z`, if all three are there.
-    xyz: Option<[usize; 3]>,
-    /// The norm of the translational part (the first three coordinates, `x, y, z`) is limited,
-    /// with the first axis's limits.
+    /// How many task columns the table has (a prefix of the robot's coordinates).
+    columns: usize,
+    /// The norm of the translational part (`x, y, z`) is limited, with the first axis's limits.
     norm: Option<Axis>,
     /// Per-component axes (all, or those after `x, y, z` with a norm).
     axes: Vec<(usize, Axis)>,
-    /// Offset (whole turns) and last unwrapped value of each angle coordinate.
-    unwrapped: Vec<Option<(f64, f64)>>,
-    /// Time and task coordinates of the row before the newest (scratch).
-    prev: Vec<f64>,
-    /// The largest distance of the tool point from the origin (or |coordinate|) seen so far,
-    /// per coordinate: the scale of the arithmetic a coordinate came out of.
-    seen: Vec<f64>,
+    /// The largest distance of the tool point from the origin seen so far: the scale of the
+    /// arithmetic the task positions come out of.
+    radius: f64,
+    /// Absolute tolerance of a task column against the forward kinematics.
+    tolerance: f64,
 }
 
-impl Task {
-    /// The checks of task coordinates `names`, the last columns of rows `width` wide, under
-    /// `limits`.
-    pub(super) fn new(width: usize, names: &[&str], limits: &CartesianLimits) -> Task {
-        let first_col = width - names.len();
+impl<'k, K: Kinematics + ?Sized> Task<'k, K> {
+    /// The task checks of `robot` for a table whose task columns start at `first_col` and
+    /// are the robot's first `columns` task coordinates, under `limits`.
+    pub(super) fn new(
+        robot: &'k K,
+        first_col: usize,
+        columns: usize,
+        limits: Option<&CartesianLimits>,
+        options: &CheckOptions,
+    ) -> Task<'k, K> {
+        let names = task_column_names(robot.task());
         let m = names.len();
         let kinds = names
             .iter()
             .map(|n| match *n {
-                "x" | "y" | "z" => Coordinate::Translation,
                 "roll" | "pitch" | "yaw" => Coordinate::Angle,
-                _ => Coordinate::Other,
+                _ => Coordinate::Translation,
             })
             .collect();
-        let pos = |c: &str| names.iter().position(|n| *n == c);
-        let xyz = match (pos("x"), pos("y"), pos("z")) {
-            (Some(x), Some(y), Some(z)) => Some([x, y, z]),
-            _ => None,
+        let (norm, axes) = match limits {
+            Some(limits) => {
+                let with_norm = limits.norm && m >= 3;
+                let norm = with_norm.then(|| Axis::new("|xyz|", limits, 0));
+                let first = if with_norm { 3 } else { 0 };
+                let axes: Vec<_> = (first..m)
+                    .map(|i| (i, Axis::new(names[i], limits, i)))
+                    .filter(|(_, a)| a.is_limited())
+                    .collect();
+                (norm.filter(Axis::is_limited), axes)
+            }
+            None => (None, Vec::new()),
         };
-        let with_norm = limits.norm && m >= 3;
-        let norm = with_norm.then(|| Axis::new("|xyz|", limits, 0));
-        let first = if with_norm { 3 } else { 0 };
-        let axes = (first..m)
-            .map(|i| (i, Axis::new(names[i], limits, i)))
-            .collect();
+        let rates = norm.is_some() || !axes.is_empty();
         Task {
-            width,
+            eval: TaskEval::new(robot, rates),
             first_col,
+            names,
             kinds,
-            xyz,
+            columns,
             norm,
             axes,
-            unwrapped: vec![None; m],
-            prev: Vec::with_capacity(m + 1),
-            seen: vec![0.0; m],
+            radius: 0.0,
+            tolerance: options.task_tolerance,
         }
     }
 
-    /// Take in the newest row of the window: unwrap its angle coordinates (each keeps an
-    /// offset, a whole number of turns, changed whenever a step would exceed π), then append
-    /// to the stored row the rounding error of each coordinate (`32ε` times its scale) and the
-    /// secant of each coordinate from the row before (0 for the first row of a run).
-    pub(super) fn enter(&mut self, w: &mut Window) {
-        let m = self.kinds.len();
-        let n = w.len();
-        self.prev.clear();
-        if n >= 2 {
-            let p = w.row(n - 2);
-            self.prev.push(p[0]);
-            self.prev
-                .extend_from_slice(&p[self.first_col..self.first_col + m]);
-        }
-        let Some(row) = w.newest_mut() else { return };
-        let tau = std::f64::consts::TAU;
-        let c = self.first_col;
-        for (i, kind) in self.kinds.iter().enumerate() {
-            if *kind != Coordinate::Angle {
-                continue;
+    /// Whether the rows need the robot at all (a task column to compare, or a limit).
+    pub(super) fn needed(&self) -> bool {
+        self.columns > 0 || self.eval.rates
+    }
+
+    /// The evaluation of the rows' task quantities.
+    pub(super) fn eval_mut(&mut self) -> &mut TaskEval<'k, K> {
+        &mut self.eval
+    }
+
+    /// Write the task values of the last evaluation into the task columns of `rows` (each
+    /// `width` long).
+    pub(super) fn fill(&self, rows: &mut [f64], width: usize) {
+        for (r, row) in rows.chunks_mut(width).enumerate() {
+            let values = self.eval.row_values(r);
+            let cols = &mut row[self.first_col..self.first_col + self.columns];
+            for (c, d) in cols.iter_mut().zip(values) {
+                *c = d[0];
             }
-            let raw = row[c + i];
-            let state = &mut self.unwrapped[i];
-            let value = match state {
-                Some((offset, prev)) => {
-                    let d = raw + *offset - *prev;
-                    if d.abs() > std::f64::consts::PI {
-                        *offset -= tau * (d / tau).round();
-                    }
-                    raw + *offset
-                }
-                None => raw,
-            };
-            let offset = state.map_or(0.0, |s| s.0);
-            *state = Some((offset, value));
-            row[c + i] = value;
         }
-        let radius = self.xyz.map(|[a, b, d]| {
-            (row[c + a] * row[c + a] + row[c + b] * row[c + b] + row[c + d] * row[c + d]).sqrt()
-        });
-        for i in 0..m {
-            let x = row[c + i];
-            let scale = match (self.kinds[i], radius) {
-                (Coordinate::Translation, Some(r)) => r,
-                (Coordinate::Angle, _) => x.abs().max(std::f64::consts::PI),
-                _ => x.abs(),
-            };
-            // A coordinate near 0 still carries the rounding of the larger numbers it was
-            // computed from (a tool arriving at the origin: start + u·r): the scale is the
-            // largest seen so far, never the table's derivatives.
-            self.seen[i] = self.seen[i].max(scale);
-            row.push(TASK_ROUNDING * EPS * self.seen[i]);
-        }
+    }
+
+    /// Check sample `k` (`row`), whose quantities are row `r` of the last evaluation: its task
+    /// columns against the forward kinematics (with `compare`: they were not filled from it),
+    /// its task rates against the limits.
+    pub(super) fn check(
+        &mut self,
+        k: usize,
+        row: &[f64],
+        r: usize,
+        compare: bool,
+        viol: &mut Violations,
+    ) {
         let t = row[0];
-        for i in 0..m {
-            let secant = match self.prev.split_first() {
-                Some((t0, x0)) => (row[c + i] - x0[i]) / (t - t0),
-                None => 0.0,
+        let values = self.eval.row_values(r);
+        if values.iter().any(|d| d[0].is_nan()) {
+            return; // a non-finite joint value: reported by the structural rules
+        }
+        let columns = if compare { self.columns } else { 0 };
+        if columns > 0 {
+            let r2: f64 = values.iter().take(3).map(|d| d[0] * d[0]).sum();
+            self.radius = self.radius.max(r2.sqrt());
+        }
+        for i in 0..columns {
+            let fk = values[i][0];
+            let given = row[self.first_col + i];
+            let (diff, scale) = match self.kinds[i] {
+                Coordinate::Translation => (given - fk, self.radius),
+                Coordinate::Angle => {
+                    let tau = std::f64::consts::TAU;
+                    let d = given - fk;
+                    (d - tau * (d / tau).round(), std::f64::consts::PI)
+                }
             };
-            row.push(secant);
+            let allowed = self.tolerance + TASK_ROUNDING * EPS * scale.max(given.abs());
+            if diff.abs() > allowed || diff.is_nan() {
+                let name = self.names[i];
+                viol.add(
+                    Found {
+                        kind: ViolationKind::TaskColumn,
+                        column: name,
+                        index: k,
+                        time: t,
+                        value: diff.abs(),
+                        limit: allowed,
+                        severity: diff.abs() / allowed,
+                    },
+                    || {
+                        format!(
+                            "sample {k} (t = {t} s): {name} = {given}, but the forward kinematics of the joint columns gives {fk} (off by {}, tolerance {allowed})",
+                            diff.abs()
+                        )
+                    },
+                );
+            }
         }
-    }
-
-    /// The newest rows of coordinate `i` (at most [`SPAN`] of them, oldest first): times,
-    /// roundings and secants, each read once for every stencil that ends at the newest row.
-    fn stencil_rows(&self, w: &Window, i: usize) -> StencilRows {
-        let m = self.kinds.len();
-        let (round_col, secant_col) = (self.width + i, self.width + m + i);
-        let len = w.len().min(SPAN);
-        let first = w.len() - len;
-        let mut rows = StencilRows {
-            t: [0.0; SPAN],
-            round: [0.0; SPAN],
-            secant: [0.0; SPAN],
-            len,
-        };
-        for r in 0..len {
-            let row = w.row(first + r);
-            rows.t[r] = row[0];
-            rows.round[r] = row[round_col];
-            rows.secant[r] = row[secant_col];
-        }
-        rows
-    }
-
-    /// The stencils that end at the newest row of the window: velocity on the last interval,
-    /// acceleration at the row before, jerk on the interval before that.
-    pub(super) fn newest(&mut self, w: &Window) {
-        let n = w.len();
-        if n < 2 {
+        if !self.eval.rates {
             return;
         }
-        // (order, sample index and time it is reported at)
-        let mut stencils = [(0, 0, 0.0); 3];
-        let mut count = 0;
-        for order in 1..=3.min(n - 1) {
-            let f = n - 1 - order;
-            let (index, time) = match order {
-                1 => (w.index(f), 0.5 * (w.t(f) + w.t(f + 1))),
-                2 => (w.index(f + 1), w.t(f + 1)),
-                _ => (w.index(f + 1), 0.5 * (w.t(f + 1) + w.t(f + 2))),
-            };
-            stencils[count] = (order, index, time);
-            count += 1;
-        }
-        let stencils = &stencils[..count];
-        if self.norm.is_some() {
-            let rows = [0, 1, 2].map(|i| self.stencil_rows(w, i));
-            for &(order, index, time) in stencils {
-                let d = rows.each_ref().map(|r| r.derive(order));
-                let value = d.iter().map(|d| d.value * d.value).sum::<f64>().sqrt();
-                let allowance = d
+        let order = |d: &[f64; 4]| [d[1], d[2], d[3]];
+        if let Some(axis) = &mut self.norm {
+            let mut norm = [0.0; 3];
+            for (o, n) in norm.iter_mut().enumerate() {
+                *n = values[..3]
                     .iter()
-                    .map(|d| d.allowance * d.allowance)
+                    .map(|d| d[o + 1] * d[o + 1])
                     .sum::<f64>()
                     .sqrt();
-                if let Some(axis) = &mut self.norm {
-                    axis.tracker(order).offer(index, time, value, allowance);
-                }
             }
+            report_unbounded(k, t, "|xyz|", &norm, viol);
+            axis.offer(k, t, norm);
         }
-        for k in 0..self.axes.len() {
-            let rows = self.stencil_rows(w, self.axes[k].0);
-            for &(order, index, time) in stencils {
-                let d = rows.derive(order);
-                self.axes[k]
-                    .1
-                    .tracker(order)
-                    .offer(index, time, d.value, d.allowance);
-            }
+        for (i, axis) in &mut self.axes {
+            let d = order(&values[*i]);
+            report_unbounded(k, t, self.names[*i], &d, viol);
+            axis.offer(k, t, d);
         }
     }
 
@@ -316,12 +358,7 @@ impl Task {
             .into_iter()
             .chain(self.axes.into_iter().map(|(_, a)| a));
         axes.map(|a| {
-            let rep = AxisReport {
-                name: a.name,
-                velocity: a.velocity.finish(),
-                acceleration: a.acceleration.finish(),
-                jerk: a.jerk.finish(),
-            };
+            let rep = a.finish();
             viol.limit(&rep.velocity, "Cartesian velocity", o);
             viol.limit(&rep.acceleration, "Cartesian acceleration", o);
             viol.limit(&rep.jerk, "Cartesian jerk", o);
@@ -329,4 +366,28 @@ impl Task {
         })
         .collect()
     }
+}
+
+/// A task rate that is not finite at a finite joint state: the task has no bounded rate there
+/// (a pose task at pitch ±90°, where roll and yaw are not functions of the rotation).
+fn report_unbounded(k: usize, t: f64, name: &str, d: &[f64; 3], viol: &mut Violations) {
+    if d.iter().all(|v| v.is_finite()) {
+        return;
+    }
+    viol.add(
+        Found {
+            kind: ViolationKind::NonFinite,
+            column: name,
+            index: k,
+            time: t,
+            value: f64::NAN,
+            limit: 0.0,
+            severity: f64::INFINITY,
+        },
+        || {
+            format!(
+                "sample {k} (t = {t} s): the rates of {name} are not finite there (the orientation is at pitch = ±90°, where roll and yaw have no bounded rate: gimbal lock)"
+            )
+        },
+    );
 }

@@ -8,13 +8,15 @@ use super::report::{CheckReport, MaxRatio, Peak, ViolationKind, WorstSamples};
 use super::structure::Structure;
 use super::violations::{Found, Violations};
 use super::window::Window;
-use crate::io::csv::column_names;
+use crate::Kinematics;
+use crate::io::csv::{column_names, task_column_names};
 use crate::limits::Limits;
 
 /// A check in progress: [`new`](Checker::new), one [`push`](Checker::push) per sample in
-/// time order, then [`finish`](Checker::finish). Memory does not grow with the number of
-/// samples; [`check`](super::check) is this fed with every row of a table, so both give the
-/// same report.
+/// time order (or [`push_rows`](Checker::push_rows) for a block of them), then
+/// [`finish`](Checker::finish). Memory does not grow with the number of samples;
+/// [`check`](super::check) is this fed with every row of a table, so both give the same
+/// report.
 ///
 /// ```
 /// use trajgen::check::{CheckOptions, Checker};
@@ -24,7 +26,7 @@ use crate::limits::Limits;
 ///     joint: vec![JointLimits { velocity: Some(1.0), ..JointLimits::default() }],
 ///     cartesian: None,
 /// };
-/// let mut checker = Checker::new(1, &[], &limits, &CheckOptions::default());
+/// let mut checker = Checker::joints_only(1, &limits, &CheckOptions::default());
 /// for k in 0..5 {
 ///     let t = k as f64 * 0.001;
 ///     // t, q, qd, qdd, qddd: a constant velocity of 0.5.
@@ -34,49 +36,97 @@ use crate::limits::Limits;
 /// assert!(report.feasible, "{report}");
 /// assert_eq!(report.max_ratio.joint_velocity, Some(0.5));
 /// ```
-#[derive(Debug, Clone)]
-pub struct Checker {
+#[derive(Debug)]
+pub struct Checker<'k, K: Kinematics + ?Sized = dyn Kinematics> {
     options: CheckOptions,
     names: Vec<String>,
+    width: usize,
     rows: usize,
     /// Times of the first and the last well-formed row.
     span: Option<(f64, f64)>,
     structure: Structure,
     joints: Vec<Joint>,
-    task: Option<Task>,
+    task: Option<Task<'k, K>>,
     window: Window,
     viol: Violations,
 }
 
-impl Checker {
-    /// A checker of rows laid out as the CSV of SPEC.md §4 — `t, q1..qn, qd1..qdn,
-    /// qdd1..qddn, qddd1..qdddn` and then the task coordinates `task_names` (`x, y, z[, roll,
-    /// pitch, yaw]`) — against `limits`, `dof` = n. Limits for another number of joints, or
-    /// Cartesian limits for another number of task axes, are a layout violation.
-    pub fn new(
-        dof: usize,
-        task_names: &[&str],
-        limits: &Limits,
-        options: &CheckOptions,
-    ) -> Checker {
-        let names = column_names(dof, task_names);
-        let m = task_names.len();
-        let mut viol = Violations::default();
-        if limits.joint.len() != dof {
-            let given = limits.joint.len();
-            viol.add(
-                Found {
-                    kind: ViolationKind::Layout,
-                    column: "q",
-                    index: 0,
-                    time: 0.0,
-                    value: given as f64,
-                    limit: dof as f64,
-                    severity: f64::INFINITY,
-                },
-                || format!("limits are given for {given} joints, the table has {dof}"),
+/// A layout violation found before any row.
+fn layout(viol: &mut Violations, column: &str, value: f64, limit: f64, message: String) {
+    viol.add(
+        Found {
+            kind: ViolationKind::Layout,
+            column,
+            index: 0,
+            time: 0.0,
+            value,
+            limit,
+            severity: f64::INFINITY,
+        },
+        || message,
+    );
+}
+
+impl Checker<'static> {
+    /// A checker of joint columns alone — rows `t, q1..qn, qd1..qdn, qdd1..qddn, qddd1..qdddn`,
+    /// `dof` = n — against the joint limits of `limits`. Cartesian limits need the robot's
+    /// kinematics ([`Checker::new`]): given here, they are a layout violation.
+    pub fn joints_only(dof: usize, limits: &Limits, options: &CheckOptions) -> Checker<'static> {
+        let mut checker = Checker::build(dof, &[], &[], limits, options, None);
+        if limits.cartesian.is_some() {
+            layout(
+                &mut checker.viol,
+                "x",
+                0.0,
+                0.0,
+                "Cartesian limits are checked through the robot's kinematics, and this check has no robot".to_string(),
             );
         }
+        checker
+    }
+}
+
+impl<'k, K: Kinematics + ?Sized> Checker<'k, K> {
+    /// A checker of rows laid out as the CSV of SPEC.md §4 — `t, q1..qn, qd1..qdn,
+    /// qdd1..qddn, qddd1..qdddn` and then the task columns `task_columns` — for `robot`
+    /// against `limits`. The task velocity, acceleration and jerk are computed from the joint
+    /// columns through the robot's kinematics ([`Kinematics::task_rates`]), exact at any
+    /// sample rate; the task columns (none, or the first of the robot's task coordinates
+    /// `x, y, z[, roll, pitch, yaw]`, in that order) are compared with the forward kinematics
+    /// of the joint columns. Limits for another number of joints, Cartesian limits for
+    /// another number of task axes, or task columns the robot does not have are a layout
+    /// violation.
+    pub fn new(
+        robot: &'k K,
+        task_columns: &[&str],
+        limits: &Limits,
+        options: &CheckOptions,
+    ) -> Checker<'k, K> {
+        let dof = robot.dof();
+        let task = Task::new(
+            robot,
+            1 + 4 * dof,
+            task_columns.len(),
+            limits.cartesian.as_ref(),
+            options,
+        );
+        let own = task_column_names(robot.task());
+        let mut checker = Checker::build(dof, task_columns, own, limits, options, Some(task));
+        if task_columns.len() > own.len() || own[..task_columns.len()] != *task_columns {
+            let given = task_columns.join(", ");
+            let want = own.join(", ");
+            layout(
+                &mut checker.viol,
+                task_columns.first().copied().unwrap_or("x"),
+                task_columns.len() as f64,
+                own.len() as f64,
+                format!(
+                    "the task columns are {given}; {} has the task coordinates {want} (a table has none, or the first of them in that order)",
+                    robot.name()
+                ),
+            );
+        }
+        let m = own.len();
         if let Some(cart) = &limits.cartesian {
             let given = [&cart.velocity, &cart.acceleration, &cart.jerk]
                 .iter()
@@ -84,23 +134,63 @@ impl Checker {
                 .max()
                 .unwrap_or(0);
             if given > 1 && given != m {
-                viol.add(
-                    Found {
-                        kind: ViolationKind::Layout,
-                        column: "x",
-                        index: 0,
-                        time: 0.0,
-                        value: given as f64,
-                        limit: m as f64,
-                        severity: f64::INFINITY,
-                    },
-                    || {
-                        format!(
-                            "Cartesian limits are given for {given} axes, the table has {m} task columns"
-                        )
-                    },
+                layout(
+                    &mut checker.viol,
+                    "x",
+                    given as f64,
+                    m as f64,
+                    format!(
+                        "Cartesian limits are given for {given} axes, {} has {m} task coordinates",
+                        robot.name()
+                    ),
                 );
             }
+            if cart.norm {
+                for (what, v) in [
+                    ("velocity", &cart.velocity),
+                    ("acceleration", &cart.acceleration),
+                    ("jerk", &cart.jerk),
+                ] {
+                    if let Some(v) = v
+                        && v.len() >= 3
+                        && !(v[0] == v[1] && v[1] == v[2])
+                    {
+                        layout(
+                            &mut checker.viol,
+                            "|xyz|",
+                            v[1],
+                            v[0],
+                            format!(
+                                "Cartesian {what} = {v:?} with norm = true: the magnitude of the translation has one limit, so x, y and z must be given the same value"
+                            ),
+                        );
+                    }
+                }
+            }
+        }
+        checker
+    }
+
+    /// The checker of rows with `task_columns`, the robot's task coordinates being `task`.
+    fn build(
+        dof: usize,
+        task_columns: &[&str],
+        task_names: &[&str],
+        limits: &Limits,
+        options: &CheckOptions,
+        task: Option<Task<'k, K>>,
+    ) -> Checker<'k, K> {
+        let names = column_names(dof, task_columns);
+        let mut viol = Violations::default();
+        if limits.joint.len() != dof {
+            let given = limits.joint.len();
+            layout(
+                &mut viol,
+                "q",
+                given as f64,
+                dof as f64,
+                format!("limits are given for {given} joints, the table has {dof}"),
+            );
         }
         let joints = (0..dof)
             .map(|j| Joint::new(j, dof, limits.joint.get(j).copied().unwrap_or_default()))
@@ -108,10 +198,8 @@ impl Checker {
         Checker {
             options: *options,
             structure: Structure::new(names.len(), dof, task_names, limits),
-            task: limits
-                .cartesian
-                .as_ref()
-                .map(|c| Task::new(1 + 4 * dof + task_names.len(), task_names, c)),
+            task: task.filter(Task::needed),
+            width: names.len(),
             names,
             rows: 0,
             span: None,
@@ -138,6 +226,59 @@ impl Checker {
     /// a row with a non-finite number or a time not after the previous one ends the run of
     /// rows the stencils difference (both are violations).
     pub fn push(&mut self, row: &[f64]) {
+        if let Some(task) = &mut self.task
+            && row.len() == self.width
+        {
+            task.eval_mut().one(row);
+        }
+        self.push_evaluated(row, 0, true);
+    }
+
+    /// Check the next samples: `rows` holds whole rows back to back, each as in
+    /// [`push`](Checker::push) (a trailing partial row is a layout violation). The task
+    /// quantities of the block are evaluated on every core first; the report is the one
+    /// pushing the rows one by one gives.
+    pub fn push_rows(&mut self, rows: &[f64]) {
+        let width = self.width;
+        let whole = rows.len() / width * width;
+        let (full, rest) = rows.split_at(whole);
+        if let Some(task) = &mut self.task {
+            task.eval_mut().block(full, width);
+        }
+        for (r, row) in full.chunks(width).enumerate() {
+            self.push_evaluated(row, r, true);
+        }
+        if !rest.is_empty() {
+            self.push_evaluated(rest, 0, true);
+        }
+    }
+
+    /// [`push_rows`](Checker::push_rows) of rows whose task columns are left to the checker:
+    /// it writes into them the forward kinematics of each row's joint columns — the values its
+    /// Cartesian checks use — and checks the rows. For a producer that has the joint columns
+    /// alone (the planner's verification): the forward kinematics runs once per row, and the
+    /// task columns exported are the checker's own. Rows of a checker without task columns are
+    /// checked as they are.
+    pub fn fill_and_push_rows(&mut self, rows: &mut [f64]) {
+        let width = self.width;
+        let whole = rows.len() / width * width;
+        if let Some(task) = &mut self.task {
+            task.eval_mut().block(&rows[..whole], width);
+            task.fill(&mut rows[..whole], width);
+        }
+        let (full, rest) = rows.split_at(whole);
+        for (r, row) in full.chunks(width).enumerate() {
+            self.push_evaluated(row, r, false);
+        }
+        if !rest.is_empty() {
+            self.push_evaluated(rest, 0, true);
+        }
+    }
+
+    /// [`push`](Checker::push) of a row whose task quantities are row `r` of the task
+    /// evaluation's last block; `compare`: its task columns are to be compared with the
+    /// forward kinematics (they were not filled from it).
+    fn push_evaluated(&mut self, row: &[f64], r: usize, compare: bool) {
         let k = self.rows;
         self.rows += 1;
         if !self.structure.layout(k, row, &mut self.viol) {
@@ -157,10 +298,10 @@ impl Checker {
         if !finite {
             return;
         }
-        self.window.push(k, row);
         if let Some(task) = &mut self.task {
-            task.enter(&mut self.window);
+            task.check(k, row, r, compare, &mut self.viol);
         }
+        self.window.push(k, row);
         let w = &self.window;
         let n = w.len();
         if n >= 2 {
@@ -171,9 +312,6 @@ impl Checker {
             for joint in &mut self.joints {
                 joint.interval(w, n - 3, &mut self.viol, &self.options);
             }
-        }
-        if let Some(task) = &mut self.task {
-            task.newest(w);
         }
     }
 

@@ -267,6 +267,14 @@ impl Joint {
         let dj = qddd[1] - qddd[0];
         // Sums of the rounding magnitudes of each column over the two ends.
         let [mq, mqd, mqdd, mqddd] = mag.map(|m| m[0] + m[1]);
+        // The mismatch accepted per unit time, a fraction `tol` of the scale of the derivative
+        // a residual implies (a position residual over h is a velocity, a velocity residual
+        // over h an acceleration): what keeps the producer's own noise — inverse kinematics
+        // near a singular pose carries κ·ε relative — from being judged at high rates, where
+        // the Taylor bounds shrink as h² and h³.
+        let [_, vscale, ascale, _] = mag.map(|m| m[0].max(m[1]));
+        let floor2 = tol * vscale * h;
+        let floor1 = tol * ascale * h;
         let outcome = |sound: Option<Miss>, tight: Option<Miss>| Outcome {
             a: (ia, s.ta),
             b: (ib, s.tb),
@@ -308,6 +316,7 @@ impl Joint {
         let s2 = (q[1] - q[0]) - h * (qd[0] + qd[1]) / 2.0 + h * h * (qdd[1] - qdd[0]) / 12.0;
         let bound2 = POSITION_KERNEL * jerk * h * h * h;
         let allowed2 = bound2 * (1.0 + tol)
+            + floor2
             + rounding(mq + h * mqd / 2.0 + h * h * mqdd / 12.0)
             + d0 * (qd[0].abs() + h * qdd[0].abs() / 2.0 + h * h * qddd[0].abs() / 12.0)
             + d1 * (qd[1].abs() + h * qdd[1].abs() / 2.0 + h * h * qddd[1].abs() / 12.0);
@@ -326,7 +335,7 @@ impl Joint {
         let round1 = rounding(mqd + h * mqdd / 2.0);
         let jit1 = d0 * (qdd[0].abs() + h * qddd[0].abs() / 2.0)
             + d1 * (qdd[1].abs() + h * qddd[1].abs() / 2.0);
-        let allowed1 = bound1 * (1.0 + tol) + round1 + jit1;
+        let allowed1 = bound1 * (1.0 + tol) + floor1 + round1 + jit1;
         let sound1 = (s1.abs() > allowed1).then(|| Miss {
             value: s1.abs(),
             limit: allowed1,
@@ -336,6 +345,7 @@ impl Joint {
         let t1 = s1 + h * h * dj / 12.0;
         let (lo1, hi1) = span(-dj * h * h / 24.0, dj * h * h / 12.0);
         let slack1 = tol * bound1
+            + floor1
             + round1
             + rounding(h * h * mqddd / 12.0)
             + jit1

@@ -1,33 +1,50 @@
 //! The independent checker: limits, consistency and continuity of a sampled trajectory, from the
-//! samples alone.
+//! samples and the robot's kinematics alone.
 //!
-//! The checker knows nothing of the planner or of the robot's kinematics; it sees only the rows
-//! of a [`SampleTable`] (the CSV of SPEC.md §4: `t, q.., qd.., qdd.., qddd.., x, y, z[, roll,
-//! pitch, yaw]`) and the [`Limits`]. It reads the rows once, in order, through a window of the
-//! last four: a [`Checker`] is fed one row at a time, and [`check`] feeds it every row of a
-//! table, so both give the same report. Every bound below is therefore built from the one
-//! stencil it judges — its own intervals, its own values, the limits — and never from a maximum
-//! over the table, which a wrong value could raise. The steps, for every row:
+//! The checker knows nothing of the planner; it sees only the rows of a [`SampleTable`] (the
+//! CSV of SPEC.md §4: `t, q.., qd.., qdd.., qddd..[, x, y, z[, roll, pitch, yaw]]`), the
+//! robot's [`Kinematics`] and the [`Limits`]. It reads the rows once, in order, through a window
+//! of the last four: a [`Checker`] is fed one row at a time (or a block of rows, whose task
+//! quantities are evaluated on every core), and [`check`] feeds it every row of a table, so
+//! both give the same report. Every bound below is built from the one stencil it judges — its
+//! own intervals, its own values, the limits — and never from a maximum over the table, which a
+//! wrong value could raise. The steps, for every row:
 //!
 //! 1. **Layout**: limits for as many joints as the table has (and, if Cartesian limits list one
-//!    value per axis, for as many task axes); each row as wide as the header.
+//!    value per axis, for as many task axes as the robot has; with `norm = true`, one value for
+//!    `x, y, z`); task columns that are none, or the first of the robot's task coordinates in
+//!    order; each row as wide as the header.
 //! 2. **Finite numbers and increasing time**. A row with a non-finite number, or a time not after
 //!    the previous row's, is a violation and ends the *run* of rows the stencils difference; the
 //!    next good row starts a new run.
 //! 3. **Density** ([`ViolationKind::TooSparse`], a structural violation): a table of fewer than
-//!    [`MIN_SAMPLES`] = 4 samples is refused (the task jerk is a third difference: four
-//!    positions). So is every interval longer than [`RAMP_FRACTION`] = ¼ of the shortest
-//!    acceleration ramp `amax / jmax` of any joint or checked task quantity with both limits —
-//!    the time its jerk limit needs to take the acceleration from zero to its limit: between
-//!    samples further apart a whole jerk phase of that ramp could come and go unseen by every
-//!    bound below. The message names the interval, its time, its length and the longest allowed.
+//!    [`MIN_SAMPLES`] = 4 samples is refused. So is every interval longer than
+//!    [`RAMP_FRACTION`] = ¼ of the shortest acceleration ramp `amax / jmax` of any joint or
+//!    checked task quantity with both limits ([`shortest_ramp`]) — the time its jerk limit
+//!    needs to take the acceleration from zero to its limit: between samples further apart a
+//!    whole jerk phase of that ramp could come and go unseen by every bound below. The message
+//!    names the interval, its time, its length and the longest allowed; the planner refuses a
+//!    `sample_rate` that would give such intervals before it plans.
 //! 4. **Joint limits**: `|qd|`, `|qdd|`, `|qddd|` of every sample over the joint's limit (its
 //!    *ratio*; the columns are the motion's own derivatives, so no allowance); positions inside
 //!    the joint range (to `ratio_tolerance · max(|lo|, |hi|, 1)`).
 //! 5. **Continuity** of the acceleration on every interval: `|qdd₁ − qdd₀| ≤ J·h`.
-//! 6. **Consistency** of the four joint columns on every interval (below).
-//! 7. **Cartesian limits**: task velocity, acceleration and jerk by divided differences of the
-//!    task positions (below).
+//! 6. **Consistency** of the four joint columns on every interval (below): the derivative
+//!    columns are the derivatives of the positions, so the task quantities computed from them
+//!    are the motion's.
+//! 7. **Cartesian limits**: the task velocity, acceleration and jerk of every sample from its
+//!    joint columns through the robot's kinematics ([`Kinematics::task_rates`]: the joints'
+//!    Taylor coefficients carried through the forward kinematics, `ẋ = J q̇`,
+//!    `ẍ = J q̈ + H(q̇, q̇)`, `x⃛ = J q⃛ + 3H(q̈, q̇) + T(q̇, q̇, q̇)` to rounding) — exact at any
+//!    sample rate, so no allowance; per task axis, or with `norm` the Euclidean norm of the
+//!    translational part against the first axis's limits (further axes per component). A rate
+//!    that is not finite at a finite joint state (a pose task at pitch ±90°) is a non-finite
+//!    violation of that axis.
+//! 8. **Task columns**, where the table has them: each equal to the forward kinematics of the
+//!    row's joint columns, to [`CheckOptions::task_tolerance`] plus `32ε` times the largest
+//!    distance of the tool point from the origin seen so far (angles modulo 2π, scale π)
+//!    ([`ViolationKind::TaskColumn`]). A table without them is checked all the same: the
+//!    Cartesian limits never rest on them.
 //!
 //! The report is [`CheckReport::feasible`] when no ratio exceeds `1 + ratio_tolerance` and
 //! nothing else is violated.
@@ -60,8 +77,8 @@
 //! `|S₁| ≤ J·∫|h/2 − s| = J·h²/4`, and `|Δqdd| ≤ J·h` (the continuity check). A bang-bang jerk
 //! attains each, so they are sharp; they use no sampled jerk, so a wrong jerk column cannot widen
 //! them. No motion whose jerk stays within `J` breaks them, whatever it does between the samples.
-//! `S₂` finds a position error of one sample above about `(√3/54)·J·h³` (`2·10⁻¹⁰` rad for
-//! `J = 50` at 2 kHz).
+//! `S₂` finds a position error of one sample above about `(√3/54)·J·h³ + tol·V·h` (`7·10⁻¹⁰`
+//! rad for `J = 50`, `V = 1` at 2 kHz; see *Allowances*).
 //!
 //! **Sampled-jerk (monotone) bounds.** A velocity error small against `J·h²/4` fits some jerk
 //! pulse between the samples, so no jerk-limited bound can see it; the sampled jerk can. If the
@@ -82,8 +99,8 @@
 //! few `J·h³` (`J·h³ = 6·10⁻⁹` rad for `J = 50` at 2 kHz), a velocity change of less than a few
 //! `J·h²` (`1.25·10⁻⁵` rad/s); sample such a motion faster. The first and last sample of a run
 //! have one interval and are judged by the sound bounds alone. Where the jerk is constant, these
-//! bounds find a velocity error of one sample down to about `tol·J·h²/4` (`3·10⁻¹²` rad/s for
-//! `J = 50` at 2 kHz).
+//! bounds find a velocity error of one sample down to about `tol·A·h` (`10⁻⁹` rad/s for
+//! `A = 2` at 2 kHz).
 //!
 //! `S₂` is reported on the `qd` column, `S₁` and `T₁` on `qdd`, `T₀` on `qddd` (the derivative
 //! column checked against the integral of the ones after it). A sample whose two intervals both
@@ -98,16 +115,23 @@
 //! Each bound is widened by what separates a right table from exact arithmetic, term by term:
 //!
 //! * **Relative tolerance**: a sound bound `B` becomes `B·(1 + tol)`; a sampled-jerk range is
-//!   widened by `tol·B` of its level. This also absorbs absolute noise far below the jerk's own
-//!   effect, such as a joint velocity from inverse kinematics where the joint is at rest.
+//!   widened by `tol·B` of its level.
+//! * **The producer's noise**, rate by rate: every residual may also be `tol` times the scale
+//!   of the derivative it implies, per unit time — `tol·V·h` for the position residual `S₂`
+//!   (a velocity mismatch of `tol·V`), `tol·A·h` for `S₁` and `T₁` (an acceleration mismatch of
+//!   `tol·A`), and `tol·J·h` for `T₀` and the continuity, with `V`, `A`, `J` the larger of the
+//!   column's limit and its values at the interval's ends. The Taylor bounds shrink as `h³` and
+//!   `h²`; values from inverse kinematics carry an error of `κ(J)·ε` relative (1e-13 near a
+//!   singular pose) whatever the rate, which at 100 kHz is above them. A mismatch of `tol` =
+//!   1e-6 of a limit hides no violation of 0.1 %: a derivative column scaled by 0.999 is found
+//!   at any rate (`tests/check.rs`).
 //! * **Rounding** of the values and of the checker's own arithmetic: `64ε` times the sum of the
 //!   magnitudes of the residual's terms, each value's magnitude taken as the larger of `|value|`
 //!   and its column's limit (the range's larger bound for `q`, the velocity, acceleration, jerk
 //!   limit for the derivatives): `64ε·(m(q₀) + m(q₁) + h(m(qd₀) + m(qd₁))/2 +
-//!   h²(m(qdd₀) + m(qdd₁))/12)` for `S₂`, and likewise for the others. A producer computes values
-//!   of that size, and e.g. an inverse-kinematics solution is off by about `ε` times them even
-//!   where the value itself passes through zero. The interval `h = t₁ − t₀` is exact (Sterbenz)
-//!   for `t₁ ≤ 2t₀` and off by at most `ε/2` relative otherwise, which this covers.
+//!   h²(m(qdd₀) + m(qdd₁))/12)` for `S₂`, and likewise for the others. The interval
+//!   `h = t₁ − t₀` is exact (Sterbenz) for `t₁ ≤ 2t₀` and off by at most `ε/2` relative
+//!   otherwise, which this covers.
 //! * **Time**: a value sampled at `t` is the motion at a time within `δ = 2ε|t|` of `t` (a
 //!   producer evaluates a piece at `t − t_start`, and the start times it accumulated are rounded
 //!   to a few units in the last place of `t`; the interval then has a relative error `δ/h`, far
@@ -118,28 +142,6 @@
 //!   moving a switch (of at most `2J`) by `δ` moves `T₁` by at most `J·h·δ` (`|K₁'| ≤ h/2`) and
 //!   `T₀` by `2J·δ`, added with `δ = δ₀ + δ₁`.
 //!
-//! # Cartesian quantities
-//!
-//! The table holds task positions only, so velocity, acceleration and jerk are divided
-//! differences on each stencil: velocity `(x₁ − x₀)/h` at interval midpoints, acceleration
-//! `2·x[t₀, t₁, t₂]` at the middle sample, jerk `6·x[t₀, t₁, t₂, t₃]` at the midpoint of the
-//! middle interval (orientation columns `roll`, `pitch`, `yaw` unwrapped first). `p!·x[t₀…tₚ]` is
-//! the B-spline average `∫ B(s) x⁽ᵖ⁾(s) ds` (`B ≥ 0`, `∫ B = 1`) of the true derivative over the
-//! stencil, for any spacing, so it never exceeds the true maximum there: a ratio above 1 is a
-//! real violation up to rounding. To keep rounding from raising a ratio, the magnitude is
-//! lowered by the stencil's own error bound before dividing by the limit. Each position is taken
-//! to be off by `ρᵢ = 32ε·sᵢ + 2v̂·2ε|tᵢ|`: `sᵢ` is the largest distance of the tool point from
-//! the origin, `‖(x, y, z)‖`, seen up to row `i`, for `x, y, z` (forward kinematics and
-//! inverse-kinematics residuals are errors of the tool point, whatever one coordinate's size, and
-//! a tool arriving at the origin still carries the rounding of the coordinates it came from),
-//! `max(|θ|, π)` likewise for an angle, `|x|` likewise otherwise; `v̂` is the stencil's largest secant, doubled to bound the velocity at its samples,
-//! times the time error. The error is propagated through the stencil's own differences:
-//! `e_v = (ρ₀ + ρ₁)/h + ε|v|`, `e_a = 2(e_v + e_v')/(t₂ − t₀) + 2ε|a|`,
-//! `e_j = 3(e_a + e_a')/(t₃ − t₀) + 2ε|j|` (`8ρ/h³` for even spacing), so a short interval raises
-//! the allowance of the stencils that contain it and of no other. With `norm`, the first axis's
-//! limits bound the Euclidean norm of the translational part (the first three task columns), its
-//! allowance the norm of the three components' allowances; further axes are checked per
-//! component.
 
 mod cartesian;
 mod checker;
@@ -155,8 +157,9 @@ pub use checker::Checker;
 pub use report::{
     AxisReport, CheckReport, MaxRatio, Peak, PerQuantity, Violation, ViolationKind, WorstSamples,
 };
-pub use structure::{MIN_SAMPLES, RAMP_FRACTION};
+pub use structure::{MIN_SAMPLES, RAMP_FRACTION, Ramp, shortest_ramp};
 
+use crate::Kinematics;
 use crate::io::csv::SampleTable;
 use crate::limits::Limits;
 
@@ -165,9 +168,15 @@ use crate::limits::Limits;
 pub struct CheckOptions {
     /// A ratio counts as a violation above `1 + ratio_tolerance` (default `1e-9`).
     pub ratio_tolerance: f64,
-    /// Relative widening of the consistency and continuity bounds; the sampled-jerk bounds are
-    /// widened by this fraction of the jerk-limited bound of their level (default `1e-6`).
+    /// Relative widening of the consistency and continuity bounds, and the mismatch between
+    /// the columns accepted on every interval as a fraction of a limit: a residual whose
+    /// mismatch per unit time is below `tolerance` times the limit of the derivative it
+    /// implies (velocity for the position level, acceleration for the velocity level, jerk
+    /// for the acceleration level) is accepted (default `1e-6`; see the module documentation).
     pub tolerance: f64,
+    /// Largest difference between a task column and the forward kinematics of the joint
+    /// columns, m or rad (default `1e-9`), besides the rounding of the numbers compared.
+    pub task_tolerance: f64,
     /// Check the derivative columns against differences of the position columns (default on).
     pub consistency: bool,
 }
@@ -177,19 +186,47 @@ impl Default for CheckOptions {
         CheckOptions {
             ratio_tolerance: 1e-9,
             tolerance: 1e-6,
+            task_tolerance: 1e-9,
             consistency: true,
         }
     }
 }
 
-/// Check `table` against `limits` (see the module documentation for what and how): a
-/// [`Checker`] fed every row of the table.
-pub fn check(table: &SampleTable, limits: &Limits, options: &CheckOptions) -> CheckReport {
-    let names: Vec<&str> = table.header()[table.task_col(0)..]
+/// Rows [`check`] hands the checker at a time.
+const ROWS_PER_BLOCK: usize = 1 << 15;
+
+/// The task columns of `table` (everything after the joint columns).
+fn task_columns(table: &SampleTable) -> Vec<&str> {
+    table.header()[table.task_col(0)..]
         .iter()
         .map(String::as_str)
-        .collect();
-    let mut checker = Checker::new(table.dof(), &names, limits, options);
+        .collect()
+}
+
+/// Check `table` of `robot` against `limits` (see the module documentation for what and
+/// how): a [`Checker`] fed every row of the table, block by block.
+pub fn check<K: Kinematics + ?Sized>(
+    table: &SampleTable,
+    robot: &K,
+    limits: &Limits,
+    options: &CheckOptions,
+) -> CheckReport {
+    let names = task_columns(table);
+    let mut checker = Checker::new(robot, &names, limits, options);
+    let mut start = 0;
+    while start < table.len() {
+        let end = (start + ROWS_PER_BLOCK).min(table.len());
+        checker.push_rows(table.rows(start..end));
+        start = end;
+    }
+    checker.finish()
+}
+
+/// Check the joint columns of `table` against the joint limits of `limits`, without a robot
+/// ([`Checker::joints_only`]: a table with task columns, or Cartesian limits, is a layout
+/// violation).
+pub fn check_joints(table: &SampleTable, limits: &Limits, options: &CheckOptions) -> CheckReport {
+    let mut checker = Checker::joints_only(table.dof(), limits, options);
     for k in 0..table.len() {
         checker.push(table.row(k));
     }

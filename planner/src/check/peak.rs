@@ -50,6 +50,11 @@ impl PeakTracker {
         }
     }
 
+    /// Whether the quantity has a (valid) limit.
+    pub(super) fn is_limited(&self) -> bool {
+        self.peak.is_some()
+    }
+
     /// The peak, if the quantity is limited.
     pub(super) fn finish(self) -> Option<Peak> {
         self.peak

@@ -8,18 +8,18 @@ use serde::Serialize;
 /// The largest |value| / limit of one column, and where it is.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Peak {
-    /// Column (`qd2`) or derived quantity (`xd`: velocity of `x`; `|xyz|dd`: norm of the
+    /// Column (`qd2`) or task quantity (`xd`: velocity of `x`; `|xyz|dd`: norm of the
     /// translational acceleration).
     pub column: String,
-    /// Sample index (for quantities at interval midpoints: the interval's first sample).
+    /// Sample index.
     pub index: usize,
     /// Time the value refers to, s.
     pub time: f64,
-    /// The value (magnitude for derived Cartesian quantities).
+    /// The value (the magnitude for a norm).
     pub value: f64,
     /// The limit.
     pub limit: f64,
-    /// |value| / limit (for derived Cartesian quantities after the rounding allowance).
+    /// |value| / limit.
     pub ratio: f64,
 }
 
@@ -82,6 +82,8 @@ pub enum ViolationKind {
     PositionRange,
     /// A derivative column disagrees with the differences of the column before it.
     Consistency,
+    /// A task column disagrees with the forward kinematics of the joint columns.
+    TaskColumn,
     /// A jump in acceleration larger than the jerk allows.
     Continuity,
 }
@@ -128,7 +130,7 @@ pub struct CheckReport {
     pub worst: WorstSamples,
     /// Per-joint peaks.
     pub joints: Vec<AxisReport>,
-    /// Per-task-axis peaks (derived by differences).
+    /// Per-task-axis peaks (from the joint columns through the robot's kinematics).
     pub axes: Vec<AxisReport>,
     /// Violations, grouped by kind and column, structural ones first.
     pub violations: Vec<Violation>,

@@ -13,11 +13,28 @@ pub const MIN_SAMPLES: usize = 4;
 /// `acceleration / jerk` of the limits.
 pub const RAMP_FRACTION: f64 = 0.25;
 
-/// The shortest acceleration ramp of the limits: `acceleration / jerk` and whose it is.
-#[derive(Debug, Clone)]
-struct Ramp {
-    time: f64,
-    name: String,
+/// Relative slack of the density rule: grid times `k / rate` differ from whole periods by a
+/// few units in the last place of `t`, so an interval of exactly the longest allowed may come
+/// out a little longer.
+const INTERVAL_SLACK: f64 = 1e-9;
+
+/// The shortest acceleration ramp of a set of limits: `acceleration / jerk` of one joint or
+/// checked task quantity, the time its jerk limit needs to take the acceleration from zero to
+/// its limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ramp {
+    /// `acceleration / jerk`, s.
+    pub time: f64,
+    /// The joint (`q2`) or task quantity (`x`, `|xyz|`) it belongs to.
+    pub quantity: String,
+}
+
+impl Ramp {
+    /// The longest interval between samples the checker accepts:
+    /// [`RAMP_FRACTION`] of the ramp, s.
+    pub fn longest_interval(&self) -> f64 {
+        RAMP_FRACTION * self.time
+    }
 }
 
 /// The structural rules and their state between rows.
@@ -29,15 +46,19 @@ pub(super) struct Structure {
     ramp: Option<Ramp>,
 }
 
-/// The shortest `acceleration / jerk` over the joints and the checked task quantities that
-/// have both limits.
-fn shortest_ramp(dof: usize, task_names: &[&str], limits: &Limits) -> Option<Ramp> {
+/// The shortest `acceleration / jerk` over the `dof` joints and the task quantities (task
+/// coordinates `task_names`, or the norm of `x, y, z`) that have both limits: what the
+/// density rule of the checker is built from.
+pub fn shortest_ramp(dof: usize, task_names: &[&str], limits: &Limits) -> Option<Ramp> {
     let mut best: Option<Ramp> = None;
     let mut offer = |a: Option<f64>, j: Option<f64>, name: &dyn Fn() -> String| {
         if let (Some(a), Some(j)) = (valid_limit(a), valid_limit(j)) {
             let time = a / j;
             if best.as_ref().is_none_or(|b| time < b.time) {
-                best = Some(Ramp { time, name: name() });
+                best = Some(Ramp {
+                    time,
+                    quantity: name(),
+                });
             }
         }
     };
@@ -75,7 +96,7 @@ impl Structure {
     /// The longest interval allowed, s, if any quantity has both an acceleration and a jerk
     /// limit.
     pub(super) fn longest_interval(&self) -> Option<f64> {
-        self.ramp.as_ref().map(|r| RAMP_FRACTION * r.time)
+        self.ramp.as_ref().map(Ramp::longest_interval)
     }
 
     /// Row `k` has the table's width; a row that does not is a layout violation.
@@ -160,7 +181,7 @@ impl Structure {
             return;
         };
         let h = tb - ta;
-        if h <= allowed {
+        if h <= allowed * (1.0 + INTERVAL_SLACK) {
             return;
         }
         let b = a + 1;
@@ -177,7 +198,7 @@ impl Structure {
             || {
                 format!(
                     "samples {a} and {b} (t = {ta} s and {tb} s) are {h} s apart, more than a quarter of the shortest acceleration ramp ({} s, acceleration / jerk of {}): a whole jerk phase could pass between them unseen; the longest interval allowed is {allowed} s",
-                    ramp.time, ramp.name
+                    ramp.time, ramp.quantity
                 )
             },
         );

@@ -1,7 +1,7 @@
 //! The last few rows of the current run of good rows: all the stencils ever see.
 
-/// How many rows the longest stencil spans (the task jerk: a third difference; a joint
-/// interval with its two neighbouring samples).
+/// How many rows the longest stencil spans (a joint interval with its two neighbouring
+/// samples).
 pub(super) const SPAN: usize = 4;
 
 /// The last [`SPAN`] rows of a run of consecutive finite rows with increasing time, oldest
@@ -46,14 +46,6 @@ impl Window {
         let buf = &mut self.rows[s];
         buf.clear();
         buf.extend_from_slice(row);
-    }
-
-    /// The stored copy of the newest row, for in-place adjustment (angle unwrapping) and for
-    /// values appended after the row's own (per-row quantities of the task checks).
-    pub(super) fn newest_mut(&mut self) -> Option<&mut Vec<f64>> {
-        let i = self.len.checked_sub(1)?;
-        let s = self.slot(i);
-        self.rows.get_mut(s)
     }
 
     /// Row `i` (0 = oldest held).

@@ -18,7 +18,6 @@ use thiserror::Error;
 
 use crate::ik::pseudo_inverse::{Damping, PseudoInverse};
 use crate::ik::{IkContinuation, IkError, IkSettings, IkTarget};
-use crate::numeric::tensor::{hessian_form, third_form};
 use crate::path::{Path, TaskPath, TaskPathPoint};
 use crate::{Kinematics, TaskDerivatives};
 
@@ -234,14 +233,14 @@ pub fn path_derivatives<K: Kinematics + ?Sized>(
     solve_checked(scratch, s, 1, &mut out.qs)?;
     // J q_ss = P_ss − H(q_s, q_s).
     for i in 0..m {
-        scratch.rhs[i] = point.d2()[i] - hessian_form(&scratch.derivatives, i, &out.qs, &out.qs);
+        scratch.rhs[i] = point.d2()[i] - scratch.derivatives.hessian_form(i, &out.qs, &out.qs);
     }
     solve_checked(scratch, s, 2, &mut out.qss)?;
     // J q_sss = P_sss − 3 H(q_ss, q_s) − T(q_s, q_s, q_s).
     for i in 0..m {
         let d = &scratch.derivatives;
         scratch.rhs[i] =
-            point.d3()[i] - 3.0 * hessian_form(d, i, &out.qss, &out.qs) - third_form(d, i, &out.qs);
+            point.d3()[i] - 3.0 * d.hessian_form(i, &out.qss, &out.qs) - d.third_form(i, &out.qs);
     }
     solve_checked(scratch, s, 3, &mut out.qsss)
 }

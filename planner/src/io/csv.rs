@@ -725,6 +725,12 @@ impl SampleTable {
         self.header.iter().position(|h| h == name)
     }
 
+    /// Rows `range`, back to back (row-major).
+    pub fn rows(&self, range: std::ops::Range<usize>) -> &[f64] {
+        let w = self.width();
+        &self.data[range.start * w..range.end * w]
+    }
+
     /// Row `k`.
     pub fn row(&self, k: usize) -> &[f64] {
         let w = self.width();

@@ -9,13 +9,13 @@ use super::segment::{Segment, plan_speeds};
 use super::waypoints::{Adjustment, LswbWaypoint, check_waypoints};
 use crate::ik::TaskCurve;
 use crate::kinematics::description::CartesianLimits;
-use crate::numeric::jet::Jet;
 use crate::path::TaskPathPoint;
 use crate::path::orientation::{quaternion_of_rpy, rpy_of_quaternion};
 use crate::ptp::{Profile, PtpLimits};
 use crate::trajectory::TaskMotion;
 use crate::trajectory::{JointState, MotionError, Trajectory, sort_phase_times};
 use crate::{JointLimits, TaskKind};
+use trajgen_kinematics::Jet;
 
 /// What a piece of the motion is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

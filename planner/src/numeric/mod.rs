@@ -1,8 +1,7 @@
 //! Numerical building blocks the planners share: scalar root finding, cubic roots, polynomials
-//! on the unit interval and contractions of the kinematic derivative tensors.
+//! on the unit interval (the contractions of the kinematic derivative tensors are methods of
+//! [`TaskDerivatives`](crate::TaskDerivatives), the jets [`Jet`](trajgen_kinematics::Jet)).
 
 pub(crate) mod cubic;
-pub(crate) mod jet;
 pub(crate) mod poly;
 pub(crate) mod roots;
-pub(crate) mod tensor;

@@ -12,7 +12,7 @@
 
 use super::error::{PathError, finite3};
 use super::vec3::{V3, add, scale, sub};
-use crate::numeric::jet::Jet;
+use trajgen_kinematics::Jet;
 
 /// Roll, pitch, yaw and their first three `s`-derivatives at one `s`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -56,7 +56,7 @@ pub use preview::{Preview, PreviewFn};
 pub use start::BRANCH_SEEDS;
 pub use verify::{MIN_ROWS, SHORTEST_PHASE};
 
-use crate::check::{CheckReport, ViolationKind};
+use crate::check::{CheckReport, ViolationKind, shortest_ramp};
 use crate::ik::{GridError, IkFailure, IkSettings, IkTarget, PathIkError};
 use crate::io::job::{Job, PlannerKind, Space, Target};
 use crate::limits::{CartesianLimits, JointLimits, Limits, expand_cartesian};
@@ -181,6 +181,7 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
         return Err(cancelled());
     }
     options.report(Stage::Planning, 0.0);
+    sample_rate_judgeable(job, robot)?;
     if job.planner == PlannerKind::Pcm {
         // Before the waypoints are prepared: a pcm job follows its [path], and may have none.
         return plan_pcm(job, robot, options, started);
@@ -331,6 +332,36 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
         pcm: None,
         samples: verified.samples,
     })
+}
+
+/// The job's sample rate gives samples the checker can judge (no further apart than
+/// [`Ramp::longest_interval`](crate::check::Ramp::longest_interval) of its limits), or the error naming `sample_rate`: a motion is
+/// never planned, verified on a denser grid and exported at a rate its own check refuses.
+fn sample_rate_judgeable<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result<(), PlanError> {
+    let limits = job.limits(robot);
+    let names = crate::io::csv::task_column_names(robot.task());
+    let Some(ramp) = shortest_ramp(robot.dof(), names, &limits) else {
+        return Ok(());
+    };
+    let rate = job.sample_rate;
+    let longest = ramp.longest_interval();
+    if rate.is_finite() && rate > 0.0 && 1.0 / rate > longest {
+        return Err(PlanError::new(
+            PlanErrorKind::Invalid,
+            format!(
+                "{rate} Hz puts the samples {} s apart, more than the check of a sampled motion \
+                 accepts: {longest} s, a quarter of the shortest acceleration ramp ({} s, \
+                 acceleration / jerk of {}), so that no jerk phase passes between two samples \
+                 unseen; sample at {} Hz or faster",
+                1.0 / rate,
+                ramp.time,
+                ramp.quantity,
+                (1.0 / longest).ceil()
+            ),
+        )
+        .at_key("sample_rate"));
+    }
+    Ok(())
 }
 
 /// The I/O events of a waypoint motion on the job's sample grid (none when the grid cannot be

@@ -21,7 +21,7 @@ use crate::Kinematics;
 use crate::check::{CheckReport, Checker};
 use crate::io::csv::task_column_names;
 use crate::limits::Limits;
-use crate::trajectory::{SampleGrid, Samples, Trajectory, sample_at};
+use crate::trajectory::{SampleGrid, Samples, Trajectory, sample_joints_at};
 
 use super::error::{PlanError, PlanErrorKind};
 use super::options::{PlanOptions, Stage};
@@ -148,8 +148,9 @@ where
     let keep = grid.len() <= options.keep_samples;
     let (dof, task) = (robot.dof(), robot.task());
     let mut kept = keep.then(|| Samples::empty(dof, task));
-    let mut checker = Checker::new(dof, task_column_names(task), limits, &options.check);
+    let mut checker = Checker::new(robot, task_column_names(task), limits, &options.check);
     let mut row = Vec::with_capacity(1 + 4 * dof + task.dim());
+    let mut flat = Vec::new();
     let blocks = rows.len().div_ceil(ROWS_PER_BLOCK).max(1);
     let (mut sampling_ms, mut check_ms) = (0.0, 0.0);
     for (b, block) in rows.chunks(ROWS_PER_BLOCK).enumerate() {
@@ -161,12 +162,19 @@ where
         }
         let times: Vec<f64> = block.iter().map(|r| r.t).collect();
         let t = Instant::now();
-        let samples = sample_at(traj, robot, times).map_err(sampling)?;
+        let mut samples = sample_joints_at(traj, robot, times).map_err(sampling)?;
         sampling_ms += t.elapsed().as_secs_f64() * 1e3;
         let t = Instant::now();
+        flat.clear();
         for k in 0..samples.len() {
             samples.row_into(k, &mut row);
-            checker.push(&row);
+            flat.extend_from_slice(&row);
+        }
+        // The task positions are the checker's forward kinematics of the joint columns.
+        checker.fill_and_push_rows(&mut flat);
+        let width = row.len();
+        for (k, r) in flat.chunks(width).enumerate() {
+            samples.x_mut(k).copy_from_slice(&r[width - task.dim()..]);
         }
         check_ms += t.elapsed().as_secs_f64() * 1e3;
         if let Some(kept) = &mut kept {

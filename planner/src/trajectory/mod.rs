@@ -22,13 +22,13 @@ pub use ik_trajectory::{
     DEFAULT_KNOT_INTERVALS, IkScratch, IkTrajectory, MotionError, POLISH_TOLERANCE,
 };
 pub use motion::TaskMotion;
+pub(crate) use sampling::sample_joints_at;
 pub use sampling::{
     BLOCK, DEFAULT_SAMPLE_RATE, MAX_SAMPLES, SampleError, SampleGrid, Samples,
     TaskDerivativeSamples, sample, sample_at, sample_times, task_derivatives,
 };
 pub use time_law::{PathTime, ProfileLaw, TimeLaw};
 
-use crate::numeric::tensor::{hessian_form, third_form};
 use crate::{Kinematics, TaskDerivatives};
 
 /// Joint positions and their first three time derivatives at one instant.
@@ -327,9 +327,9 @@ pub fn task_state<K: Kinematics + ?Sized>(
             a += jac * qdd[j];
             jk += jac * qddd[j];
         }
-        let h_vv = hessian_form(d, i, qd, qd);
-        let h_av = hessian_form(d, i, qdd, qd);
-        let t_vvv = third_form(d, i, qd);
+        let h_vv = d.hessian_form(i, qd, qd);
+        let h_av = d.hessian_form(i, qdd, qd);
+        let t_vvv = d.third_form(i, qd);
         out.xd[i] = v;
         out.xdd[i] = a + h_vv;
         out.xddd[i] = jk + 3.0 * h_av + t_vvv;

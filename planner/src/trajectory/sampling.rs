@@ -208,6 +208,12 @@ impl Samples {
         out.extend_from_slice(self.x(k));
     }
 
+    /// The task coordinates of sample `k`, to write.
+    pub(crate) fn x_mut(&mut self, k: usize) -> &mut [f64] {
+        let m = self.task_dim();
+        &mut self.x[k * m..(k + 1) * m]
+    }
+
     /// The joint state of sample `k` into `out`.
     pub fn joint_state(&self, k: usize, out: &mut JointState) {
         out.q.copy_from_slice(self.q(k));
@@ -395,6 +401,34 @@ where
     T: Trajectory + Sync + ?Sized,
     K: Kinematics + ?Sized,
 {
+    sample_rows(traj, kin, times, true)
+}
+
+/// [`sample_at`] with the joint states alone: the task positions are left at 0, for a caller
+/// that computes them itself (the planner's verification, whose checker evaluates the forward
+/// kinematics of every row anyway).
+pub(crate) fn sample_joints_at<T, K>(
+    traj: &T,
+    kin: &K,
+    times: Vec<f64>,
+) -> Result<Samples, SampleError>
+where
+    T: Trajectory + Sync + ?Sized,
+    K: Kinematics + ?Sized,
+{
+    sample_rows(traj, kin, times, false)
+}
+
+fn sample_rows<T, K>(
+    traj: &T,
+    kin: &K,
+    times: Vec<f64>,
+    with_task: bool,
+) -> Result<Samples, SampleError>
+where
+    T: Trajectory + Sync + ?Sized,
+    K: Kinematics + ?Sized,
+{
     let n = traj.dof();
     if n != kin.dof() {
         return Err(SampleError::DofMismatch {
@@ -444,9 +478,11 @@ where
                         t: source.time(),
                         source: Box::new(source),
                     })?;
-                for (k, xk) in x.chunks_mut(m).enumerate() {
-                    kin.evaluate(&rows.q[k * n..(k + 1) * n], fk);
-                    xk.copy_from_slice(fk.value());
+                if with_task {
+                    for (k, xk) in x.chunks_mut(m).enumerate() {
+                        kin.evaluate(&rows.q[k * n..(k + 1) * n], fk);
+                        xk.copy_from_slice(fk.value());
+                    }
                 }
                 Ok(())
             },

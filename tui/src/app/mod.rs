@@ -25,6 +25,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Duration;
 
+use trajgen::io::job::{Job, Space, Target};
 use trajgen::plan::{PlanOptions, plan};
 use trajgen::{Kinematics, RuntimeRobot};
 
@@ -69,12 +70,16 @@ pub fn open_session(
         None => JobDocument::generated(robot_file, robot).map_err(Failure::File)?,
     };
     let joints = robot::joints(robot).iter().map(JointInfo::from).collect();
-    let jog = State::new(
+    let mut jog = State::new(
         robot.name().to_string(),
         robot_file.display().to_string(),
         joints,
         None,
     );
+    if let Some(start) = start_configuration(document.job(), robot) {
+        jog.home.clone_from(&start);
+        jog.q = start;
+    }
     let mut session = Session::new(
         robot.name().to_string(),
         robot_file.to_path_buf(),
@@ -106,22 +111,41 @@ pub fn open(path: &Path, args: &RobotArgs) -> Result<(Session, RuntimeRobot), Fa
     Ok((session, robot))
 }
 
-/// Run the session on a robot or job file.
+/// Where the job's motion starts, for the jog view: the job's `start_joints`, the first
+/// waypoint of a joint-space job, or the robot file's `home` (each used only with one value per
+/// joint); `None` when none of them is given.
+pub fn start_configuration(job: &Job, robot: &RuntimeRobot) -> Option<Vec<f64>> {
+    let n = robot.dof();
+    let first_joints = || match job.waypoints.first().map(|w| &w.target) {
+        Some(Target::Joints(q)) if job.space == Space::Joint => Some(q.clone()),
+        _ => None,
+    };
+    job.start_joints
+        .clone()
+        .or_else(first_joints)
+        .or_else(|| robot.home().map(<[f64]>::to_vec))
+        .filter(|q| q.len() == n && q.iter().all(|v| v.is_finite()))
+}
+
+/// Run the session on a robot or job file. Without a terminal: the summary once, and the exit
+/// code of `trajtui plan` (a failed or infeasible plan is a [`Failure::File`], exit 1).
 pub fn run(path: &Path, args: &RobotArgs) -> Result<(), Failure> {
     let (session, robot) = open(path, args)?;
     let stdout = std::io::stdout();
     if stdout.is_terminal() {
         interactive(robot, session)
     } else {
-        let text = headless(&session, &robot);
+        let (text, verdict) = headless(&session, &robot);
         let mut out = stdout.lock();
-        written(out.write_all(text.as_bytes()).and_then(|()| out.flush()))
+        written(out.write_all(text.as_bytes()).and_then(|()| out.flush()))?;
+        verdict.map_err(Failure::File)
     }
 }
 
-/// The screen's information as text: the robot and the tool at the jog view's joints, then
-/// the job and its plan's summary and verdict.
-pub fn headless(session: &Session, robot: &RuntimeRobot) -> String {
+/// The screen's information as text: the robot and the tool at the jog view's joints (the
+/// job's start), then the job and its plan's summary and verdict; and the verdict: `Err` with
+/// the reason when the plan failed or is infeasible.
+pub fn headless(session: &Session, robot: &RuntimeRobot) -> (String, Result<(), String>) {
     let evaluation = Evaluation::new(robot, &session.jog.q, ORDER);
     let mut text = summary::summary(&session.jog, &evaluation);
     let job = session.document.job();
@@ -137,8 +161,18 @@ pub fn headless(session: &Session, robot: &RuntimeRobot) -> String {
     if let Some(m) = &session.message {
         text += &format!("{}\n", m.text);
     }
+    let file = session
+        .document
+        .path()
+        .map_or_else(|| "the job".to_string(), |p| p.display().to_string());
+    let verdict;
     match plan(job, robot, &PlanOptions::default()) {
         Ok(p) => {
+            verdict = if p.report.feasible {
+                Ok(())
+            } else {
+                Err(format!("{file}: the trajectory is {}", p.report))
+            };
             text += &format!(
                 "plan: {}, duration {:.6} s, {} samples, {}\n",
                 p.planner.as_str(),
@@ -147,7 +181,7 @@ pub fn headless(session: &Session, robot: &RuntimeRobot) -> String {
                 if p.report.feasible {
                     "feasible".to_string()
                 } else {
-                    format!("INFEASIBLE: {}", p.report)
+                    p.report.to_string()
                 }
             );
             if let Some(pcm) = &p.pcm {
@@ -160,9 +194,12 @@ pub fn headless(session: &Session, robot: &RuntimeRobot) -> String {
                 text += &format!("note: {n}\n");
             }
         }
-        Err(e) => text += &format!("plan failed: {e}\n"),
+        Err(e) => {
+            text += &format!("plan failed: {e}\n");
+            verdict = Err(e.to_string());
+        }
     }
-    text
+    (text, verdict)
 }
 
 /// The terminal session; the terminal is restored however it ends (ratatui's panic hook

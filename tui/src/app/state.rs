@@ -34,7 +34,8 @@ impl From<&Joint> for JointInfo {
 }
 
 impl JointInfo {
-    /// The start value: the middle of the position range, or 0 without position limits.
+    /// The middle of the position range, or 0 without position limits (where the jog starts
+    /// when neither the job nor the robot file gives a start).
     pub fn home(&self) -> f64 {
         self.limits.position.map_or(0.0, |[lo, hi]| 0.5 * (lo + hi))
     }
@@ -66,6 +67,10 @@ pub struct State {
     pub joints: Vec<JointInfo>,
     /// The current joint vector, one value per joint.
     pub q: Vec<f64>,
+    /// Where the jog starts and `r` returns to: the job's start (see
+    /// [`start_configuration`](crate::app::start_configuration)), else the middle of each
+    /// joint's range.
+    pub home: Vec<f64>,
     /// Index of the selected joint.
     pub selected: usize,
     /// Index into [`STEPS`].
@@ -86,11 +91,12 @@ impl State {
         joints: Vec<JointInfo>,
         notice: Option<String>,
     ) -> State {
-        let q = joints.iter().map(JointInfo::home).collect();
+        let q: Vec<f64> = joints.iter().map(JointInfo::home).collect();
         State {
             robot,
             source,
             joints,
+            home: q.clone(),
             q,
             selected: 0,
             step: DEFAULT_STEP,

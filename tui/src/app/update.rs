@@ -76,7 +76,7 @@ pub fn update(mut state: State, action: Action) -> State {
         }
         Action::SmallerStep => state.step = state.step.saturating_sub(1),
         Action::LargerStep => state.step = (state.step + 1).min(STEPS.len() - 1),
-        Action::Reset => state.q = state.joints.iter().map(|j| j.home()).collect(),
+        Action::Reset => state.q.clone_from(&state.home),
         Action::ToggleHelp => state.help = !state.help,
         Action::Quit => state.quit = true,
         Action::SelectPrevious | Action::SelectNext => {}

@@ -4,15 +4,19 @@
 //! A [`Jet`] holds the Taylor coefficients `c₀ … c₃` of `f(u + h) = Σ cₖ hᵏ`; its derivatives
 //! are `f⁽ᵏ⁾ = k!·cₖ`. Products, quotients, square roots, `atan2`, `sin` and `cos` follow the
 //! recurrences of Taylor arithmetic (Griewank & Walther, *Evaluating Derivatives*, ch. 13), so a
-//! formula written once gives its derivatives to third order without differencing. Used for the
-//! roll-pitch-yaw of an orientation given as a rotation (a quaternion along a path), whose
-//! derivatives the kinematic chain rule needs.
+//! formula written once gives its derivatives to third order without differencing.
+//!
+//! Jets carry a joint motion through the forward kinematics ([`crate::Tape::eval_jet`],
+//! [`crate::Kinematics::task_rates`]): with `qⱼ(t₀ + h)` given by its Taylor coefficients, the
+//! task coordinates come out with theirs, i.e. the exact task velocity, acceleration and jerk
+//! at `t₀` — by a route independent of the symbolic derivative tensors. The planner uses them
+//! for the roll-pitch-yaw of an orientation given as a rotation (a quaternion along a path).
 
-use std::ops::{Add, Mul, Neg, Sub};
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// A value and its first three derivatives, as Taylor coefficients.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct Jet(pub [f64; 4]);
+pub struct Jet(pub [f64; 4]);
 
 impl Jet {
     /// A constant.
@@ -41,15 +45,15 @@ impl Jet {
         Jet(self.0.map(|c| c * k))
     }
 
-    /// `self / b` (`b₀ ≠ 0`).
-    pub fn div(self, b: Jet) -> Jet {
-        let (a, b) = (self.0, b.0);
-        let mut c = [0.0; 4];
-        for k in 0..4 {
-            let s: f64 = (1..=k).map(|i| b[i] * c[k - i]).sum();
-            c[k] = (a[k] - s) / b[0];
-        }
-        Jet(c)
+    /// `1 / self` (`self₀ ≠ 0`); the value is `1 / a₀` exactly.
+    pub fn recip(self) -> Jet {
+        Jet::constant(1.0) / self
+    }
+
+    /// `self + k` for a constant `k`.
+    pub fn add_const(self, k: f64) -> Jet {
+        let c = self.0;
+        Jet([c[0] + k, c[1], c[2], c[3]])
     }
 
     /// `√self` (`self₀ > 0`).
@@ -69,7 +73,7 @@ impl Jet {
     pub fn atan2(self, x: Jet) -> Jet {
         let y = self;
         let r = y * y + x * x;
-        let slope = (x * y.derivative() - y * x.derivative()).div(r);
+        let slope = (x * y.derivative() - y * x.derivative()) / r;
         let mut c = [y.0[0].atan2(x.0[0]), 0.0, 0.0, 0.0];
         for (k, ck) in c.iter_mut().enumerate().skip(1) {
             *ck = slope.0[k - 1] / k as f64;
@@ -96,7 +100,7 @@ impl Jet {
 
     /// The derivative as a jet (its coefficient of order 3 is unknown and set to 0: only
     /// orders 0–2 of the result are exact).
-    fn derivative(self) -> Jet {
+    pub fn derivative(self) -> Jet {
         let c = self.0;
         Jet([c[1], 2.0 * c[2], 3.0 * c[3], 0.0])
     }
@@ -125,13 +129,29 @@ impl Neg for Jet {
 
 impl Mul for Jet {
     type Output = Jet;
+    /// The Cauchy product truncated after order 3; the value is `a₀ · b₀` exactly.
     fn mul(self, b: Jet) -> Jet {
         let (a, b) = (self.0, b.0);
-        let mut c = [0.0; 4];
-        for (k, ck) in c.iter_mut().enumerate() {
-            *ck = (0..=k).map(|i| a[i] * b[k - i]).sum();
-        }
-        Jet(c)
+        Jet([
+            a[0] * b[0],
+            a[0] * b[1] + a[1] * b[0],
+            a[0] * b[2] + a[1] * b[1] + a[2] * b[0],
+            a[0] * b[3] + a[1] * b[2] + a[2] * b[1] + a[3] * b[0],
+        ])
+    }
+}
+
+impl Div for Jet {
+    type Output = Jet;
+    /// `self / b` (`b₀ ≠ 0`): `c = (a − Σᵢ₌₁ bᵢ c₋ᵢ) / b₀` term by term; the value is `a₀ / b₀`
+    /// exactly, as in plain arithmetic.
+    fn div(self, b: Jet) -> Jet {
+        let (a, b) = (self.0, b.0);
+        let c0 = a[0] / b[0];
+        let c1 = (a[1] - b[1] * c0) / b[0];
+        let c2 = (a[2] - (b[1] * c1 + b[2] * c0)) / b[0];
+        let c3 = (a[3] - (b[1] * c2 + b[2] * c1 + b[3] * c0)) / b[0];
+        Jet([c0, c1, c2, c3])
     }
 }
 
@@ -190,7 +210,7 @@ mod tests {
         );
         // 1/u.
         close(
-            Jet::constant(1.0).div(u),
+            Jet::constant(1.0) / u,
             [1.0 / x, -1.0 / (x * x), 2.0 / x.powi(3), -6.0 / x.powi(4)],
         );
     }
