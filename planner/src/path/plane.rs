@@ -3,7 +3,7 @@
 //! are drawn.
 
 use super::error::{PathError, finite3};
-use super::vec3::{V3, add, combine, cross, dot, norm, scale, sub};
+use super::vec3::{V3, add, combine, cross, dot, norm, scale, sub, unit};
 
 /// Smallest accepted length of a direction vector given by the user.
 const MIN_DIRECTION: f64 = 1e-12;
@@ -39,7 +39,8 @@ impl Plane {
         }
     }
 
-    /// The plane through `origin` with the given normal (any non-zero length).
+    /// The plane through `origin` with the given normal (any length from 1e-12 up to the
+    /// largest finite components: it is normalised without overflow, [`direction`]).
     ///
     /// The in-plane axis `u` is the world axis most nearly perpendicular to the normal (the
     /// first of x, y, z on a tie), projected into the plane and normalised; `v = n × u`. So a
@@ -47,14 +48,7 @@ impl Plane {
     pub fn from_normal(origin: [f64; 3], normal: [f64; 3]) -> Result<Plane, PathError> {
         finite3("plane origin", origin)?;
         finite3("plane normal", normal)?;
-        let len = norm(normal);
-        if len.is_nan() || len < MIN_DIRECTION {
-            return Err(PathError::Degenerate {
-                what: "plane normal".into(),
-                reason: format!("the normal {normal:?} has (nearly) zero length {len:e}"),
-            });
-        }
-        let n = scale(1.0 / len, normal);
+        let n = direction("plane normal", "the normal", normal)?;
         let mut axis = 0;
         for i in 1..3 {
             if n[i].abs() < n[axis].abs() {
@@ -71,23 +65,14 @@ impl Plane {
 
     /// The plane through `origin` spanned by the in-plane axes `u` and `v`.
     ///
-    /// Both are normalised (any non-zero length is accepted) but must be orthogonal
+    /// Both are normalised ([`direction`]: any length of at least 1e-12) but must be orthogonal
     /// (`|û·v̂| ≤ 1e-9`); the normal is `n = û × v̂`.
     pub fn from_axes(origin: [f64; 3], u: [f64; 3], v: [f64; 3]) -> Result<Plane, PathError> {
         finite3("plane origin", origin)?;
         finite3("plane axis u", u)?;
         finite3("plane axis v", v)?;
-        let (lu, lv) = (norm(u), norm(v));
-        for (name, vec, len) in [("u", u, lu), ("v", v, lv)] {
-            if len.is_nan() || len < MIN_DIRECTION {
-                return Err(PathError::Degenerate {
-                    what: format!("plane axis {name}"),
-                    reason: format!("the axis {vec:?} has (nearly) zero length {len:e}"),
-                });
-            }
-        }
-        let u = scale(1.0 / lu, u);
-        let v = scale(1.0 / lv, v);
+        let u = direction("plane axis u", "the axis", u)?;
+        let v = direction("plane axis v", "the axis", v)?;
         let cos = dot(u, v);
         if cos.abs() > ORTHOGONALITY {
             return Err(PathError::Degenerate {
@@ -132,5 +117,21 @@ impl Plane {
             self.origin,
             add(combine(a, self.u, b, self.v), scale(c, self.n)),
         )
+    }
+}
+
+/// The unit vector along `vector` (the `what` of a [`PathError`], `the` its name in the
+/// reason), normalised without overflow or underflow: divided by its largest component before
+/// its length is taken, so `[1.5e308, 1.5e308, 0]` (whose length exceeds `f64::MAX`) is the
+/// direction `[1, 1, 0]/√2`, not the zero vector `1/‖v‖ = 0` would give. Refused when shorter
+/// than [`MIN_DIRECTION`] (zero, or so short that its direction is rounding).
+fn direction(what: &str, the: &str, vector: V3) -> Result<V3, PathError> {
+    let len = norm(vector);
+    match unit(vector) {
+        Some(n) if len >= MIN_DIRECTION => Ok(n),
+        _ => Err(PathError::Degenerate {
+            what: what.into(),
+            reason: format!("{the} {vector:?} has (nearly) zero length {len:e}"),
+        }),
     }
 }
