@@ -20,12 +20,16 @@ pub struct Line {
 impl Line {
     /// The line from `start` (`s = 0`) to `end` (`s = 1`).
     ///
-    /// Errors on non-finite coordinates and on a zero-length line (length ≤ 1e-12 times the
-    /// largest coordinate, or 1e-12 m).
+    /// Errors on non-finite coordinates, on a zero-length line (length ≤ 1e-12 times the
+    /// largest coordinate, or 1e-12 m) and on a line longer than `f64::MAX`.
     pub fn new(start: [f64; 3], end: [f64; 3]) -> Result<Line, PathError> {
         finite3("line start", start)?;
         finite3("line end", end)?;
-        Line::with_direction(start, sub(end, start))
+        let delta = sub(end, start);
+        if delta.iter().any(|d| !d.is_finite()) {
+            return Err(too_long(start, end));
+        }
+        Line::with_direction(start, delta)
     }
 
     /// The line `P(s) = start + s·delta` (e.g. thesis (6.2): start `[0.4, −0.1, 0.3]`,
@@ -35,8 +39,11 @@ impl Line {
         finite3("line direction", delta)?;
         finite3("line end", add(start, delta))?;
         let len = norm(delta);
+        if len.is_infinite() {
+            return Err(too_long(start, add(start, delta)));
+        }
         let size = max_abs(start).max(max_abs(add(start, delta))).max(1.0);
-        if !len.is_finite() || len <= MIN_RELATIVE_LENGTH * size {
+        if len <= MIN_RELATIVE_LENGTH * size {
             return Err(PathError::Degenerate {
                 what: "line".into(),
                 reason: format!(
@@ -90,6 +97,17 @@ impl Line {
     /// The constant tangent `P_s = end − start`.
     pub fn direction(&self) -> [f64; 3] {
         self.delta
+    }
+}
+
+/// The error of a line whose length (or a component of `end − start`) exceeds `f64::MAX`.
+fn too_long(start: V3, end: V3) -> PathError {
+    PathError::Degenerate {
+        what: "line".into(),
+        reason: format!(
+            "start {start:?} and end {end:?} are too far apart: the line's length (or a \
+             component of end − start) exceeds the largest f64"
+        ),
     }
 }
 

@@ -9,12 +9,23 @@ use super::{Path, PathPoint};
 /// coordinates (or 1 m, whichever is larger).
 const MIN_RELATIVE_CHORD: f64 = 1e-12;
 
-/// Whether the consecutive points `a` and `b` coincide for [`Spline::new`]: their chord is
-/// not finite or at most 1e-12 times the size of their coordinates (or 1e-12 m).
+/// The chord `‖b − a‖` between consecutive points; `inf` where it (or a component of
+/// `b − a`) exceeds `f64::MAX`.
+pub(crate) fn chord(a: V3, b: V3) -> f64 {
+    let d = sub(b, a);
+    if d.iter().all(|c| c.is_finite()) {
+        norm(d)
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Whether the consecutive points `a` and `b` coincide for [`Spline::new`]: their (finite)
+/// chord is at most 1e-12 times the size of their coordinates (or 1e-12 m). A chord too long
+/// for `f64` is not a coincidence ([`chord`] is `inf` there).
 pub(crate) fn chord_too_short(a: V3, b: V3) -> bool {
-    let c = norm(sub(b, a));
     let size = max_abs(a).max(max_abs(b)).max(1.0);
-    !c.is_finite() || c <= MIN_RELATIVE_CHORD * size
+    chord(a, b) <= MIN_RELATIVE_CHORD * size
 }
 
 /// The end conditions of a [`Spline`].
@@ -59,7 +70,7 @@ impl Spline {
     /// The spline through Cartesian `points` with the given end conditions.
     ///
     /// Errors on fewer than 2 points, non-finite coordinates (naming the point), and
-    /// coincident consecutive points (naming both).
+    /// coincident consecutive points or points too far apart for `f64` (naming both).
     pub fn new(points: &[[f64; 3]], ends: SplineEnds) -> Result<Spline, PathError> {
         if points.len() < 2 {
             return Err(PathError::TooFewPoints {
@@ -78,7 +89,17 @@ impl Spline {
         let n = points.len();
         let mut chords = Vec::with_capacity(n - 1);
         for i in 0..n - 1 {
-            let c = norm(sub(points[i + 1], points[i]));
+            let c = chord(points[i], points[i + 1]);
+            if c.is_infinite() {
+                return Err(PathError::Degenerate {
+                    what: "cubic spline".into(),
+                    reason: format!(
+                        "points {i} and {} are too far apart: their chord exceeds the largest \
+                         f64",
+                        i + 1
+                    ),
+                });
+            }
             if chord_too_short(points[i], points[i + 1]) {
                 return Err(PathError::Degenerate {
                     what: "cubic spline".into(),
