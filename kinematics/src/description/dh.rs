@@ -21,7 +21,8 @@
 //! velocity = 0.37
 //! acceleration = 0.89
 //! jerk = 4.45
-//! norm = false
+//! norm = false                   # true: the first value bounds the magnitude of the position
+//!                                # (then x, y and z take one value; different ones are refused)
 //! [[joints]]
 //! name = "q1"                    # optional; default q1, q2, ...
 //! type = "revolute"              # "revolute" | "prismatic"
@@ -326,11 +327,16 @@ impl Ctx<'_> {
         Ok(Transform::from_xyz_rpy(xyz, rpy))
     }
 
+    /// A Cartesian limit: one positive number, or one per task axis. With `norm` (the first
+    /// value bounds the magnitude of the position) x, y and z must be given one value: a
+    /// per-axis vector whose y or z differs from x is refused ([`norm_with_axes`]), as only x's
+    /// would be used.
     fn cartesian_value(
         &self,
         value: &Option<Spanned<toml::Value>>,
         key: &str,
         task: TaskKind,
+        norm: bool,
     ) -> Result<Option<Vec<f64>>, DescriptionError> {
         let Some(value) = value else { return Ok(None) };
         let span = Some(value.span());
@@ -390,8 +396,31 @@ impl Ctx<'_> {
                 format!("{what} must be positive numbers, got {bad}"),
             ));
         }
+        if norm
+            && let [x, y, z, ..] = values[..]
+            && (y != x || z != x)
+        {
+            return Err(self.err(
+                span,
+                ErrorKind::Value,
+                format!("{what}: {}", norm_with_axes(key, [x, y, z])),
+            ));
+        }
         Ok(Some(values))
     }
+}
+
+/// Why the Cartesian limit `limits.cartesian.{key}` (`velocity`, `acceleration`, `jerk`) given
+/// as `[x, y, z, ...]` with different x, y and z is refused under `norm = true`: the magnitude
+/// of the position has one limit, the first value, and the others would be dropped unread.
+/// Shared by robot files and job files.
+pub fn norm_with_axes(key: &str, [x, y, z]: [f64; 3]) -> String {
+    format!(
+        "norm = true limits the magnitude of the tool's {key} with one number, but x, y \
+         and z are given different values ({x}, {y}, {z}), and only the first would be used: \
+         give one number (the magnitude's limit; a pose task may add one per orientation \
+         axis, [v, v, v, roll, pitch, yaw]), or set norm = false for a limit per axis"
+    )
 }
 
 /// Append a constant step to `chain`, merging it into a preceding constant step and dropping
@@ -619,11 +648,14 @@ pub fn parse(
 
     let cartesian_limits = match &raw.cartesian {
         None => None,
-        Some(c) => Some(CartesianLimits {
-            velocity: ctx.cartesian_value(&c.velocity, "velocity", task)?,
-            acceleration: ctx.cartesian_value(&c.acceleration, "acceleration", task)?,
-            jerk: ctx.cartesian_value(&c.jerk, "jerk", task)?,
-            norm: c.norm.unwrap_or(false),
+        Some(c) => Some({
+            let norm = c.norm.unwrap_or(false);
+            CartesianLimits {
+                velocity: ctx.cartesian_value(&c.velocity, "velocity", task, norm)?,
+                acceleration: ctx.cartesian_value(&c.acceleration, "acceleration", task, norm)?,
+                jerk: ctx.cartesian_value(&c.jerk, "jerk", task, norm)?,
+                norm,
+            }
         }),
     };
 
@@ -990,7 +1022,7 @@ task = "pose"
 default_job = "jobs/a.toml"
 [limits.cartesian]
 velocity = 1
-acceleration = [1, 2, 3, 4, 5, 6.5]
+acceleration = [1, 1, 1, 4, 5, 6.5]
 norm = true
 [[joints]]
 name = "shoulder"
@@ -1017,7 +1049,7 @@ jerk = 10
             d.cartesian_limits,
             Some(CartesianLimits {
                 velocity: Some(vec![1.0]),
-                acceleration: Some(vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.5]),
+                acceleration: Some(vec![1.0, 1.0, 1.0, 4.0, 5.0, 6.5]),
                 jerk: None,
                 norm: true,
             })
@@ -1034,6 +1066,27 @@ jerk = 10
         let unnamed = ok("[[joints]]\ntype = \"revolute\"\n");
         assert_eq!(unnamed.name, "robot");
         assert_eq!(unnamed.cartesian_limits, None);
+    }
+
+    /// `norm = true` bounds the magnitude of the position by the first value: a per-axis
+    /// vector with different x, y, z is refused at its line, naming the key; the same value
+    /// for x, y and z (and, for a pose task, orientation axes of their own) is read.
+    #[test]
+    fn norm_with_different_axes_is_refused() {
+        check_err(
+            "[limits.cartesian]\nnorm = true\nvelocity = 0.3\nacceleration = [0.37, 0.37, 0.01]\n\
+             [[joints]]\ntype = \"revolute\"\n",
+            ErrorKind::Value,
+            Some(4),
+            "`limits.cartesian.acceleration`: norm = true limits the magnitude",
+        );
+        let d = ok("task = \"pose\"\n[limits.cartesian]\nnorm = true\n\
+             velocity = [0.3, 0.3, 0.3, 1.0, 2.0, 3.0]\n[[joints]]\ntype = \"revolute\"\n");
+        assert!(d.cartesian_limits.is_some_and(|c| c.norm));
+        let per_axis = ok(
+            "[limits.cartesian]\nvelocity = [0.37, 0.37, 0.01]\n[[joints]]\ntype = \"revolute\"\n",
+        );
+        assert!(per_axis.cartesian_limits.is_some_and(|c| !c.norm));
     }
 
     #[test]
