@@ -113,18 +113,36 @@ impl Job {
                     ));
                 }
             }
-            if free < task.dim() {
-                return Err(self.error(
-                    "hold_joints",
-                    JobErrorKind::Count,
+            // Exactly the redundancy n − m: fewer leave the joints undetermined by the tool's
+            // path (their derivatives are not those of one joint path), more leave too few
+            // joints to follow it.
+            let redundancy = dof.saturating_sub(task.dim());
+            if names.len() != redundancy {
+                let message = if redundancy == 0 {
                     format!(
-                        "holding {} joints leaves {free} to follow a {}-coordinate task: hold at \
-                         most {} (the arm's redundancy)",
+                        "the arm has {dof} joints for a {}-coordinate task and no joint to \
+                         spare: hold none (leave hold_joints out)",
+                        task.dim()
+                    )
+                } else if names.len() < redundancy {
+                    format!(
+                        "holding {} joints leaves {free} to follow a {}-coordinate task, {} more \
+                         than it determines (the joints would not be a function of the tool's \
+                         path): hold exactly {redundancy} (the arm's redundancy), or leave \
+                         hold_joints out to let the planner choose",
                         names.len(),
                         task.dim(),
-                        dof.saturating_sub(task.dim())
-                    ),
-                ));
+                        free - task.dim()
+                    )
+                } else {
+                    format!(
+                        "holding {} joints leaves {free} to follow a {}-coordinate task: hold \
+                         exactly {redundancy} (the arm's redundancy)",
+                        names.len(),
+                        task.dim()
+                    )
+                };
+                return Err(self.error("hold_joints", JobErrorKind::Count, message));
             }
         }
         for (i, w) in self.waypoints.iter().enumerate() {
