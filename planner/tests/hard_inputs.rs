@@ -295,9 +295,10 @@ fn roll_across_pi_turns_the_short_way() -> TestResult {
     Ok(())
 }
 
-/// A pose move through pitch = π/2 (gimbal lock): the roll and yaw rates the job limits are
-/// unbounded there, so the plan is a clear error naming where — never NaN samples or `null`
-/// ratios for limits that are set.
+/// A pose move to or through pitch = π/2 (gimbal lock): the roll and yaw rates the job limits
+/// are unbounded there, so the job is a clear error naming where — refused when it reads a
+/// waypoint's `rpy` at π/2, failed by the planner when the move passes π/2 between waypoints
+/// (pitch 1.2 to π − 1.2) — never NaN samples or `null` ratios for limits that are set.
 #[test]
 fn pitch_at_gimbal_lock_is_an_error_naming_where() -> TestResult {
     let robot = RuntimeRobot::from_file(&robots().join("ur5.toml"), &Default::default())?;
@@ -306,46 +307,48 @@ fn pitch_at_gimbal_lock_is_an_error_naming_where() -> TestResult {
     robot.evaluate(&q0, &mut td);
     let x = td.value().to_vec();
     for planner in ["ptp", "lswb"] {
-        let path = job(
-            &format!("gimbal-{planner}"),
-            "ur5.toml",
-            &format!(
-                "planner = \"{planner}\"\nstart_joints = {q0:?}\n[limits.cartesian]\n\
-                 velocity = [0.3, 0.3, 0.3, 0.5, 0.5, 0.5]\nacceleration = 1.0\njerk = 10.0\n\
-                 [[waypoints]]\nposition = [{}, {}, {}]\nrpy = [{}, 1.2, {}]\n\
-                 [[waypoints]]\nposition = [{}, {}, {}]\nrpy = [{}, {}, {}]\n",
-                x[0],
-                x[1],
-                x[2],
-                x[3],
-                x[5],
-                x[0],
-                x[1],
-                x[2],
-                x[3],
-                std::f64::consts::FRAC_PI_2,
-                x[5]
-            ),
-        )?;
-        let (job, robot) = plan_file(&path)?;
-        match plan(&job, &robot, &PlanOptions::default()) {
-            Err(e) => {
-                eprintln!("gimbal lock, {planner}: {e}");
-                assert!(e.key.starts_with("waypoints["), "{e}");
-                assert!(e.message.contains("gimbal"), "{e}");
-            }
-            Ok(p) => {
-                // A motion that stops short of the lock would have to be valid everywhere.
-                eprintln!(
-                    "gimbal lock, {planner}: planned {:.4} s: {}",
-                    p.duration, p.report
-                );
-                assert_within_limits(&p);
-                let r = p.report.max_ratio;
-                assert!(
-                    r.cartesian_velocity.is_some() && r.cartesian_jerk.is_some(),
-                    "{r:?}"
-                );
+        for end_pitch in [std::f64::consts::FRAC_PI_2, std::f64::consts::PI - 1.2] {
+            let path = job(
+                &format!("gimbal-{planner}"),
+                "ur5.toml",
+                &format!(
+                    "planner = \"{planner}\"\nstart_joints = {q0:?}\n[limits.cartesian]\n\
+                     velocity = [0.3, 0.3, 0.3, 0.5, 0.5, 0.5]\nacceleration = 1.0\njerk = 10.0\n\
+                     [[waypoints]]\nposition = [{}, {}, {}]\nrpy = [{}, 1.2, {}]\n\
+                     [[waypoints]]\nposition = [{}, {}, {}]\nrpy = [{}, {}, {}]\n",
+                    x[0], x[1], x[2], x[3], x[5], x[0], x[1], x[2], x[3], end_pitch, x[5]
+                ),
+            )?;
+            let (job, robot) = match plan_file(&path) {
+                Ok(loaded) => loaded,
+                Err(e) => {
+                    eprintln!("gimbal lock, {planner}, pitch {end_pitch}: refused: {e}");
+                    let e = e.downcast::<trajgen::io::job::JobError>()?;
+                    assert_eq!(end_pitch, std::f64::consts::FRAC_PI_2, "{e}");
+                    assert_eq!(e.key, "waypoints[1].rpy", "{e}");
+                    assert!(e.message.contains("gimbal"), "{e}");
+                    continue;
+                }
+            };
+            match plan(&job, &robot, &PlanOptions::default()) {
+                Err(e) => {
+                    eprintln!("gimbal lock, {planner}, pitch {end_pitch}: {e}");
+                    assert!(e.key.starts_with("waypoints["), "{e}");
+                    assert!(e.message.contains("gimbal"), "{e}");
+                }
+                Ok(p) => {
+                    // A motion that stops short of the lock would have to be valid everywhere.
+                    eprintln!(
+                        "gimbal lock, {planner}, pitch {end_pitch}: planned {:.4} s: {}",
+                        p.duration, p.report
+                    );
+                    assert_within_limits(&p);
+                    let r = p.report.max_ratio;
+                    assert!(
+                        r.cartesian_velocity.is_some() && r.cartesian_jerk.is_some(),
+                        "{r:?}"
+                    );
+                }
             }
         }
     }

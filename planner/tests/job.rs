@@ -172,7 +172,7 @@ space = "cartesian"
 sample_rate = 1000
 seed = 7
 [limits.cartesian]
-velocity = [0.3, 0.3, 0.2]
+velocity = [0.3, 0.3, 0.3]
 acceleration = 1
 jerk = 5.0
 norm = true
@@ -194,7 +194,7 @@ cylindrical = [0.5, 1.5707963267948966, 0.2]
     assert_eq!(job.sample_rate, 1000.0);
     assert_eq!(job.seed, 7);
     let c = job.cartesian.as_ref().ok_or("no cartesian limits")?;
-    assert_eq!(c.velocity, Some(vec![0.3, 0.3, 0.2]));
+    assert_eq!(c.velocity, Some(vec![0.3, 0.3, 0.3]));
     assert_eq!(c.acceleration, Some(vec![1.0]));
     assert_eq!(job.joint.velocity, Some(vec![1.0]));
     assert_eq!(job.joint.jerk, None);
@@ -998,7 +998,7 @@ sample_rate = 500
 seed = 3
 start_joints = [0.1, -0.5, 1.0]
 [limits.cartesian]
-velocity = [0.3, 0.3, 0.2]
+velocity = [0.3, 0.3, 0.3]
 acceleration = 1.0
 jerk = 5.0
 norm = true
@@ -1018,7 +1018,7 @@ cylindrical = [0.5, 1.5, 0.2]
         .seed(3)
         .start_joints([0.1, -0.5, 1.0])
         .cartesian_limits(CartesianLimits {
-            velocity: Some(vec![0.3, 0.3, 0.2]),
+            velocity: Some(vec![0.3, 0.3, 0.3]),
             acceleration: Some(vec![1.0]),
             jerk: Some(vec![5.0]),
             norm: true,

@@ -449,8 +449,8 @@ fn bad_values_name_the_key_and_its_line() {
         (format!("{HELIX}turns = 0\n"), 8, "path.turns", "non-zero"),
         (format!("{HELIX}turns = nan\n"), 8, "path.turns", "finite"),
         (format!("{HELIX}start_angle = -inf\n"), 8, "path.start_angle", "finite"),
-        (format!("{HELIX}turns = 1e308\n"), 3, "path", "2π·turns is finite"),
-        ("shape = \"circle\"\ncentre = [0.0, 0.0, 0.15]\nradius = 0.2\nturns = 1e308\n".into(), 3, "path", "2π·turns is finite"),
+        (format!("{HELIX}turns = 1e308\n"), 8, "path.turns", "more than the 1e6"),
+        ("shape = \"circle\"\ncentre = [0.0, 0.0, 0.15]\nradius = 0.2\nturns = 1e308\n".into(), 7, "path.turns", "more than the 1e6"),
         (
             "shape = \"spiral\"\ncentre = [0.0, 0.0, 0.0]\nstart_radius = -0.01\nend_radius = 0.05\n".into(),
             6,

@@ -20,7 +20,8 @@ impl Circle {
     /// the plane's `u` axis towards `v`) through the signed angle `sweep` (rad; positive is
     /// counter-clockwise about the plane normal; `|sweep|` may exceed 2π).
     ///
-    /// Errors on a radius that is not `> 0`, a zero sweep, or non-finite values.
+    /// Errors on a radius that is not `> 0`, a zero sweep or one of more than
+    /// [`MAX_TURNS`](super::MAX_TURNS) turns, or non-finite values.
     pub fn new(
         plane: Plane,
         radius: f64,
@@ -30,6 +31,13 @@ impl Circle {
         positive("circle radius", radius)?;
         super::error::finite("circle start angle", start_angle)?;
         nonzero("circle sweep angle", sweep)?;
+        if sweep.abs() > std::f64::consts::TAU * super::MAX_TURNS {
+            return Err(PathError::OutOfRange {
+                what: "circle sweep angle".into(),
+                expected: "at most 2π·1e6 rad in magnitude (MAX_TURNS turns)",
+                value: sweep,
+            });
+        }
         Ok(Circle {
             curve: PolarCurve {
                 plane,

@@ -110,3 +110,19 @@ pub(crate) fn non_negative(what: &str, value: f64) -> Result<(), PathError> {
         })
     }
 }
+
+/// Checks a number of turns: finite, non-zero and at most [`MAX_TURNS`](super::MAX_TURNS) in
+/// magnitude.
+pub(crate) fn turns(what: &str, value: f64) -> Result<(), PathError> {
+    nonzero(what, value)?;
+    if value.abs() <= super::MAX_TURNS {
+        Ok(())
+    } else {
+        Err(PathError::OutOfRange {
+            what: what.to_string(),
+            expected: "at most 1e6 in magnitude (MAX_TURNS: beyond, f64 does not resolve the \
+                       angle 2π·turns·s to 1e-9 rad)",
+            value,
+        })
+    }
+}

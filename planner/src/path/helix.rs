@@ -1,6 +1,6 @@
 //! Circular helix about an axis (thesis (6.1), Sec. 6.3 case 2).
 
-use super::error::{PathError, finite, nonzero, positive};
+use super::error::{PathError, finite, positive};
 use super::plane::Plane;
 use super::polar::PolarCurve;
 use super::{Path, PathPoint};
@@ -20,7 +20,8 @@ pub struct Helix {
 
 impl Helix {
     /// Helix of radius `radius` over the base plane `base`, starting at `start_angle` (rad,
-    /// from `u` towards `v`), making `turns` signed turns (non-zero, may be fractional) while
+    /// from `u` towards `v`), making `turns` signed turns (non-zero, may be fractional, at most
+    /// [`MAX_TURNS`](super::MAX_TURNS) in magnitude) while
     /// rising `rise` (any finite value, 0 gives a circle) along the normal.
     ///
     /// For an axis direction instead of a plane use `Plane::from_normal(centre, axis)`.
@@ -33,16 +34,9 @@ impl Helix {
     ) -> Result<Helix, PathError> {
         positive("helix radius", radius)?;
         finite("helix start angle", start_angle)?;
-        nonzero("helix turns", turns)?;
+        super::error::turns("helix turns", turns)?;
         finite("helix rise", rise)?;
         let omega = TAU * turns;
-        if !omega.is_finite() {
-            return Err(PathError::OutOfRange {
-                what: "helix turns".into(),
-                expected: "small enough that 2π·turns is finite",
-                value: turns,
-            });
-        }
         Ok(Helix {
             curve: PolarCurve {
                 plane: base,

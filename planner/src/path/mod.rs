@@ -62,8 +62,8 @@ pub use line::Line;
 pub use orientation::{Orientation, OrientationPoint};
 pub use plane::Plane;
 pub use spec::{
-    DEFAULT_NORMAL, DEFAULT_START_ANGLE, DEFAULT_TURNS, PathGeometry, PathOrientation, PathShape,
-    WAYPOINT_SPLINE_ENDS, task_path,
+    DEFAULT_NORMAL, DEFAULT_START_ANGLE, DEFAULT_TURNS, MAX_TURNS, PathGeometry, PathOrientation,
+    PathShape, WAYPOINT_SPLINE_ENDS, task_path,
 };
 pub use spiral::Spiral;
 pub use spline::{Spline, SplineEnds};

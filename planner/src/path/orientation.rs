@@ -69,6 +69,15 @@ pub(crate) fn quaternion_product(a: [Jet; 4], b: [Jet; 4]) -> [Jet; 4] {
 /// Relative size below which `cos(pitch)` counts as 0 (gimbal lock).
 const GIMBAL: f64 = 1e-9;
 
+/// Whether the orientation `rpy = [roll, pitch, yaw]` is at gimbal lock: `|cos(pitch)|` at
+/// most 1e-9 (pitch = ±π/2 to rounding), the same test as [`rpy_of_quaternion`]'s. There the
+/// rotation is well defined but roll and yaw are not functions of it: their rates, which the
+/// limits bound, have no bound, and the task Jacobian of roll, pitch and yaw loses a rank
+/// (inverse kinematics would call the arm singular where only the angles are).
+pub(crate) fn at_gimbal_lock(rpy: [f64; 3]) -> bool {
+    rpy[1].cos().abs() <= GIMBAL
+}
+
 /// Roll, pitch, yaw of the rotation of the quaternion `q` (any positive scale: the angles are
 /// ratios of its rotation matrix `M = |q|²R`), as jets; `None` at gimbal lock
 /// (`cos(pitch) < 1e-9`), where roll and yaw are not functions of the rotation.

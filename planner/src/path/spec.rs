@@ -38,6 +38,12 @@ pub const DEFAULT_START_ANGLE: f64 = 0.0;
 /// The signed number of turns of a planar shape when none is given.
 pub const DEFAULT_TURNS: f64 = 1.0;
 
+/// The most turns (in magnitude) a circle, helix or spiral takes. Beyond, `f64` no longer
+/// resolves the angle `2π·turns·s` near the end of the path to 1e-9 rad (its rounding,
+/// `2π·turns·2⁻⁵³`, is 7e-10 rad at 1e6 turns), so the path's points are not where its
+/// numbers put them; far beyond (`turns = 1e300`) the derivatives `R·(2π·turns)³` overflow.
+pub const MAX_TURNS: f64 = 1e6;
+
 /// The end conditions of the spline through a `waypoints` path's points: natural (zero
 /// second derivative at both ends).
 pub const WAYPOINT_SPLINE_ENDS: SplineEnds = SplineEnds::Natural;
@@ -276,14 +282,8 @@ impl PathGeometry {
                 start_angle,
                 turns,
             } => {
+                super::error::turns("circle turns", *turns)?;
                 let sweep = TAU * turns;
-                if !sweep.is_finite() {
-                    return Err(PathError::OutOfRange {
-                        what: "circle turns".into(),
-                        expected: "small enough that 2π·turns is finite",
-                        value: *turns,
-                    });
-                }
                 let plane = Plane::from_normal(*centre, *normal)?;
                 AnyPath::Circle(Circle::new(plane, *radius, *start_angle, sweep)?)
             }

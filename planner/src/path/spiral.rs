@@ -1,6 +1,6 @@
 //! Planar Archimedean spiral (thesis (6.5), Sec. 6.4 experiment 3).
 
-use super::error::{PathError, finite, non_negative, nonzero};
+use super::error::{PathError, finite, non_negative};
 use super::plane::Plane;
 use super::polar::PolarCurve;
 use super::{Path, PathPoint};
@@ -21,7 +21,8 @@ pub struct Spiral {
 impl Spiral {
     /// Spiral from radius `start_radius` to `end_radius` (both `>= 0`, not both zero) about
     /// the plane's origin, starting at `start_angle` (rad) and making `turns` signed turns
-    /// (non-zero; positive is counter-clockwise about the normal).
+    /// (non-zero, at most [`MAX_TURNS`](super::MAX_TURNS) in magnitude; positive is
+    /// counter-clockwise about the normal).
     pub fn new(
         plane: Plane,
         start_radius: f64,
@@ -38,15 +39,8 @@ impl Spiral {
             });
         }
         finite("spiral start angle", start_angle)?;
-        nonzero("spiral turns", turns)?;
+        super::error::turns("spiral turns", turns)?;
         let omega = TAU * turns;
-        if !omega.is_finite() {
-            return Err(PathError::OutOfRange {
-                what: "spiral turns".into(),
-                expected: "small enough that 2π·turns is finite",
-                value: turns,
-            });
-        }
         Ok(Spiral {
             curve: PolarCurve {
                 plane,

@@ -1,11 +1,35 @@
 //! The checks of a job's values that need no robot, shared by job files and jobs built in code:
 //! the same rules give the same errors, with the file and line where the job has them.
 
+use trajgen_kinematics::description::dh::norm_with_axes;
+
 use super::{
     EventAt, Job, JobError, JobErrorKind, MAX_PCM_KNOTS, MIN_PCM_KNOTS, PathGeometry,
     PathOrientation, PathSpec, PlannerKind, Space, Target,
 };
-use crate::path::{Line, Plane, spline::chord_too_short};
+use crate::path::orientation::at_gimbal_lock;
+use crate::path::spline::{chord, chord_too_short};
+use crate::path::{AnyPath, Line, MAX_TURNS, Path, PathPoint, Plane};
+
+/// The largest magnitude a job's coordinates take (m): waypoint positions and the values and
+/// `s`-derivatives of a `[path]`. Far beyond any robot's reach, and small enough that the
+/// product of two (a squared length, a chain rule's `P_s²`) stays finite: beyond it the
+/// planners' arithmetic overflows and the failure would name another cause.
+pub const MAX_COORDINATE: f64 = 1e150;
+
+/// The shortest `[path]` (m): one micrometre, below what a manipulator resolves; the
+/// path-constrained planner caps the path speed `ṡ` at 1e6 1/s, which a shorter path at any
+/// usual speed would exceed.
+pub const MIN_PATH_LENGTH: f64 = 1e-6;
+
+/// The shortest chord between consecutive points of a `waypoints` path, as a fraction of the
+/// chord polygon's length: the spline through a shorter chord turns within it (its curvature
+/// grows as the chord shrinks), a corner the motion would have to crawl through.
+pub const MIN_CHORD_FRACTION: f64 = 1e-9;
+
+/// Path parameters at which [`Job::check`] evaluates a `[path]` for [`MAX_COORDINATE`]: the
+/// ends, the breakpoints and this many interior points.
+const MAGNITUDE_SAMPLES: usize = 64;
 
 /// The key of value `i` of a list at `key`: the key itself for a single value (a scalar limit),
 /// `key[i]` otherwise.
@@ -134,9 +158,25 @@ impl Job {
             }
         }
         if let Some(c) = &self.cartesian {
-            self.check_limit(&c.velocity, "limits.cartesian.velocity")?;
-            self.check_limit(&c.acceleration, "limits.cartesian.acceleration")?;
-            self.check_limit(&c.jerk, "limits.cartesian.jerk")?;
+            for (name, values) in [
+                ("velocity", &c.velocity),
+                ("acceleration", &c.acceleration),
+                ("jerk", &c.jerk),
+            ] {
+                let key = format!("limits.cartesian.{name}");
+                self.check_limit(values, &key)?;
+                // With norm, the first value bounds the magnitude: others for y, z are refused.
+                if c.norm
+                    && let Some(&[x, y, z, ..]) = values.as_deref()
+                    && (y != x || z != x)
+                {
+                    return Err(self.error(
+                        &key,
+                        JobErrorKind::Value,
+                        norm_with_axes(name, [x, y, z]),
+                    ));
+                }
+            }
         }
         self.check_limit(&self.joint.velocity, "limits.joint.velocity")?;
         self.check_limit(&self.joint.acceleration, "limits.joint.acceleration")?;
@@ -196,8 +236,21 @@ impl Job {
                     ("joints", false)
                 }
             };
+            if let Some(p) = w.target.cartesian() {
+                let key = format!(
+                    "{base}.{}",
+                    if matches!(w.target, Target::Position(_)) {
+                        "position"
+                    } else {
+                        "cylindrical"
+                    }
+                );
+                self.check_magnitude(&p, &key, "the waypoint's coordinates")?;
+            }
             if let Some(rpy) = &w.rpy {
-                self.check_numbers(rpy, &format!("{base}.rpy"), Some(3), "[roll, pitch, yaw]")?;
+                let key = format!("{base}.rpy");
+                self.check_numbers(rpy, &key, Some(3), "[roll, pitch, yaw]")?;
+                self.check_gimbal(*rpy, &key)?;
             }
             if !(w.blend.is_finite() && w.blend >= 0.0) {
                 return Err(self.error(
@@ -297,7 +350,7 @@ impl Job {
         }
     }
 
-    /// A finite non-zero number of turns.
+    /// A finite non-zero number of turns, at most [`MAX_TURNS`] in magnitude.
     fn check_turns(&self, turns: f64) -> Result<(), JobError> {
         self.check_finite(turns, "path.turns", "the number of turns")?;
         if turns == 0.0 {
@@ -308,7 +361,55 @@ impl Job {
                  about the normal)",
             ));
         }
+        if turns.abs() > MAX_TURNS {
+            return Err(self.error(
+                "path.turns",
+                JobErrorKind::Value,
+                format!(
+                    "{turns:e} turns is more than the {MAX_TURNS:e} a path takes: beyond, f64 \
+                     does not resolve the angle 2π·turns·s to 1e-9 rad, so the path's points \
+                     would not be where its numbers put them"
+                ),
+            ));
+        }
         Ok(())
+    }
+
+    /// Every component of `values` at most [`MAX_COORDINATE`] in magnitude (`what` names them).
+    fn check_magnitude(&self, values: &[f64], key: &str, what: &str) -> Result<(), JobError> {
+        match values
+            .iter()
+            .find(|v| v.is_nan() || v.abs() > MAX_COORDINATE)
+        {
+            Some(v) => Err(self.error(
+                key,
+                JobErrorKind::Value,
+                format!(
+                    "{what} reach {v:e}, beyond {MAX_COORDINATE:e} m: no robot reaches that far, \
+                     and the planners' arithmetic (squares of lengths) would overflow"
+                ),
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// An orientation off gimbal lock (pitch = ±π/2, [`at_gimbal_lock`]).
+    fn check_gimbal(&self, rpy: [f64; 3], key: &str) -> Result<(), JobError> {
+        if !at_gimbal_lock(rpy) {
+            return Ok(());
+        }
+        Err(self.error(
+            key,
+            JobErrorKind::Value,
+            format!(
+                "pitch {} is ±π/2, gimbal lock: roll and yaw are not defined by the rotation \
+                 there, their rates (which the limits bound) have no bound, and inverse \
+                 kinematics cannot follow roll, pitch and yaw; keep the pitch off ±π/2 (a \
+                 tool symmetric about its axis can be turned about that axis: the pitch of the \
+                 turned orientation is off ±π/2)",
+                rpy[1]
+            ),
+        ))
     }
 
     /// A finite radius `> 0` (`positive`) or `>= 0` at `key`.
@@ -413,6 +514,7 @@ impl Job {
                 for (i, p) in points.iter().enumerate() {
                     let key = format!("path.points[{i}]");
                     self.check_numbers(p, &key, Some(3), "[x, y, z]")?;
+                    self.check_magnitude(p, &key, "the point's coordinates")?;
                     if i > 0 && chord_too_short(points[i - 1], *p) {
                         return Err(self.error(
                             &key,
@@ -425,15 +527,21 @@ impl Job {
                         ));
                     }
                 }
+                self.check_chords(points)?;
             }
         }
         let hint = "[roll, pitch, yaw]";
         match &spec.orientation {
             PathOrientation::None => {}
-            PathOrientation::Fixed(rpy) => self.check_numbers(rpy, "path.rpy", Some(3), hint)?,
+            PathOrientation::Fixed(rpy) => {
+                self.check_numbers(rpy, "path.rpy", Some(3), hint)?;
+                self.check_gimbal(*rpy, "path.rpy")?;
+            }
             PathOrientation::Turn { start, end } => {
                 self.check_numbers(start, "path.rpy_start", Some(3), hint)?;
                 self.check_numbers(end, "path.rpy_end", Some(3), hint)?;
+                self.check_gimbal(*start, "path.rpy_start")?;
+                self.check_gimbal(*end, "path.rpy_end")?;
             }
         }
         for (k, e) in spec.events.iter().enumerate() {
@@ -457,14 +565,18 @@ impl Job {
                 ));
             }
         }
-        // Whatever the checks above let through (e.g. 2π·turns overflowing) is refused here.
-        if let Err(e) = spec.geometry.path() {
-            return Err(self.error(
-                "path",
-                JobErrorKind::Value,
-                format!("the path cannot be built: {e}"),
-            ));
-        }
+        // Whatever the checks above let through is refused here.
+        let path = match spec.geometry.path() {
+            Ok(path) => path,
+            Err(e) => {
+                return Err(self.error(
+                    "path",
+                    JobErrorKind::Value,
+                    format!("the path cannot be built: {e}"),
+                ));
+            }
+        };
+        self.check_path_size(&spec.geometry, &path)?;
         if let Err(e) = spec.orientation.orientation() {
             return Err(self.error(
                 "path",
@@ -473,5 +585,171 @@ impl Job {
             ));
         }
         Ok(())
+    }
+}
+
+impl Job {
+    /// The chords of a `waypoints` path: none too long for `f64`, none shorter than
+    /// [`MIN_CHORD_FRACTION`] of the chord polygon's length.
+    fn check_chords(&self, points: &[[f64; 3]]) -> Result<(), JobError> {
+        let chords: Vec<f64> = points.windows(2).map(|w| chord(w[0], w[1])).collect();
+        let total: f64 = chords.iter().sum();
+        for (i, &c) in chords.iter().enumerate() {
+            let key = format!("path.points[{}]", i + 1);
+            if c.is_infinite() || total.is_infinite() {
+                return Err(self.error(
+                    &key,
+                    JobErrorKind::Value,
+                    format!(
+                        "points {i} and {} are too far apart: the length of the chords up to \
+                         here exceeds the largest f64",
+                        i + 1
+                    ),
+                ));
+            }
+            if c < MIN_CHORD_FRACTION * total {
+                return Err(self.error(
+                    &key,
+                    JobErrorKind::Value,
+                    format!(
+                        "points {i} and {} are {c:e} m apart, {:.1e} of the path's chord length \
+                         {total:e} m (less than {MIN_CHORD_FRACTION:e}): the spline through them \
+                         turns within that distance, a corner the motion would have to crawl \
+                         through; merge them (drop one) or space them out",
+                        i + 1,
+                        c / total
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// A built `[path]`: its values and derivatives at most [`MAX_COORDINATE`] in magnitude,
+    /// its length at least [`MIN_PATH_LENGTH`]; each refused at the key that makes it so.
+    fn check_path_size(&self, geometry: &PathGeometry, path: &AnyPath) -> Result<(), JobError> {
+        let mut largest = 0.0f64;
+        let mut point = PathPoint::default();
+        let interior = (1..MAGNITUDE_SAMPLES).map(|k| k as f64 / MAGNITUDE_SAMPLES as f64);
+        for s in [0.0, 1.0]
+            .into_iter()
+            .chain(path.breakpoints().iter().copied())
+            .chain(interior)
+        {
+            path.eval(s, &mut point);
+            for v in [point.p, point.ps, point.pss, point.psss].as_flattened() {
+                largest = if v.is_nan() {
+                    f64::INFINITY
+                } else {
+                    largest.max(v.abs())
+                };
+            }
+        }
+        if largest > MAX_COORDINATE {
+            let reaches = if largest.is_finite() {
+                format!("reach {largest:e}")
+            } else {
+                "overflow f64".to_string()
+            };
+            return Err(self.error(
+                &largest_key(geometry),
+                JobErrorKind::Value,
+                format!(
+                    "the path's coordinates in m (or their derivatives along it) {reaches}, \
+                     beyond {MAX_COORDINATE:e}: no robot reaches that far, and the planner's \
+                     arithmetic (products of two) would overflow"
+                ),
+            ));
+        }
+        let length = path.length();
+        if length.is_nan() || length < MIN_PATH_LENGTH {
+            let (key, what) = short_key(geometry);
+            return Err(self.error(
+                key,
+                JobErrorKind::Value,
+                format!(
+                    "the path is {length:e} m long, shorter than {MIN_PATH_LENGTH:e} m ({what}): \
+                     below what a robot resolves, and the path-constrained planner would need \
+                     a path speed beyond its cap of 1e6 1/s"
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The key of the largest length parameter of `geometry` (the one that makes its values or
+/// derivatives too large).
+fn largest_key(geometry: &PathGeometry) -> String {
+    let big = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let candidates: Vec<(String, f64)> = match geometry {
+        PathGeometry::Line { start, end } => vec![
+            ("path.start".into(), big(start)),
+            ("path.end".into(), big(end)),
+        ],
+        PathGeometry::Circle { centre, radius, .. } => vec![
+            ("path.centre".into(), big(centre)),
+            ("path.radius".into(), radius.abs()),
+        ],
+        PathGeometry::Helix {
+            centre,
+            radius,
+            rise,
+            ..
+        } => vec![
+            ("path.centre".into(), big(centre)),
+            ("path.radius".into(), radius.abs()),
+            ("path.rise".into(), rise.abs()),
+        ],
+        PathGeometry::Spiral {
+            centre,
+            start_radius,
+            end_radius,
+            ..
+        } => vec![
+            ("path.centre".into(), big(centre)),
+            ("path.start_radius".into(), start_radius.abs()),
+            ("path.end_radius".into(), end_radius.abs()),
+        ],
+        PathGeometry::Waypoints { points } => points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (format!("path.points[{i}]"), big(p)))
+            .collect(),
+    };
+    candidates
+        .into_iter()
+        .fold(None, |best: Option<(String, f64)>, (k, v)| match best {
+            Some((_, b)) if b >= v => best,
+            _ => Some((k, v)),
+        })
+        .map_or_else(|| "path".to_string(), |(k, _)| k)
+}
+
+/// The key that makes a `[path]` too short, and why in words: the arc's turns where they are
+/// a fraction of a turn (else the radius), the line's end, the spline's points.
+fn short_key(geometry: &PathGeometry) -> (&'static str, String) {
+    match geometry {
+        PathGeometry::Line { .. } => ("path.end", "the distance from start to end".into()),
+        PathGeometry::Circle { radius, turns, .. } | PathGeometry::Helix { radius, turns, .. }
+            if turns.abs() < 1.0 =>
+        {
+            (
+                "path.turns",
+                format!("{turns:e} turns of radius {radius} m"),
+            )
+        }
+        PathGeometry::Circle { radius, turns, .. } | PathGeometry::Helix { radius, turns, .. } => (
+            "path.radius",
+            format!("{turns} turns of radius {radius:e} m"),
+        ),
+        PathGeometry::Spiral { turns, .. } if turns.abs() < 1.0 => {
+            ("path.turns", format!("{turns:e} turns"))
+        }
+        PathGeometry::Spiral { .. } => ("path.end_radius", "the spiral's radii".into()),
+        PathGeometry::Waypoints { points } => (
+            "path.points",
+            format!("the spline through {} points", points.len()),
+        ),
     }
 }

@@ -76,14 +76,19 @@
 //!                             # of a fixed list: every joint at 0 moved into its limits, then
 //!                             # that with joints turned by ±0.5 rad; see `plan::start`)
 //! hold_joints = ["a3"]        # Cartesian jobs on redundant arms (more joints than task axes):
-//!                             # the n − m joints held at their start value, by name (default:
-//!                             # chosen where the arm is best conditioned at the start, noted)
+//!                             # the n − m joints held at their start value, by name: exactly
+//!                             # n − m (fewer, as [], leave the joints undetermined by the tool's
+//!                             # path; none on an arm without redundancy) (default: chosen where
+//!                             # the arm is best conditioned at the start, noted)
 //!
 //! [limits.cartesian]          # optional process limits (5.4): a scalar (every task axis) or one
 //! velocity = 0.37             # positive value per task axis (3 for position robots, 6 for pose)
 //! acceleration = 0.89
 //! jerk = 4.45
-//! norm = false                # false: per-axis |component| limits; true: on the magnitude
+//! norm = false                # false: per-axis |component| limits; true: the first value on
+//!                             # the magnitude of the position (x, y, z then take one value: a
+//!                             # vector with different x, y, z is refused; a pose task's roll,
+//!                             # pitch, yaw stay per axis)
 //!
 //! [limits.joint]              # optional actuator limits (5.3), override the robot file's:
 //! velocity = [1.0, 1.0, 1.0]  # a scalar (every joint) or one positive value per joint
@@ -91,13 +96,14 @@
 //! jerk = [10.0, 10.0, 10.0]
 //!
 //! [[waypoints]]               # ptp / lswb: at least 2; pcm: optional (checked, not followed:
-//!                             # pcm follows [path])
-//! position = [-0.20, -0.40, 0.15]   # space = "cartesian": x, y, z (m); or
+//!                             # pcm follows [path]; a note says so)
+//! position = [-0.20, -0.40, 0.15]   # space = "cartesian": x, y, z (m, at most 1e150 each); or
 //! # cylindrical = [0.45, -2.03, 0.15] # r (m), phi (rad), z (m); or, with space = "joint",
 //! # joints = [0.0, -0.5, 1.0]        # one value per joint (rad or m), inside the position limits
 //! rpy = [3.14159, 0.0, 0.0]   # pose robots (required there, refused otherwise): roll, pitch, yaw
 //!                             # (R = Rz(yaw)·Ry(pitch)·Rx(roll)); the orientation turns the short
-//!                             # way between waypoints, and the limits are on these angles' rates
+//!                             # way between waypoints, and the limits are on these angles' rates;
+//!                             # pitch = ±π/2 (gimbal lock) is refused
 //! blend = 0.0                 # blend sphere radius (m), >= 0 (default 0 = stop here)
 //! transition = "normal"       # "normal" | "special" (Sec. 4.3; default "normal")
 //! events = [{ name = "laser_on" }, { name = "valve", fraction = 0.5 }]
@@ -114,12 +120,13 @@
 //! # shape = "circle" (and "helix"):
 //! centre = [0.0, 0.0, 0.15]   # required: the centre (of the base circle for a helix) (m)
 //! radius = 0.25               # required: > 0 (m)
-//! normal = [0.0, 0.0, 1.0]    # the plane's normal, the helix's axis; non-zero (default +z)
+//! normal = [0.0, 0.0, 1.0]    # the plane's normal, the helix's axis; any length from 1e-12 to
+//!                             # the largest f64 (normalised without overflow; default +z)
 //! start_angle = 0.0           # rad from the plane's u axis towards v (default 0); u is the
 //!                             # world axis most nearly perpendicular to the normal, projected
 //!                             # into the plane (+x for a normal along +z), v = normal x u
-//! turns = 1.0                 # signed, non-zero, may be fractional (default 1); positive
-//!                             # turns wind counter-clockwise about the normal
+//! turns = 1.0                 # signed, non-zero, may be fractional, |turns| <= 1e6 (default
+//!                             # 1); positive turns wind counter-clockwise about the normal
 //! # shape = "helix" only:
 //! rise = 0.2085               # required: along the unit normal over the whole path (m)
 //! # shape = "spiral" (Archimedean, in a plane): centre, normal, start_angle, turns as above, and
@@ -127,14 +134,19 @@
 //! #   end_radius = 0.05         # required: radius at s = 1 (m), >= 0, not both zero
 //! # shape = "waypoints": the C2 cubic spline (natural ends, chord-length parameter) through
 //! #   points = [[0.4, -0.1, 0.3], [0.45, 0.0, 0.35], [0.4, 0.1, 0.3]]
-//! #                           # required: at least 2 points, consecutive points distinct (m)
+//! #                           # required: at least 2 points, consecutive points distinct and
+//! #                           # at least 1e-9 of the chord polygon's length apart (m)
 //! # Pose robots (required there, refused for position robots), one of:
 //! # rpy = [3.14159, 0.0, 0.0]       # a constant orientation: roll, pitch, yaw (rad), or
 //! # rpy_start = [3.14159, 0.0, 0.0] # the orientation at the start and
 //! # rpy_end = [3.14159, 0.0, 0.5]   # at the end, turned the short way at a constant rate in s
+//! #                                 # (pitch = ±π/2, gimbal lock, refused in each)
+//! # Every shape: at least 1 µm long (MIN_PATH_LENGTH); its coordinates and their s-derivatives
+//! # at most 1e150 in magnitude (MAX_COORDINATE), refused at the key that makes them larger.
 //! events = [{ name = "laser_on", at = 0.0 }, { name = "laser_off", at = 1.0 }]
 //!                             # I/O events: name (non-empty) and at, required, in [0, 1]: the
-//!                             # fraction of the path's length where the event fires
+//!                             # fraction of the path's length where the event fires (at = 1:
+//!                             # at the end of the motion exactly)
 //!                             # A key of another shape (rise on a circle) is refused, naming it.
 //!
 //! [pcm]                       # pcm only: options of the path-constrained planner
@@ -156,6 +168,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 pub use builder::JobBuilder;
+pub use check::{MAX_COORDINATE, MIN_CHORD_FRACTION, MIN_PATH_LENGTH};
 pub use error::{JobError, JobErrorKind};
 pub use path::{PathEvent, PathSpec};
 
