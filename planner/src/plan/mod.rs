@@ -17,6 +17,8 @@
 //!    over a limit is reported infeasible with its worst sample, never exported as feasible.
 //!    A fitted Cartesian motion over a limit is slowed where it is over and verified again; a
 //!    path-constrained motion is slowed by the time factor that brings it within its limits.
+//!    A motion too long to sample ([`MAX_SAMPLES`](crate::trajectory::MAX_SAMPLES) on the
+//!    job's grid) is refused first, at the key of the limit it runs at (module `pace`).
 //! 4. **Events**: the time and sample of every I/O event.
 //!
 //! [`PlanOptions`] carry a cancel flag, a progress callback and a [`Preview`] callback (for a
@@ -39,6 +41,7 @@ mod error;
 mod events;
 mod motion;
 mod options;
+mod pace;
 mod pcm;
 mod preview;
 mod start;
@@ -240,6 +243,7 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
             planning_ms,
         },
     );
+    pace::check_sample_count(job, &motion, robot, &limits)?;
     let mut verifying_ms = 0.0;
     let mut verified;
     let mut refits = 0;
@@ -405,6 +409,7 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
             planning_ms,
         },
     );
+    pace::check_sample_count(job, &planned.trajectory, robot, &limits)?;
     let mut verifying_ms = 0.0;
     let mut rounds = 0;
     let verified = loop {
