@@ -24,7 +24,7 @@ fn sample_at_or_after(grid: &SampleGrid, time: f64) -> usize {
 
 /// Times of the events of a `pcm` job's `[path]`: each fires where the motion has covered
 /// its fraction `at` of the path's length (the time found by bisection on `s(t)`, which never
-/// decreases); sorted by time.
+/// decreases; `at = 0` at the start and `at = 1` at the end exactly); sorted by time.
 pub(crate) fn path_event_times<K: Kinematics + ?Sized>(
     job: &Job,
     trajectory: &PcmTrajectory<'_, K>,
@@ -56,7 +56,15 @@ pub(crate) fn path_event_times<K: Kinematics + ?Sized>(
                 hi = mid;
             }
         }
-        let time = if s <= 0.0 { 0.0 } else { hi };
+        // The ends exactly: `s(t)` is flat at rest, so near the end it rounds to 1 some
+        // microseconds before the motion covers the last of the path.
+        let time = if e.at <= 0.0 || s <= 0.0 {
+            0.0
+        } else if e.at >= 1.0 || s >= 1.0 {
+            law.duration()
+        } else {
+            hi
+        };
         out.push(EventTime {
             name: e.name.clone(),
             waypoint: None,

@@ -395,6 +395,7 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
 ) -> Result<Plan<'k, K>, PlanError> {
     let limits = job.limits(robot);
     let mut planned = pcm::pcm_motion(job, robot, options)?;
+    planned.notes.extend(task::pcm_ignored_keys(job));
     let mut planning_ms = ms(started);
     options.report(Stage::Planning, 1.0);
     preview::send(

@@ -144,6 +144,20 @@ fn ignored_keys(job: &Job) -> Vec<String> {
     notes
 }
 
+/// Notes on keys a `pcm` job gives that do nothing for it: its `[[waypoints]]` (it follows its
+/// `[path]`; waypoints are for the point-to-point and LSwB planners).
+pub(crate) fn pcm_ignored_keys(job: &Job) -> Vec<String> {
+    let mut notes = Vec::new();
+    let count = job.waypoints.len();
+    if count > 0 {
+        notes.push(format!(
+            "[[waypoints]] ({count} given) has no effect with planner = \"pcm\" (it follows \
+             [path]; waypoints are for \"ptp\" and \"lswb\")"
+        ));
+    }
+    notes
+}
+
 /// The job key of waypoint `i` (0-based, in the job's numbering) and of its target.
 pub(crate) fn waypoint_key(job: &Job, i: usize) -> String {
     let field = match job.waypoints.get(i).map(|w| &w.target) {
