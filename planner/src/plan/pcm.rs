@@ -88,6 +88,27 @@ pub(crate) fn speed_limit_name(source: Option<(RowSource, u8)>) -> String {
 }
 
 fn reach_error(path: &TaskPath<AnyPath>, rows: &[KnotRows], e: ReachError) -> PlanError {
+    if let ReachError::Unbounded { s } = e
+        && let Some(row) = nearest_row(rows, s)
+        && let Some(source) = row.x_max_source.filter(|_| row.x_max.is_finite())
+    {
+        // A velocity limit does bound the speed, above the cap: the path is short for it.
+        return PlanError::new(
+            PlanErrorKind::Limits,
+            format!(
+                "the velocity limit of {} allows a path speed of {:.3e} 1/s at s = {s} (tool \
+                 point {} m), above the planner's cap of {:.0e} 1/s: the path, {:.3e} m long, \
+                 is too short for these limits (they would cover it in under a microsecond)",
+                limit_name(source),
+                row.x_max.sqrt(),
+                point_at(path, s),
+                crate::pcm::reachability::X_CAP.sqrt(),
+                crate::path::Path::length(path.path())
+            ),
+        )
+        .caused_by(e)
+        .at_key("path");
+    }
     let (kind, s) = match &e {
         ReachError::Cancelled => {
             return PlanError::new(PlanErrorKind::Cancelled, "planning was cancelled");
@@ -98,9 +119,7 @@ fn reach_error(path: &TaskPath<AnyPath>, rows: &[KnotRows], e: ReachError) -> Pl
         _ => (PlanErrorKind::Invalid, 0.0),
     };
     // Name the velocity limit that holds the speed at zero there, if one does.
-    let which = rows
-        .iter()
-        .min_by(|a, b| (a.s - s).abs().total_cmp(&(b.s - s).abs()))
+    let which = nearest_row(rows, s)
         .and_then(|r| {
             r.x_max_source
                 .filter(|_| r.x_max <= 0.0 || matches!(e, ReachError::Stop { .. }))
@@ -118,6 +137,12 @@ fn reach_error(path: &TaskPath<AnyPath>, rows: &[KnotRows], e: ReachError) -> Pl
     )
     .caused_by(e)
     .at_key("path")
+}
+
+/// The rows of the knot nearest `s`.
+fn nearest_row(rows: &[KnotRows], s: f64) -> Option<&KnotRows> {
+    rows.iter()
+        .min_by(|a, b| (a.s - s).abs().total_cmp(&(b.s - s).abs()))
 }
 
 fn bounds_error(path: &TaskPath<AnyPath>, e: BoundsError) -> PlanError {
