@@ -8,7 +8,10 @@
 //! * `fk_jacobian`: task value + task Jacobian (`order1`), and for the UR5 also `pose`
 //!   (position + rotation + geometric Jacobian) next to k's FK + geometric Jacobian, and the
 //!   six `sin_cos` calls alone (the libm floor under every UR5 function);
-//! * `derivatives_3`: value, Jacobian, second- and third-derivative tensors (`order3`).
+//! * `derivatives_3`: value, Jacobian, second- and third-derivative tensors (`order3`);
+//! * `task_rates`: the task vector and its first three time derivatives at a joint state (the
+//!   checker's per-sample quantity): generated code through the tensors, the tape by Taylor
+//!   arithmetic through forward kinematics.
 //!
 //! Every iteration takes the next of a fixed, deterministic set of configurations, so the
 //! trigonometry sees varied inputs and nothing can be constant-folded. Before timing, setup
@@ -22,7 +25,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use trajgen::{Kinematics, LoadOptions, PoseData, RuntimeRobot, TaskDerivatives};
+use trajgen::{Kinematics, LoadOptions, PoseData, RuntimeRobot, TaskDerivatives, TaskRates};
 
 trajgen::robot!(struct Scorbot from "../robots/scorbot.toml");
 trajgen::robot!(struct Ur5 from "../robots/ur5.urdf", tip = "tool0");
@@ -335,6 +338,54 @@ fn kinematics(c: &mut Criterion) {
             ur5.evaluate(q, &mut td);
             black_box(&td);
         });
+        group.finish();
+    }
+
+    // The task vector and its first three time derivatives at a joint state (what the checker
+    // computes per sample): the generated code's default through the order-3 tensors and
+    // their contractions, and the tape's Taylor arithmetic through forward kinematics.
+    {
+        let mut group = c.benchmark_group("task_rates");
+        let rates = |n: usize, k: usize| -> Vec<f64> {
+            (0..n).map(|j| 0.3 + 0.1 * (j + k) as f64).collect()
+        };
+        for (name, generated, runtime, configs) in [
+            (
+                "scorbot",
+                &Scorbot as &dyn Kinematics,
+                &scorbot,
+                qs.iter().map(|q| q.to_vec()).collect::<Vec<_>>(),
+            ),
+            (
+                "ur5",
+                &Ur5 as &dyn Kinematics,
+                &ur5,
+                qu.iter().map(|q| q.to_vec()).collect::<Vec<_>>(),
+            ),
+        ] {
+            let n = generated.dof();
+            let (qd, qdd, qddd) = (rates(n, 0), rates(n, 1), rates(n, 2));
+            let mut out = TaskRates::for_robot(generated);
+            bench_cycle!(
+                group,
+                BenchmarkId::new(name, "generated_tensors"),
+                &configs,
+                |q| {
+                    generated.task_rates(q, &qd, &qdd, &qddd, &mut out);
+                    black_box(&out);
+                }
+            );
+            let mut out = TaskRates::for_robot(runtime);
+            bench_cycle!(
+                group,
+                BenchmarkId::new(name, "tape_taylor"),
+                &configs,
+                |q| {
+                    runtime.task_rates(q, &qd, &qdd, &qddd, &mut out);
+                    black_box(&out);
+                }
+            );
+        }
         group.finish();
     }
 }

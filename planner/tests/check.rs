@@ -278,6 +278,26 @@ fn a_violation_of_a_tenth_of_a_percent_is_caught_at_every_rate() -> TestResult {
     Ok(())
 }
 
+/// The task jerk comes from the joints, so its size does not matter: a tool jerking at 1e-6
+/// m/s³ against a limit of 1e-7 at 2 kHz is a violation (ratio 10) — the differenced jerk's
+/// rounding allowance (about 8·32ε·|x|/h³ ≈ 6e-4 m/s³) once swallowed it whole.
+#[test]
+fn a_tiny_task_jerk_over_a_tinier_limit_is_caught() -> TestResult {
+    let j = 1e-5;
+    let profile = Phases::rest_to_rest(j);
+    let mut limits = line_limits(j);
+    if let Some(c) = &mut limits.cartesian {
+        c.jerk = Some(vec![1e-7, 1.0, 1.0]);
+    }
+    let times = sample_times(profile.duration(), DEFAULT_SAMPLE_RATE)?;
+    let report = check(&profile.table(&times)?, &LineRobot, &limits, &defaults());
+    assert!(!report.feasible);
+    let v = report.worst_violation().ok_or("no violation")?;
+    assert_eq!((v.kind, v.column.as_str()), (ViolationKind::Limit, "xddd"));
+    assert!((v.severity - 10.0).abs() < 1e-9, "{v:?}");
+    Ok(())
+}
+
 /// A wrong jerk sample raises that joint's jerk ratio, and nothing else: the consistency bounds
 /// use the jerk limit, so a 1 % velocity error elsewhere on the same joint is still found.
 #[test]
