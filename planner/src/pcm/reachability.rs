@@ -12,8 +12,26 @@
 //! 2. **Controllable sets**, backward: `K_N = {0}` (the path ends at rest); `K_k` is the set
 //!    of `x_k` from which some admissible `u_k` reaches `K_{k+1}`: two programs per knot
 //!    (largest and smallest `x`) with the extra row `lo_{k+1} ≤ x + 2Δ_k u ≤ hi_{k+1}`.
+//!    Each set is then **cut where its states stop paying** ([`set_top`]): the greedy pass
+//!    of step 3 is optimal because a higher `x_k` never reaches a lower `x_{k+1}` — true in
+//!    continuous time, not always on the knots. The best landing from `x_k`,
+//!    `y(x_k) = max x_k + 2Δ_k u_k`, is concave in `x_k` (the admissible `(x, u)` are
+//!    convex); where an acceleration row's coupling term `y_ss x` outgrows `y_s u` over an
+//!    interval (`|y_ss / y_s| > 1/(2Δ_k)`: few knots on a curved path, a path turning back
+//!    with `y_s ≈ 0`), `y` falls again towards the top of `K_k`, down to the state whose
+//!    only admissible `u_k` stops at knot `k + 1`. A pass riding those tops stops at a knot,
+//!    and stops for good at the last ones (`x_{N−1} = x_N = 0`: an interval at rest, an
+//!    endless motion). So `K_k` ends at the largest `x_k` whose landing is the best of the
+//!    set's: on the set cut there `y` is nondecreasing, the pass's `x_k` bounds every other
+//!    motion's from above knot by knot (by induction), its duration is the least, and it
+//!    never comes to rest before the end (`y > 0` on the whole set, by concavity, for limits
+//!    that admit `x = u = 0`). Where every row has `2Δ_k y_ss / y_s ≤ 1`, `y` rises up to the
+//!    top and nothing is cut (no program needed); else up to three more programs decide it.
 //! 3. **Forward pass**: from `x_0 = 0`, the largest admissible `u_k` that stays in
-//!    `K_{k+1}` (a program in `u` alone, `x` fixed), then `x_{k+1} = x_k + 2Δ_k u_k`.
+//!    `K_{k+1}` (a program in `u` alone, `x` fixed), then `x_{k+1} = x_k + 2Δ_k u_k`. At a
+//!    set's end that program can come out empty by rounding alone (the top of `K_k` is a
+//!    vertex where one `u` is admissible, found by a 2-D program at another scale): then the
+//!    largest admissible `x ≤ x_k` and its `u` are taken, within 1e-5 of `x_k`.
 //! 4. **Duration** `Σ 2Δ_k / (√x_k + √x_{k+1})`, exact for constant `u` per interval.
 //!
 //! Limits hold at the knots only, so the duration is a discretised bound: [`plan`] reports its
@@ -24,7 +42,7 @@
 use thiserror::Error;
 
 use super::rows::{KnotRows, LinearRow, RowSource};
-use super::solver::{KnotLp, KnotSolver, SolverError};
+use super::solver::{KnotLp, KnotOptimum, KnotSolver, SolverError};
 
 /// The cap on `x = ṡ²` where no velocity row bounds it; a maximum velocity curve that reaches
 /// it is [`ReachError::Unbounded`].
@@ -187,13 +205,116 @@ pub fn controllable_sets(
             objective: [1.0, 0.0],
         };
         let s = rows[k].s;
-        let top = solve(solver, &lp, s)?.ok_or(ReachError::Uncontrollable { s })?;
+        let mut top = solve(solver, &lp, s)?.ok_or(ReachError::Uncontrollable { s })?;
         lp.objective = [-1.0, 0.0];
         let bottom = solve(solver, &lp, s)?.ok_or(ReachError::Uncontrollable { s })?;
-        let hi = top.x.clamp(0.0, max_velocity[k]);
+        if top.x < BOX_SHARE * max_velocity[k] {
+            // The box is far larger than the set (at a cusp of the path, where y_s ≈ 0 lets
+            // the maximum velocity curve soar): its vertex is found to the rounding of the
+            // box. Once more in a box of the set's size, to the set's own.
+            let x_hi = (2.0 * top.x + BOX_SHARE * max_velocity[k]).min(max_velocity[k]);
+            lp.x_range = (0.0, x_hi);
+            lp.u_range = u_box(x_hi, hi, delta);
+            lp.objective = [1.0, 0.0];
+            if let Some(again) = solve(solver, &lp, s)? {
+                top = again;
+            }
+        }
+        let hi = set_top(&mut lp, top, max_velocity[k], [lo, hi], delta, solver)?;
         sets[k] = [bottom.x.clamp(0.0, hi), hi];
     }
     Ok(sets)
+}
+
+/// A set whose top is below this share of its box (the maximum velocity curve) is solved
+/// again in a box of its own size ([`controllable_sets`]).
+const BOX_SHARE: f64 = 1e-6;
+
+/// How far below `x_k` (relative) the forward pass takes the largest admissible state when
+/// the program at `x_k` came out empty by rounding. The set's top is a vertex its program
+/// finds to the rounding of its box, which can be [`BOX_SHARE`]⁻¹ times the set (and whose
+/// lines can be near parallel at a cusp of the path: there 1e-7 of the top was seen).
+const ROUNDING_DROP: f64 = 1e-5;
+
+/// Relative tolerance of [`set_top`] on landings (the sets' ends come from programs solved to
+/// rounding, [`FEASIBILITY_TOL`](super::solver::FEASIBILITY_TOL), relative to scales that can
+/// be far larger than the landing).
+const LANDING_TOL: f64 = 1e-9;
+
+/// The top of `K_k` cut where its states stop paying (step 2 of the module docs): the
+/// largest `x` of the set (`vertex`, the optimum of its program, `x` at most `max_velocity`)
+/// when the best landing from it is the best of all; else the largest `x` whose landing is.
+///
+/// `lp` is the set's program at knot `k` (its rows, the next knot's row with the set
+/// `[lo, hi]` of knot `k + 1`, its box); its objective and `x` range are changed.
+fn set_top(
+    lp: &mut KnotLp<'_>,
+    vertex: KnotOptimum,
+    max_velocity: f64,
+    [lo, hi]: [f64; 2],
+    delta: f64,
+    solver: &mut dyn KnotSolver,
+) -> Result<f64, ReachError> {
+    let s = lp.rows.s;
+    let top = vertex.x.clamp(0.0, max_velocity);
+    // The best landing is `min(x + 2Δ U_r(x), hi)` over the rows' upper bounds `U_r` on `u`,
+    // of slope `−b/a`: nondecreasing in `x` — nothing to cut — when `2Δ b/a ≤ 1` for every
+    // row (the usual case; no program needed). A cone `‖a u + b x‖ ≤ l` whose `b` is
+    // parallel to `a` (a straight path: `b = 0`) bounds `u` along a line of slope
+    // `−(a·b)/|a|²`; another's bound on `u` falls ever faster near its top.
+    let steady = |a: f64, b: f64| a == 0.0 || 2.0 * delta * b / a <= 1.0;
+    let cone_steady = |c: &super::rows::ConeRow| {
+        let dot = |p: &[f64; 3], q: &[f64; 3]| p[0] * q[0] + p[1] * q[1] + p[2] * q[2];
+        let (aa, ab, bb) = (dot(&c.a, &c.a), dot(&c.a, &c.b), dot(&c.b, &c.b));
+        aa == 0.0 || (aa * bb - ab * ab <= 1e-12 * aa * bb && steady(aa, ab))
+    };
+    if lp.rows.linear.iter().all(|r| steady(r.a, r.b)) && lp.rows.cones.iter().all(cone_steady) {
+        return Ok(top);
+    }
+    let tol = LANDING_TOL * hi.max(top).max(f64::MIN_POSITIVE);
+    if vertex.x + 2.0 * delta * vertex.u >= hi - tol {
+        // The top's own vertex lands at the top of the next set (the usual case).
+        return Ok(top);
+    }
+    // The best landing from the top: the largest u there (x fixed), or where that program is
+    // empty by rounding (the top is a vertex), the vertex's own.
+    let x_range = lp.x_range;
+    lp.x_range = (top, top);
+    lp.objective = [0.0, 1.0];
+    let from_top = solve(solver, lp, s)?.map_or(vertex.x + 2.0 * delta * vertex.u, |o| {
+        top + 2.0 * delta * o.u
+    });
+    lp.x_range = x_range;
+    if from_top >= hi - tol {
+        // It lands at the top of the next set: no state lands higher.
+        return Ok(top);
+    }
+    // The best landing of all.
+    lp.objective = [1.0, 2.0 * delta];
+    let Some(best) = solve(solver, lp, s)? else {
+        return Ok(top);
+    };
+    let best_landing = best.x + 2.0 * delta * best.u;
+    if from_top >= best_landing - tol {
+        return Ok(top);
+    }
+    // The largest x that still lands there.
+    let extra = [LinearRow {
+        a: 2.0 * delta,
+        b: 1.0,
+        lo: (best_landing - tol).max(lo),
+        hi,
+        source: RowSource::NextKnot,
+    }];
+    let cut = KnotLp {
+        rows: lp.rows,
+        extra: &extra,
+        x_range: lp.x_range,
+        u_range: lp.u_range,
+        objective: [1.0, 0.0],
+    };
+    let x = solve(solver, &cut, s)?.map_or(best.x, |o| o.x.max(best.x));
+    Ok(x.clamp(0.0, top))
 }
 
 /// Step 3: the forward pass from rest (see the module docs): `(x, u)`.
@@ -226,7 +347,7 @@ pub fn forward_pass(
             hi,
             source: RowSource::NextKnot,
         }];
-        let lp = KnotLp {
+        let mut lp = KnotLp {
             rows: &rows[k],
             extra: &extra,
             x_range: (xk, xk),
@@ -234,9 +355,25 @@ pub fn forward_pass(
             objective: [0.0, 1.0],
         };
         let s = rows[k].s;
-        let best = solve(solver, &lp, s)?.ok_or(ReachError::Uncontrollable { s })?;
+        let (xk, uk) = match solve(solver, &lp, s)? {
+            Some(best) => (xk, best.u),
+            None => {
+                // Empty by rounding at the set's end: the largest admissible x below, if it
+                // is x_k to rounding (of the set's program, whose box can be far larger).
+                lp.x_range = (sets[k][0].min(xk), xk);
+                lp.objective = [1.0, 0.0];
+                match solve(solver, &lp, s)? {
+                    Some(o) if o.x >= xk * (1.0 - ROUNDING_DROP) => (o.x.min(xk), o.u),
+                    _ => return Err(ReachError::Uncontrollable { s }),
+                }
+            }
+        };
+        if xk < x[k] && k > 0 {
+            x[k] = xk;
+            u[k - 1] = (xk - x[k - 1]) / (2.0 * (rows[k].s - rows[k - 1].s));
+        }
         // Rounding of the sets' ends: land inside the next set.
-        let next = (xk + 2.0 * delta * best.u).clamp(lo, hi);
+        let next = (xk + 2.0 * delta * uk).clamp(lo, hi);
         u[k] = (next - xk) / (2.0 * delta);
         x[k + 1] = next;
     }
