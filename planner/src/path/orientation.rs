@@ -187,6 +187,89 @@ impl Orientation {
         }
     }
 
+    /// Where the orientation comes closest to gimbal lock (pitch = ±90°, where roll and yaw
+    /// rates have no bound): `(s, cos(pitch))` at the `s ∈ [0, 1]` of the smallest
+    /// `cos(pitch)`, in closed form, between any knots.
+    ///
+    /// A geodesic `R(φ) = R₀·Rot(n, φ)`, `φ = sθ`, has (Rodrigues)
+    /// `R₂₀(φ) = −sin(pitch) = A + B sin φ + C (1 − cos φ)` with `r` the last row of `R₀`,
+    /// `A = r_x`, `B = r·(n × e_x)`, `C = n_x (r·n) − r_x`: its extremes are at `φ = 0`, `θ`
+    /// and where `(sin φ, cos φ) ∝ ±(B, −C)`; `cos(pitch) = √(M₀₀² + M₁₀²)` is evaluated at
+    /// each from the quaternion (no cancellation next to the lock). The angles interpolated
+    /// as given have `|cos(pitch(s))|` smallest at an end or where the pitch crosses ±90°.
+    pub fn closest_to_gimbal_lock(&self) -> (f64, f64) {
+        match self.motion {
+            Motion::Linear { start, delta } => {
+                let pitch = |s: f64| start[1] + s * delta[1];
+                let mut best = [0.0, 1.0]
+                    .map(|s| (s, pitch(s).cos().abs()))
+                    .into_iter()
+                    .fold((0.0, f64::INFINITY), |b, c| if c.1 < b.1 { c } else { b });
+                if delta[1] != 0.0 {
+                    // The first crossing of ±90° inside [0, 1].
+                    let half = std::f64::consts::FRAC_PI_2;
+                    let (a, b) = (pitch(0.0), pitch(1.0));
+                    let k = ((a.min(b) - half) / std::f64::consts::PI).ceil();
+                    let crossing = half + k * std::f64::consts::PI;
+                    if crossing <= a.max(b) {
+                        let s = ((crossing - start[1]) / delta[1]).clamp(0.0, 1.0);
+                        best = (s, pitch(s).cos().abs());
+                    }
+                }
+                best
+            }
+            Motion::Geodesic {
+                start, axis, angle, ..
+            } => {
+                let [w, x, y, z] = start;
+                let r = [
+                    2.0 * (x * z - w * y),
+                    2.0 * (y * z + w * x),
+                    1.0 - 2.0 * (x * x + y * y),
+                ];
+                let [nx, ny, nz] = axis;
+                let b = r[1] * nz - r[2] * ny;
+                let c = nx * (r[0] * nx + r[1] * ny + r[2] * nz) - r[0];
+                let tau = std::f64::consts::TAU;
+                let peak = b.atan2(-c).rem_euclid(tau);
+                let cos_pitch = |phi: f64| {
+                    let (sn, cs) = (0.5 * phi).sin_cos();
+                    let q = quaternion_product(
+                        start.map(Jet::constant),
+                        [cs, sn * nx, sn * ny, sn * nz].map(Jet::constant),
+                    )
+                    .map(|j| j.value());
+                    let [w, x, y, z] = q;
+                    let size = w * w + x * x + y * y + z * z;
+                    let m00 = w * w + x * x - y * y - z * z;
+                    let m10 = 2.0 * (x * y + w * z);
+                    m00.hypot(m10) / size
+                };
+                let mut candidates = vec![0.0, angle];
+                for phi in [peak, (peak + std::f64::consts::PI).rem_euclid(tau)] {
+                    if (b != 0.0 || c != 0.0) && phi <= angle {
+                        candidates.push(phi);
+                    }
+                }
+                candidates
+                    .into_iter()
+                    .map(|phi| {
+                        let s = if angle > 0.0 { phi / angle } else { 0.0 };
+                        (s, cos_pitch(phi))
+                    })
+                    .fold((0.0, f64::INFINITY), |b, c| if c.1 < b.1 { c } else { b })
+            }
+        }
+    }
+
+    /// The `s` where the orientation passes through gimbal lock (`cos(pitch) < 1e-9`, as
+    /// [`Orientation::eval`] takes it), anywhere in `[0, 1]`, or `None`
+    /// ([`Orientation::closest_to_gimbal_lock`]).
+    pub fn gimbal_lock(&self) -> Option<f64> {
+        let (s, cos_pitch) = self.closest_to_gimbal_lock();
+        (cos_pitch.is_nan() || cos_pitch < GIMBAL).then_some(s)
+    }
+
     /// Roll, pitch, yaw and derivatives at `s`. At gimbal lock (geodesic only) the
     /// derivatives are NaN.
     pub fn eval(&self, s: f64, out: &mut OrientationPoint) {

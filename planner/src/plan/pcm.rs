@@ -8,9 +8,9 @@ use super::ms;
 use super::options::{PlanOptions, Stage};
 use super::task::locate;
 use crate::Kinematics;
-use crate::ik::{GridError, IkSettings, IkTarget, JointGrid};
+use crate::ik::{GridError, IkSettings, IkTarget, JointGrid, PathIkError};
 use crate::io::job::Job;
-use crate::path::{AnyPath, TaskPath, TaskPathPoint};
+use crate::path::{AnyPath, Orientation, TaskPath, TaskPathPoint};
 use crate::pcm::solver::AutoSolver;
 use crate::pcm::{
     AccelerationLimited, BoundsError, CONSTANT_BOUNDS, ConstantBounds, Constraints, DEFAULT_KNOTS,
@@ -181,6 +181,17 @@ fn pcm_rows_timed<K: Kinematics + ?Sized>(
     let path = job
         .task_path(robot.task())
         .map_err(|e| PlanError::new(PlanErrorKind::Invalid, e.to_string()).at_key("path"))?;
+    // An orientation through pitch ±90° has unbounded roll and yaw rates there, wherever the
+    // knots fall: found in closed form along the whole path, before any inverse kinematics.
+    if let Some(s) = path.orientation().and_then(Orientation::gimbal_lock) {
+        let mut p = TaskPathPoint::new(path.kind());
+        path.eval(s, &mut p);
+        let e = GridError::Path {
+            error: PathIkError::TaskRates { s },
+            target: p.value().to_vec(),
+        };
+        return Err(grid_error(&path, &e));
+    }
     let knots = job.pcm.knots.unwrap_or(DEFAULT_KNOTS);
     let started = Instant::now();
     let mut first = TaskPathPoint::new(robot.task());
