@@ -61,6 +61,34 @@ pub const SINGULAR_CONDITION: f64 = 1e-9;
 /// Instants added on each side of a peak by [`JointGrid::peak_ratios`].
 pub const PEAK_REFINEMENT: usize = 15;
 
+/// A pose whose Jacobian has a smallest singular value below this share of its largest is
+/// *near* a singular pose: [`JointGrid::along`] keeps where the curve passes one
+/// ([`JointGrid::near_singular`]), for a note.
+pub const NEAR_SINGULAR: f64 = 1e-4;
+
+/// The golden-section search of [`JointGrid::singular_dips`] stops when its bracket is this
+/// share of the two knot intervals it starts from (the parameter of a pose the curve passes
+/// through is then known to about 1e-12 of the curve's range, where the condition, linear in
+/// the distance to it, is far below [`SINGULAR_CONDITION`])...
+const DIP_TOLERANCE: f64 = 1e-11;
+
+/// ...or after this many steps.
+const DIP_ITERATIONS: usize = 64;
+
+/// A point of a curve where the Jacobian's conditioning is least (locally), between knots
+/// or at one ([`JointGrid::singular_dips`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConditionDip {
+    /// The curve parameter.
+    pub u: f64,
+    /// The Jacobian's smallest singular value there.
+    pub sigma_min: f64,
+    /// Its ratio to the largest.
+    pub condition: f64,
+    /// The task target there.
+    pub target: Vec<f64>,
+}
+
 /// A curve in task space: the task vector and its first three derivatives with respect to the
 /// curve's parameter `u`.
 pub trait TaskCurve {
@@ -103,6 +131,26 @@ pub enum GridError {
         /// The task target there (empty where none was evaluated).
         target: Vec<f64>,
     },
+    /// The curve passes through a singular pose at `u`, between knots or at one: the
+    /// Jacobian's smallest singular value there is below [`SINGULAR_CONDITION`] of its
+    /// largest ([`JointGrid::singular_dips`]), where the joint path's derivatives are not
+    /// determined by the curve (or have no bound).
+    #[error(
+        "at u = {u} (tool target {}): the curve passes through a singular pose there (the Jacobian's smallest singular value is {}, {} of its largest, below {SINGULAR_CONDITION:e}: the joint path's derivatives are not determined by the path there; keep the path off it)",
+        fmt_target(.target),
+        fmt_small(*.sigma_min),
+        fmt_small(*.condition)
+    )]
+    SingularPose {
+        /// The curve parameter.
+        u: f64,
+        /// The smallest singular value of the Jacobian there.
+        sigma_min: f64,
+        /// Its ratio to the largest.
+        condition: f64,
+        /// The task target there.
+        target: Vec<f64>,
+    },
     /// Continuation would leave its branch at `u`.
     #[error(
         "at u = {u} (tool target {}): the inverse kinematics would flip to another branch (joint {} jumps by {jump:.3e} more than q_u carries it over {step:.2e})",
@@ -123,6 +171,15 @@ pub enum GridError {
     },
 }
 
+/// A small positive number for messages: `1.234e-7`, or `0`.
+pub(crate) fn fmt_small(v: f64) -> String {
+    if v == 0.0 {
+        "0".to_string()
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
 /// `[x, y, z, …]` with four decimals, for messages.
 fn fmt_target(v: &[f64]) -> String {
     let parts: Vec<String> = v.iter().map(|x| format!("{x:.4}")).collect();
@@ -140,7 +197,7 @@ impl GridError {
                     | PathIkError::TaskRates { s },
                 ..
             } => *s,
-            GridError::BranchFlip { u, .. } => *u,
+            GridError::BranchFlip { u, .. } | GridError::SingularPose { u, .. } => *u,
             GridError::Path { .. } => 0.0,
         }
     }
@@ -162,6 +219,12 @@ pub struct JointGrid {
     du: f64,
     joints: Vec<JointPathPoint>,
     task: Vec<TaskPathPoint>,
+    /// Per knot, the squared-condition measure of its Jacobian (a lower bound of
+    /// `(σ_min/σ_max)²`, or that itself; see [`GridSolver::regularity_bound`]).
+    regularity: Vec<f64>,
+    /// Where the curve passes near a singular pose ([`NEAR_SINGULAR`]), by
+    /// [`JointGrid::along`].
+    near_singular: Vec<ConditionDip>,
 }
 
 /// The solver state of one grid solve: IK and derivative scratch, the task point.
@@ -171,6 +234,10 @@ pub(crate) struct GridSolver<'k, K: Kinematics + ?Sized> {
     derivatives: DerivativeScratch,
     point: TaskPathPoint,
     accept: f64,
+    /// The squared-condition measure of the last knot solve ([`GridSolver::solve_knot`]):
+    /// the bound of [`GridSolver::regularity_bound`] where it is computed, else
+    /// `(σ_min/σ_max)²`.
+    regularity: f64,
 }
 
 impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
@@ -187,6 +254,7 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
             derivatives,
             point: TaskPathPoint::new(kin.task()),
             accept,
+            regularity: f64::NAN,
         }
     }
 
@@ -230,12 +298,23 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
     /// `(σ_min/σ_max)² = λ₁/λₘ ≥ det G / (tr G)^m`. `false` means "compute it"
     /// ([`GridSolver::condition`]); the SVD per knot was 4 % of planning a 200-waypoint circle
     /// (`benches/plan.rs`), this bound decides nearly every knot alone.
-    fn surely_regular(&self) -> bool {
+    fn surely_regular(bound: Option<f64>) -> bool {
+        bound.is_some_and(|b| b.is_finite() && b >= 100.0 * SINGULAR_CONDITION * SINGULAR_CONDITION)
+    }
+
+    /// The bound `det G / (tr G)^m ≤ (σ_min/σ_max)²` of [`GridSolver::surely_regular`] for the
+    /// Jacobian of the last solve (`None` where it is not computed: more than six task
+    /// coordinates, or fewer free joints than task coordinates, where it is 0).
+    fn regularity_bound(&self) -> Option<f64> {
         let n = self.kin.dof();
         let jac = self.derivatives.last_jacobian();
         let m = jac.len() / n.max(1);
         if m == 0 || m > 6 || jac.len() != m * n {
-            return false;
+            return None;
+        }
+        let free = self.ik.fixed_joints().iter().filter(|f| !**f).count();
+        if free < m {
+            return None;
         }
         let mut g = [[0.0f64; 6]; 6];
         let mut trace = 0.0;
@@ -256,7 +335,7 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
                 }
             });
             if g[pivot][col] == 0.0 {
-                return false;
+                return Some(0.0);
             }
             if pivot != col {
                 g.swap(pivot, col);
@@ -273,12 +352,17 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
             }
         }
         // A margin of 100 on the squared bound covers the rounding of G and its elimination.
-        let bound = det / trace.powi(i32::try_from(m).unwrap_or(i32::MAX));
-        bound.is_finite() && bound >= 100.0 * SINGULAR_CONDITION * SINGULAR_CONDITION
+        Some(det / trace.powi(i32::try_from(m).unwrap_or(i32::MAX)))
     }
 
     /// The smallest over the largest singular value of the Jacobian of the last solve.
     fn condition(&self) -> f64 {
+        self.singular_values().1
+    }
+
+    /// The smallest singular value of the Jacobian of the last solve and its ratio to the
+    /// largest ([`GridSolver::condition`]).
+    fn singular_values(&self) -> (f64, f64) {
         let n = self.kin.dof();
         let jac = self.derivatives.last_jacobian();
         let m = jac.len() / n;
@@ -292,7 +376,102 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
         } else {
             lo
         };
-        if hi > 0.0 { lo / hi } else { 0.0 }
+        (lo, if hi > 0.0 { lo / hi } else { 0.0 })
+    }
+
+    /// The Jacobian's smallest singular value and condition at `u` of `curve`, solved from the
+    /// Taylor prediction of the knot `from`; `None` where inverse kinematics fails there.
+    fn conditioning_at<C: TaskCurve + ?Sized>(
+        &mut self,
+        curve: &C,
+        u: f64,
+        from: &JointPathPoint,
+    ) -> Option<ConditionDip> {
+        let h = u - from.s;
+        let seed: Vec<f64> = (0..from.q.len())
+            .map(|j| {
+                from.q[j] + h * (from.qs[j] + 0.5 * h * (from.qss[j] + h * from.qsss[j] / 3.0))
+            })
+            .collect();
+        let mut out = JointPathPoint::new(from.q.len());
+        out.s = u;
+        match self.solve(curve, u, &seed, &mut out) {
+            // A derivative that cannot be followed comes after the Jacobian's evaluation.
+            Ok(()) | Err(PathIkError::Singular { .. }) => {}
+            Err(_) => return None,
+        }
+        let (sigma_min, condition) = self.singular_values();
+        Some(ConditionDip {
+            u,
+            sigma_min,
+            condition: if condition.is_nan() { 0.0 } else { condition },
+            target: self.point.value().to_vec(),
+        })
+    }
+
+    /// The least conditioned pose of `curve` on `[lo, hi]` (see [`JointGrid::singular_dips`]):
+    /// golden-section search of the Jacobian's condition, each point solved from the knot of
+    /// `knots` nearest to it; `start` is a point already known (the knot the search is
+    /// around), kept when nothing beats it.
+    fn least_conditioned<C: TaskCurve + ?Sized>(
+        &mut self,
+        curve: &C,
+        knots: &[JointPathPoint],
+        (lo, hi): (f64, f64),
+        start: Option<ConditionDip>,
+    ) -> Option<ConditionDip> {
+        let nearest = |u: f64| {
+            let k = knots.partition_point(|p| p.s < u);
+            match (k.checked_sub(1).map(|i| &knots[i]), knots.get(k)) {
+                (Some(a), Some(b)) => {
+                    if u - a.s <= b.s - u {
+                        a
+                    } else {
+                        b
+                    }
+                }
+                (Some(a), None) => a,
+                (None, Some(b)) => b,
+                (None, None) => unreachable!("a grid has at least one knot"),
+            }
+        };
+        let mut best = start;
+        let mut eval = |this: &mut Self, u: f64| -> f64 {
+            let Some(d) = this.conditioning_at(curve, u, nearest(u)) else {
+                return f64::INFINITY;
+            };
+            let c = d.condition;
+            if best.as_ref().is_none_or(|b| c < b.condition) {
+                best = Some(d);
+            }
+            c
+        };
+        let ratio = 0.5 * (5.0f64.sqrt() - 1.0);
+        let (mut a, mut b) = (lo, hi);
+        let tol = DIP_TOLERANCE * (hi - lo).abs().max(f64::MIN_POSITIVE);
+        let mut c = b - ratio * (b - a);
+        let mut d = a + ratio * (b - a);
+        let mut fc = eval(self, c);
+        let mut fd = eval(self, d);
+        for _ in 0..DIP_ITERATIONS {
+            if b - a <= tol {
+                break;
+            }
+            if fc < fd {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - ratio * (b - a);
+                fc = eval(self, c);
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + ratio * (b - a);
+                fd = eval(self, d);
+            }
+        }
+        best
     }
 
     /// [`GridSolver::solve`] at a knot of a grid: also refuses a singular pose (see
@@ -304,11 +483,15 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
         seed: &[f64],
         out: &mut JointPathPoint,
     ) -> Result<(), PathIkError> {
+        self.regularity = f64::NAN;
         self.solve(curve, u, seed, out)?;
-        if self.surely_regular() {
+        let bound = self.regularity_bound();
+        if Self::surely_regular(bound) {
+            self.regularity = bound.unwrap_or(f64::NAN);
             return Ok(());
         }
         let condition = self.condition();
+        self.regularity = bound.unwrap_or(condition * condition);
         if condition.is_nan() || condition < SINGULAR_CONDITION {
             return Err(PathIkError::Singular {
                 s: u,
@@ -397,6 +580,41 @@ impl<'k, K: Kinematics + ?Sized> GridSolver<'k, K> {
     }
 }
 
+/// [`JointGrid::singular_dips`] searches a dip whose predicted least condition comes within
+/// this factor of the threshold (the prediction is a model).
+const DIP_MARGIN: f64 = 10.0;
+
+/// The least value over the two knot intervals around knot `k` of the parabola through the
+/// measure `r` at `k` and its neighbours (at an end, through the three end knots, over the end
+/// interval), at most `r[k]` ([`JointGrid::singular_dips`]).
+fn predicted_least(r: &[f64], k: usize) -> f64 {
+    let last = r.len() - 1;
+    if last < 2 {
+        return r.iter().copied().fold(r[k], f64::min);
+    }
+    // The middle knot of the three and the range of t (in knot intervals from it).
+    let (mid, range) = if k == 0 {
+        (1, (-1.0, 0.0))
+    } else if k == last {
+        (last - 1, (0.0, 1.0))
+    } else {
+        (k, (-1.0, 1.0))
+    };
+    let (r0, r1, r2) = (r[mid - 1], r[mid], r[mid + 1]);
+    let a = 0.5 * (r2 + r0) - r1;
+    let b = 0.5 * (r2 - r0);
+    let at = |t: f64| r1 + t * (b + a * t);
+    let mut least = at(range.0).min(at(range.1));
+    if a > 0.0 {
+        least = least.min(at((-b / (2.0 * a)).clamp(range.0, range.1)));
+    }
+    if least.is_nan() {
+        r[k]
+    } else {
+        least.min(r[k])
+    }
+}
+
 /// Intervals probed past a branch flip for a target out of reach ([`GridSolver::root_cause`]).
 const LOOK_AHEAD: usize = 64;
 
@@ -472,13 +690,54 @@ impl JointGrid {
         settings: IkSettings,
     ) -> Result<JointGrid, GridError> {
         let accept = settings.task_tolerance;
-        JointGrid::along_accepting(kin, curve, range, intervals, start, fixed, settings, accept)
+        let mut solver = GridSolver::new(kin, settings, accept, fixed);
+        let grid = JointGrid::solve(
+            kin,
+            curve,
+            range,
+            intervals,
+            start,
+            fixed,
+            settings,
+            &mut solver,
+            true,
+        )?;
+        grid.decide_singular(&mut solver, curve)
     }
 
     /// [`JointGrid::along`], polishing with `settings` but accepting a solve whose rounding
-    /// stops it short of their tolerance if it meets `accept`.
+    /// stops it short of their tolerance if it meets `accept`; singular poses are decided at
+    /// the knots only (a motion in time, whose path [`JointGrid::along`] decided).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn along_accepting<K: Kinematics + ?Sized, C: TaskCurve + ?Sized>(
+        kin: &K,
+        curve: &C,
+        range: (f64, f64),
+        intervals: usize,
+        start: &[f64],
+        fixed: &[bool],
+        settings: IkSettings,
+        accept: f64,
+    ) -> Result<JointGrid, GridError> {
+        let mut solver = GridSolver::new(kin, settings, accept, fixed);
+        JointGrid::solve(
+            kin,
+            curve,
+            range,
+            intervals,
+            start,
+            fixed,
+            settings,
+            &mut solver,
+            false,
+        )
+    }
+
+    /// The continuation of [`JointGrid::along_accepting`]; with `refine`, a knot refused as
+    /// singular is reported as the least conditioned pose around it
+    /// ([`GridError::SingularPose`]).
+    #[allow(clippy::too_many_arguments)]
+    fn solve<K: Kinematics + ?Sized, C: TaskCurve + ?Sized>(
         kin: &K,
         curve: &C,
         (u0, u1): (f64, f64),
@@ -486,7 +745,8 @@ impl JointGrid {
         start: &[f64],
         fixed: &[bool],
         settings: IkSettings,
-        accept: f64,
+        solver: &mut GridSolver<'_, K>,
+        refine: bool,
     ) -> Result<JointGrid, GridError> {
         let n = kin.dof();
         if curve.task() != kin.task() {
@@ -511,22 +771,34 @@ impl JointGrid {
             .map_err(|error| GridError::bare(PathIkError::Ik { s: u0, error }))?;
         let intervals = intervals.max(1);
         let du = (u1 - u0) / intervals as f64;
-        let mut solver = GridSolver::new(kin, settings, accept, fixed);
         let mut first = JointPathPoint::new(n);
-        solver
-            .solve_knot(curve, u0, start, &mut first)
-            .map_err(|error| GridError::Path {
-                error,
-                target: solver.point().value().to_vec(),
-            })?;
+        if let Err(error) = solver.solve_knot(curve, u0, start, &mut first) {
+            let target = solver.point().value().to_vec();
+            return Err(match error {
+                // The curve starts at a singular pose: the Jacobian there names it.
+                PathIkError::Singular { .. } if refine => {
+                    let (sigma_min, condition) = solver.singular_values();
+                    GridError::SingularPose {
+                        u: u0,
+                        sigma_min,
+                        condition,
+                        target,
+                    }
+                }
+                error => GridError::Path { error, target },
+            });
+        }
         let mut grid = JointGrid {
             u0,
             du,
             joints: Vec::with_capacity(intervals + 1),
             task: Vec::with_capacity(intervals + 1),
+            regularity: Vec::with_capacity(intervals + 1),
+            near_singular: Vec::new(),
         };
         grid.task.push(*solver.point());
         grid.joints.push(first);
+        grid.regularity.push(solver.regularity);
         for k in 1..=intervals {
             let u = if k == intervals {
                 u1
@@ -534,13 +806,152 @@ impl JointGrid {
                 u0 + k as f64 * du
             };
             let next = match grid.joints.last() {
-                Some(last) => solver.advance(curve, last, u, BRANCH_DEPTH)?,
+                Some(last) => solver.advance(curve, last, u, BRANCH_DEPTH),
                 None => unreachable!("the first knot was pushed above"),
+            };
+            let next = match next {
+                Ok(next) => next,
+                Err(
+                    e @ GridError::Path {
+                        error: PathIkError::Singular { .. },
+                        ..
+                    },
+                ) if refine => {
+                    // Refused at (or just before) a knot: the least conditioned pose of the
+                    // curve around it, as between knots.
+                    let at = e.parameter();
+                    let bracket = ((at - du).max(u0.min(u1)), (at + du).min(u0.max(u1)));
+                    return Err(solver
+                        .least_conditioned(curve, &grid.joints, bracket, None)
+                        .map_or(e, |d| GridError::SingularPose {
+                            u: d.u,
+                            sigma_min: d.sigma_min,
+                            condition: d.condition,
+                            target: d.target,
+                        }));
+                }
+                Err(e) => return Err(e),
             };
             grid.task.push(*solver.point());
             grid.joints.push(next);
+            grid.regularity.push(solver.regularity);
         }
         Ok(grid)
+    }
+
+    /// Decide the singular poses of the curve between the knots ([`JointGrid::singular_dips`]):
+    /// a pose below [`SINGULAR_CONDITION`] refuses the curve, those below [`NEAR_SINGULAR`]
+    /// are kept in [`JointGrid::near_singular`].
+    fn decide_singular<K: Kinematics + ?Sized, C: TaskCurve + ?Sized>(
+        mut self,
+        solver: &mut GridSolver<'_, K>,
+        curve: &C,
+    ) -> Result<JointGrid, GridError> {
+        let dips = self.dips(solver, curve, NEAR_SINGULAR);
+        if let Some(d) = dips
+            .iter()
+            .filter(|d| d.condition < SINGULAR_CONDITION)
+            .min_by(|a, b| a.condition.total_cmp(&b.condition))
+        {
+            return Err(GridError::SingularPose {
+                u: d.u,
+                sigma_min: d.sigma_min,
+                condition: d.condition,
+                target: d.target.clone(),
+            });
+        }
+        self.near_singular = dips;
+        Ok(self)
+    }
+
+    /// Where the curve passes near a singular pose (the Jacobian's condition below
+    /// [`NEAR_SINGULAR`]), anywhere between the knots, as [`JointGrid::along`] found it.
+    pub fn near_singular(&self) -> &[ConditionDip] {
+        &self.near_singular
+    }
+
+    /// The least conditioned poses of the curve, between knots, whose condition (smallest
+    /// over largest singular value of the Jacobian, held joints left out) is below `below`.
+    ///
+    /// The method: every knot's Jacobian already has a measure `r` of its squared condition
+    /// (the bound `det G / (tr G)^m` of the singularity test, or the condition squared);
+    /// at each knot where `r` is least locally, `r` — smooth, about quadratic where the
+    /// condition is linear in the distance to a singular pose the curve crosses, as it is
+    /// for a curve through one — is fitted by the parabola through that knot and its
+    /// neighbours, whose least value over the two intervals predicts the condition's least
+    /// value there (scaled by the knot's own condition). Where that prediction (or the knot
+    /// itself) comes within ten times `below`, a golden-section search of the condition over
+    /// the two intervals finds the least conditioned pose (inverse kinematics at each point
+    /// from the nearest knot), to about 1e-11 of the bracket. The decision therefore does not
+    /// depend on where the knots fall: a curve through a singular pose is found between knots
+    /// as at one. `curve`, `fixed` and `settings` are those the grid was solved with.
+    pub fn singular_dips<K: Kinematics + ?Sized, C: TaskCurve + ?Sized>(
+        &self,
+        kin: &K,
+        curve: &C,
+        fixed: &[bool],
+        settings: IkSettings,
+        below: f64,
+    ) -> Vec<ConditionDip> {
+        if IkSolver::new(kin, settings).is_err() || fixed.len() != kin.dof() {
+            return Vec::new();
+        }
+        let mut solver = GridSolver::new(kin, settings, settings.task_tolerance, fixed);
+        self.dips(&mut solver, curve, below)
+    }
+
+    fn dips<K: Kinematics + ?Sized, C: TaskCurve + ?Sized>(
+        &self,
+        solver: &mut GridSolver<'_, K>,
+        curve: &C,
+        below: f64,
+    ) -> Vec<ConditionDip> {
+        let r = &self.regularity;
+        let last = r.len().saturating_sub(1);
+        let mut found: Vec<ConditionDip> = Vec::new();
+        if r.len() != self.joints.len() || r.is_empty() {
+            return found;
+        }
+        for k in 0..=last {
+            // A knot where the measure is least locally (the first of a plateau).
+            let below_before = k == 0 || r[k] < r[k - 1];
+            let not_above_after = k == last || r[k] <= r[k + 1];
+            if !(below_before && not_above_after) {
+                continue;
+            }
+            let predicted = predicted_least(r, k);
+            if predicted.sqrt() >= DIP_MARGIN * below {
+                // r bounds the squared condition from below: nothing near.
+                continue;
+            }
+            let knot = &self.joints[k];
+            let Some(at_knot) = solver.conditioning_at(curve, knot.s, knot) else {
+                continue;
+            };
+            let share = if r[k] > 0.0 {
+                (predicted.max(0.0) / r[k]).min(1.0).sqrt()
+            } else {
+                0.0
+            };
+            if at_knot.condition * share >= DIP_MARGIN * below {
+                continue;
+            }
+            let lo = self.joints[k.saturating_sub(1)].s;
+            let hi = self.joints[(k + 1).min(last)].s;
+            let Some(dip) = solver.least_conditioned(
+                curve,
+                &self.joints,
+                (lo.min(hi), lo.max(hi)),
+                Some(at_knot),
+            ) else {
+                continue;
+            };
+            if dip.condition < below && !found.iter().any(|d| d.u == dip.u) {
+                found.push(dip);
+            }
+        }
+        found.sort_by(|a, b| a.u.total_cmp(&b.u));
+        found
     }
 
     /// Number of knots.

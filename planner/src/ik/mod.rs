@@ -61,8 +61,10 @@ pub use derivatives::{
     solve_along,
 };
 pub use error::{IkError, IkFailure};
-pub(crate) use grid::GridSolver;
-pub use grid::{BRANCH_DEPTH, GridError, JointGrid, SINGULAR_CONDITION, TaskCurve};
+pub use grid::{
+    BRANCH_DEPTH, ConditionDip, GridError, JointGrid, NEAR_SINGULAR, SINGULAR_CONDITION, TaskCurve,
+};
+pub(crate) use grid::{GridSolver, fmt_small};
 pub use settings::IkSettings;
 pub use solver::{IkSolution, IkSolver, IkStats};
 pub use target::{IkTarget, rotation_to_rpy, rpy_to_rotation};

@@ -734,6 +734,7 @@ fn is_gimbal_lock(e: &LswbError) -> bool {
 fn grid_kind(e: &GridError) -> PlanErrorKind {
     match e {
         GridError::BranchFlip { .. } => PlanErrorKind::BranchFlip,
+        GridError::SingularPose { .. } => PlanErrorKind::Singular,
         GridError::Path {
             error: PathIkError::Singular { .. } | PathIkError::TaskRates { .. },
             ..

@@ -8,7 +8,7 @@ use super::ms;
 use super::options::{PlanOptions, Stage};
 use super::task::locate;
 use crate::Kinematics;
-use crate::ik::{GridError, IkSettings, IkTarget, JointGrid, PathIkError};
+use crate::ik::{GridError, IkSettings, IkTarget, JointGrid, PathIkError, fmt_small};
 use crate::io::job::Job;
 use crate::path::{AnyPath, Orientation, TaskPath, TaskPathPoint};
 use crate::pcm::solver::AutoSolver;
@@ -198,7 +198,7 @@ fn pcm_rows_timed<K: Kinematics + ?Sized>(
     path.eval(0.0, &mut first);
     let target = IkTarget::from_task_value(robot.task(), first.value())
         .map_err(|e| PlanError::new(PlanErrorKind::Invalid, e.to_string()).at_key("path"))?;
-    let ((grid, fixed), notes) = super::on_a_branch(
+    let ((grid, fixed), mut notes) = super::on_a_branch(
         job,
         robot,
         (&target, "the path's start"),
@@ -217,6 +217,18 @@ fn pcm_rows_timed<K: Kinematics + ?Sized>(
             .map_err(|e| grid_error(&path, &e))
         },
     )?;
+    // Decided along the whole path, between knots as at them (`JointGrid::along`).
+    notes.extend(grid.near_singular().iter().map(|d| {
+        format!(
+            "the path passes near a singular pose at s = {:.6} (tool point {} m): the \
+             Jacobian's smallest singular value is {} there, {} of its largest (the joint \
+             speeds grow as its inverse)",
+            d.u,
+            point_at(&path, d.u),
+            fmt_small(d.sigma_min),
+            fmt_small(d.condition)
+        )
+    }));
     timings.grid = ms(started);
     let t = Instant::now();
     let limits = job.limits(robot);
