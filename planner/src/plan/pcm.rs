@@ -8,9 +8,9 @@ use super::ms;
 use super::options::{PlanOptions, Stage};
 use super::task::locate;
 use crate::Kinematics;
-use crate::ik::{GridError, IkSettings, IkTarget, JointGrid};
+use crate::ik::{GridError, IkSettings, IkTarget, JointGrid, PathIkError, fmt_small};
 use crate::io::job::Job;
-use crate::path::{AnyPath, TaskPath, TaskPathPoint};
+use crate::path::{AnyPath, Orientation, TaskPath, TaskPathPoint};
 use crate::pcm::solver::AutoSolver;
 use crate::pcm::{
     AccelerationLimited, BoundsError, CONSTANT_BOUNDS, ConstantBounds, Constraints, DEFAULT_KNOTS,
@@ -206,13 +206,24 @@ fn pcm_rows_timed<K: Kinematics + ?Sized>(
     let path = job
         .task_path(robot.task())
         .map_err(|e| PlanError::new(PlanErrorKind::Invalid, e.to_string()).at_key("path"))?;
+    // An orientation through pitch ±90° has unbounded roll and yaw rates there, wherever the
+    // knots fall: found in closed form along the whole path, before any inverse kinematics.
+    if let Some(s) = path.orientation().and_then(Orientation::gimbal_lock) {
+        let mut p = TaskPathPoint::new(path.kind());
+        path.eval(s, &mut p);
+        let e = GridError::Path {
+            error: PathIkError::TaskRates { s },
+            target: p.value().to_vec(),
+        };
+        return Err(grid_error(&path, &e));
+    }
     let knots = job.pcm.knots.unwrap_or(DEFAULT_KNOTS);
     let started = Instant::now();
     let mut first = TaskPathPoint::new(robot.task());
     path.eval(0.0, &mut first);
     let target = IkTarget::from_task_value(robot.task(), first.value())
         .map_err(|e| PlanError::new(PlanErrorKind::Invalid, e.to_string()).at_key("path"))?;
-    let ((grid, fixed), notes) = super::on_a_branch(
+    let ((grid, fixed), mut notes) = super::on_a_branch(
         job,
         robot,
         (&target, "the path's start"),
@@ -231,6 +242,18 @@ fn pcm_rows_timed<K: Kinematics + ?Sized>(
             .map_err(|e| grid_error(&path, &e))
         },
     )?;
+    // Decided along the whole path, between knots as at them (`JointGrid::along`).
+    notes.extend(grid.near_singular().iter().map(|d| {
+        format!(
+            "the path passes near a singular pose at s = {:.6} (tool point {} m): the \
+             Jacobian's smallest singular value is {} there, {} of its largest (the joint \
+             speeds grow as its inverse)",
+            d.u,
+            point_at(&path, d.u),
+            fmt_small(d.sigma_min),
+            fmt_small(d.condition)
+        )
+    }));
     timings.grid = ms(started);
     let t = Instant::now();
     let limits = job.limits(robot);
