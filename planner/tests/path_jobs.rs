@@ -377,8 +377,9 @@ fn a_line_too_short_for_its_limits_names_the_cause() -> TestResult {
         &dir,
         "line-fast",
         "scorbot.toml",
-        "planner = \"pcm\"\n[limits.cartesian]\nvelocity = 100.0\nacceleration = 1e6\n\
-         jerk = 1e9\n[limits.joint]\nvelocity = 1e6\nacceleration = 1e9\njerk = 1e12\n\
+        // 8 kHz: its joint ramps of 1 ms need samples at 4 kHz or faster (the check's rule).
+        "planner = \"pcm\"\nsample_rate = 8000.0\n[limits.cartesian]\nvelocity = 100.0\n\
+         acceleration = 1e6\njerk = 1e9\n[limits.joint]\nvelocity = 1e6\nacceleration = 1e9\njerk = 1e12\n\
          [path]\nshape = \"line\"\nstart = [0.4, -0.1, 0.3]\nend = [0.4, -0.09999, 0.3]\n",
     )?;
     let e = plan_failure(&path)?;
