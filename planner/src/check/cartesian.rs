@@ -165,6 +165,14 @@ impl<'k, K: Kinematics + ?Sized> TaskEval<'k, K> {
         let count = rows.len() / width;
         self.block.resize(count * m, [0.0; 4]);
         let (robot, dof, rates) = (self.robot, self.dof, self.rates);
+        if !rates {
+            // The forward kinematics alone (about 0.5 µs a row on the UR5) is not worth handing
+            // the rows to other cores: on two cores that was slower than this loop.
+            for (row, out) in rows.chunks(width).zip(self.block.chunks_mut(m)) {
+                Self::row(robot, dof, rates, &mut self.scratch, row, out);
+            }
+            return;
+        }
         rows.par_chunks(width * ROWS_PER_WORKER)
             .zip(self.block.par_chunks_mut(m * ROWS_PER_WORKER))
             .for_each_init(
@@ -255,6 +263,11 @@ impl<'k, K: Kinematics + ?Sized> Task<'k, K> {
     /// Whether the rows need the robot at all (a task column to compare, or a limit).
     pub(super) fn needed(&self) -> bool {
         self.columns > 0 || self.eval.rates
+    }
+
+    /// Whether some Cartesian limit needs the task rates.
+    pub(super) fn checks_rates(&self) -> bool {
+        self.eval.rates
     }
 
     /// The evaluation of the rows' task quantities.

@@ -231,7 +231,7 @@ impl<'k, K: Kinematics + ?Sized> Checker<'k, K> {
         {
             task.eval_mut().one(row);
         }
-        self.push_evaluated(row, 0, true);
+        self.push_evaluated(row, 0, true, true);
     }
 
     /// Check the next samples: `rows` holds whole rows back to back, each as in
@@ -246,10 +246,10 @@ impl<'k, K: Kinematics + ?Sized> Checker<'k, K> {
             task.eval_mut().block(full, width);
         }
         for (r, row) in full.chunks(width).enumerate() {
-            self.push_evaluated(row, r, true);
+            self.push_evaluated(row, r, true, true);
         }
         if !rest.is_empty() {
-            self.push_evaluated(rest, 0, true);
+            self.push_evaluated(rest, 0, true, true);
         }
     }
 
@@ -268,17 +268,48 @@ impl<'k, K: Kinematics + ?Sized> Checker<'k, K> {
         }
         let (full, rest) = rows.split_at(whole);
         for (r, row) in full.chunks(width).enumerate() {
-            self.push_evaluated(row, r, false);
+            self.push_evaluated(row, r, false, true);
         }
         if !rest.is_empty() {
-            self.push_evaluated(rest, 0, true);
+            self.push_evaluated(rest, 0, true, true);
         }
+    }
+
+    /// [`push_rows`](Checker::push_rows) of rows whose task columns are the forward kinematics
+    /// ([`Kinematics::evaluate`]) of their joint columns by this checker's robot, computed by
+    /// the caller (the planner's verification samples them together with the joints, on every
+    /// core): they are not evaluated or compared again. The task rates, where Cartesian limits
+    /// need them, are evaluated as in [`push_rows`](Checker::push_rows).
+    pub fn push_rows_with_kinematics(&mut self, rows: &[f64]) {
+        let width = self.width;
+        let whole = rows.len() / width * width;
+        let (full, rest) = rows.split_at(whole);
+        let evaluated = match &mut self.task {
+            Some(task) if task.checks_rates() => {
+                task.eval_mut().block(full, width);
+                true
+            }
+            _ => false,
+        };
+        for (r, row) in full.chunks(width).enumerate() {
+            self.push_evaluated(row, r, false, evaluated);
+        }
+        if !rest.is_empty() {
+            self.push_evaluated(rest, 0, false, false);
+        }
+    }
+
+    /// Whether the checks need the task rates of the rows (some Cartesian limit): then the
+    /// rows' task quantities are evaluated whichever way they are pushed.
+    pub fn checks_task_rates(&self) -> bool {
+        self.task.as_ref().is_some_and(|t| t.checks_rates())
     }
 
     /// [`push`](Checker::push) of a row whose task quantities are row `r` of the task
     /// evaluation's last block; `compare`: its task columns are to be compared with the
-    /// forward kinematics (they were not filled from it).
-    fn push_evaluated(&mut self, row: &[f64], r: usize, compare: bool) {
+    /// forward kinematics (they were not filled from it); `evaluated`: the task evaluation holds
+    /// the row (else the task checks are skipped: only for rows neither compared nor rated).
+    fn push_evaluated(&mut self, row: &[f64], r: usize, compare: bool, evaluated: bool) {
         let k = self.rows;
         self.rows += 1;
         if !self.structure.layout(k, row, &mut self.viol) {
@@ -298,7 +329,9 @@ impl<'k, K: Kinematics + ?Sized> Checker<'k, K> {
         if !finite {
             return;
         }
-        if let Some(task) = &mut self.task {
+        if let Some(task) = &mut self.task
+            && evaluated
+        {
             task.check(k, row, r, compare, &mut self.viol);
         }
         self.window.push(k, row);

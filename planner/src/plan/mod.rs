@@ -78,8 +78,24 @@ use task::{Prepared, locate, prepare, waypoint_key};
 pub struct Timings {
     /// Building the trajectory (step 2).
     pub planning_ms: f64,
-    /// Evaluating and checking it (step 3).
+    /// Evaluating and checking it (step 3): the sum of the two below and of the copies between
+    /// them.
     pub verifying_ms: f64,
+    /// Of the verification, evaluating the trajectory's joint states (and, where no Cartesian
+    /// limit needs the task rates, the forward kinematics) at its rows, on every core.
+    pub sampling_ms: f64,
+    /// Of the verification, the checker: the task quantities through the kinematics, the
+    /// limits and the consistency of the columns.
+    pub checking_ms: f64,
+}
+
+impl Timings {
+    /// Count one verification of `verifying` ms.
+    fn add_verification(&mut self, verifying: f64, verified: &verify::Verified) {
+        self.verifying_ms += verifying;
+        self.sampling_ms += verified.sampling_ms;
+        self.checking_ms += verified.check_ms;
+    }
 }
 
 fn ms(since: Instant) -> f64 {
@@ -245,13 +261,13 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
         },
     );
     pace::check_sample_count(job, &motion, robot, &limits)?;
-    let mut verifying_ms = 0.0;
+    let mut timings = Timings::default();
     let mut verified;
     let mut refits = 0;
     loop {
         let verifying = Instant::now();
         verified = verify::verify(&motion, robot, job.sample_rate, &limits, options)?;
-        verifying_ms += verifying.elapsed().as_secs_f64() * 1e3;
+        timings.add_verification(ms(verifying), &verified);
         // A fitted Cartesian motion found over a limit by the verification: slow the pieces
         // concerned further and verify again (module `lswb::fit`, step 5).
         let fitted = fit.is_some() || matches!(motion, Motion::CartesianPtp(_));
@@ -326,7 +342,7 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
         compute_ms: started.elapsed().as_secs_f64() * 1e3,
         timings: Timings {
             planning_ms,
-            verifying_ms,
+            ..timings
         },
         report: verified.report,
         sample_count: verified.grid_len,
@@ -442,7 +458,7 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
         },
     );
     pace::check_sample_count(job, &planned.trajectory, robot, &limits)?;
-    let mut verifying_ms = 0.0;
+    let mut timings = Timings::default();
     let mut rounds = 0;
     let verified = loop {
         if options.cancelled() {
@@ -459,7 +475,7 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
             &limits,
             options,
         )?;
-        verifying_ms += ms(t);
+        timings.add_verification(ms(t), &verified);
         planned.report.timings.sampling += verified.sampling_ms;
         planned.report.timings.check += verified.check_ms;
         if verified.report.feasible || rounds >= MAX_SLOWINGS {
@@ -503,7 +519,7 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
         compute_ms: ms(started),
         timings: Timings {
             planning_ms,
-            verifying_ms,
+            ..timings
         },
         report: verified.report,
         sample_count: verified.grid_len,

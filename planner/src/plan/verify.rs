@@ -21,7 +21,7 @@ use crate::Kinematics;
 use crate::check::{CheckReport, Checker};
 use crate::io::csv::task_column_names;
 use crate::limits::Limits;
-use crate::trajectory::{SampleGrid, Samples, Trajectory, sample_joints_at};
+use crate::trajectory::{SampleGrid, Samples, Trajectory, sample_at, sample_joints_at};
 
 use super::error::{PlanError, PlanErrorKind};
 use super::options::{PlanOptions, Stage};
@@ -35,6 +35,11 @@ pub const SHORTEST_PHASE: f64 = 1e-6;
 
 /// Rows evaluated and checked together.
 const ROWS_PER_BLOCK: usize = 1 << 15;
+
+/// Rows handed to the checker at a time: its buffers (the rows, their task quantities) stay
+/// small and in cache. Handing it a whole block at once cost 700 page faults more, 1.5 ms of
+/// the 5 ms verification of `ur5-joint-ptp.toml` (`perf stat`, fresh process).
+const ROWS_PER_CHECK: usize = 1024;
 
 /// What the verification found.
 #[derive(Debug)]
@@ -162,19 +167,35 @@ where
         }
         let times: Vec<f64> = block.iter().map(|r| r.t).collect();
         let t = Instant::now();
-        let mut samples = sample_joints_at(traj, robot, times).map_err(sampling)?;
+        // Where no Cartesian limit needs the task rates, the forward kinematics is sampled
+        // with the joints (on every core, while their values are at hand); else the checker
+        // writes the task columns from the rates it evaluates anyway.
+        let with_kinematics = !checker.checks_task_rates();
+        let mut samples = if with_kinematics {
+            sample_at(traj, robot, times)
+        } else {
+            sample_joints_at(traj, robot, times)
+        }
+        .map_err(sampling)?;
         sampling_ms += t.elapsed().as_secs_f64() * 1e3;
         let t = Instant::now();
-        flat.clear();
-        for k in 0..samples.len() {
-            samples.row_into(k, &mut row);
-            flat.extend_from_slice(&row);
-        }
-        // The task positions are the checker's forward kinematics of the joint columns.
-        checker.fill_and_push_rows(&mut flat);
-        let width = row.len();
-        for (k, r) in flat.chunks(width).enumerate() {
-            samples.x_mut(k).copy_from_slice(&r[width - task.dim()..]);
+        for start in (0..samples.len()).step_by(ROWS_PER_CHECK) {
+            let end = (start + ROWS_PER_CHECK).min(samples.len());
+            flat.clear();
+            for k in start..end {
+                samples.row_into(k, &mut row);
+                flat.extend_from_slice(&row);
+            }
+            if with_kinematics {
+                checker.push_rows_with_kinematics(&flat);
+            } else {
+                // The task positions are the checker's, from the joint columns.
+                checker.fill_and_push_rows(&mut flat);
+                let width = row.len();
+                for (k, r) in (start..end).zip(flat.chunks(width)) {
+                    samples.x_mut(k).copy_from_slice(&r[width - task.dim()..]);
+                }
+            }
         }
         check_ms += t.elapsed().as_secs_f64() * 1e3;
         if let Some(kept) = &mut kept {
