@@ -182,3 +182,23 @@ fn a_rate_the_check_cannot_judge_is_refused_before_planning() -> TestResult {
     assert!(p.report.feasible, "{}", p.report);
     Ok(())
 }
+
+/// The other end: a rate at which the motion does not fit a plan (1e300 Hz, and 1e8 Hz:
+/// 1.59e8 samples of the bundled line) is the rate's fault, not a limit's, while the motion
+/// fits at a rate the check accepts: refused at `sample_rate`, with the rates that work and
+/// numbers a reader can take in (`1e300`, not three hundred digits).
+#[test]
+fn a_rate_too_fast_to_sample_is_refused_at_sample_rate() -> TestResult {
+    let (mut job, robot) = Job::load(&robots().join("jobs/straight-line.toml"))?;
+    for rate in [1e300, 1e8] {
+        job.sample_rate = rate;
+        let e = plan(&job, &robot, &PlanOptions::default())
+            .err()
+            .ok_or("planned")?;
+        assert_eq!(e.key, "sample_rate", "{e}");
+        let text = e.to_string();
+        assert!(text.contains("Hz or slower (and at 40 Hz or faster"), "{text}");
+        assert!(text.len() < 400 && !text.contains("00000000000"), "{text}");
+    }
+    Ok(())
+}

@@ -13,6 +13,7 @@ use super::rounding::{EPS, TASK_ROUNDING};
 use super::violations::{Found, Violations};
 use crate::io::csv::task_column_names;
 use crate::limits::{CartesianLimits, cartesian_axis};
+use crate::numeric::Num;
 use crate::{Kinematics, TaskDerivatives, TaskRates};
 
 /// Rows whose task quantities are evaluated by one worker of [`TaskEval::block`].
@@ -333,9 +334,10 @@ impl<'k, K: Kinematics + ?Sized> Task<'k, K> {
                         severity: diff.abs() / allowed,
                     },
                     || {
+                        let (t, given, fk) = (Num(t), Num(given), Num(fk));
+                        let (off, allowed) = (Num(diff.abs()), Num(allowed));
                         format!(
-                            "sample {k} (t = {t} s): {name} = {given}, but the forward kinematics of the joint columns gives {fk} (off by {}, tolerance {allowed})",
-                            diff.abs()
+                            "sample {k} (t = {t} s): {name} = {given}, but the forward kinematics of the joint columns gives {fk} (off by {off}, tolerance {allowed})"
                         )
                     },
                 );
@@ -398,6 +400,7 @@ fn report_unbounded(k: usize, t: f64, name: &str, d: &[f64; 3], viol: &mut Viola
             severity: f64::INFINITY,
         },
         || {
+            let t = Num(t);
             format!(
                 "sample {k} (t = {t} s): the rates of {name} are not finite there (the orientation is at pitch = ±90°, where roll and yaw have no bounded rate: gimbal lock)"
             )

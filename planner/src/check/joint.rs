@@ -9,6 +9,7 @@ use super::rounding::{jitter, rounding};
 use super::violations::{Found, Violations};
 use super::window::Window;
 use crate::limits::JointLimits;
+use crate::numeric::Num;
 
 /// √3 / 54: the sound bound of the position residual is this times `J·h³`.
 const POSITION_KERNEL: f64 = 0.032_075_014_954_979_22;
@@ -165,6 +166,7 @@ impl Joint {
                     severity: 1.0 + out / (hi - lo).abs().max(f64::MIN_POSITIVE),
                 },
                 || {
+                    let (t, v, lo, hi) = (Num(t), Num(v), Num(lo), Num(hi));
                     format!(
                         "sample {k} (t = {t} s): {name} = {v} is outside its range [{lo}, {hi}]"
                     )
@@ -462,6 +464,8 @@ impl Joint {
             },
             || {
                 let Miss { value, limit, residual, .. } = m;
+                let (value, limit, residual) = (Num(value), Num(limit), Num(residual));
+                let (time, ta, tb, jerk) = (Num(time), Num(ta), Num(tb), Num(jerk));
                 if sound {
                     format!(
                         "sample {index} (t = {time} s): {checked} does not integrate {from} on either interval next to it ({ta} s to {tb} s): residual {residual}, mismatch {value} > tolerance {limit}; no motion with |jerk| <= {jerk} fits"
@@ -493,6 +497,8 @@ impl Joint {
             },
             || {
                 let Miss { value, limit, residual, .. } = m;
+                let (value, limit, residual) = (Num(value), Num(limit), Num(residual));
+                let (ta, tb, jerk) = (Num(ta), Num(tb), Num(jerk));
                 format!(
                     "samples {ia} to {ib} (t = {ta} s to {tb} s): {checked} does not integrate {from}: residual {residual}, mismatch {value} > tolerance {limit}; no motion with |jerk| <= {jerk} fits"
                 )

@@ -5,6 +5,7 @@ use super::peak::valid_limit;
 use super::report::ViolationKind;
 use super::violations::{Found, Violations};
 use crate::limits::{Limits, cartesian_axis};
+use crate::numeric::Num;
 
 /// Fewest samples a table needs: the task jerk is a third difference (four positions).
 pub const MIN_SAMPLES: usize = 4;
@@ -144,7 +145,10 @@ impl Structure {
                         limit: 0.0,
                         severity: f64::INFINITY,
                     },
-                    || format!("sample {k} (t = {time} s): {name} = {v} is not a finite number"),
+                    || {
+                        let time = Num(time);
+                        format!("sample {k} (t = {time} s): {name} = {v} is not a finite number")
+                    },
                 );
             }
         }
@@ -166,7 +170,10 @@ impl Structure {
                         limit: a,
                         severity: f64::INFINITY,
                     },
-                    || format!("sample {k}: t = {t} s does not increase (previous {a} s)"),
+                    || {
+                        let (t, a) = (Num(t), Num(a));
+                        format!("sample {k}: t = {t} s does not increase (previous {a} s)")
+                    },
                 );
                 false
             }
@@ -196,6 +203,7 @@ impl Structure {
                 severity: h / allowed,
             },
             || {
+                let (ta, tb, h, allowed) = (Num(ta), Num(tb), Num(h), Num(allowed));
                 format!(
                     "samples {a} and {b} (t = {ta} s and {tb} s) are {h} s apart, more than a quarter of the shortest acceleration ramp ({} s, acceleration / jerk of {}): a whole jerk phase could pass between them unseen; the longest interval allowed is {allowed} s",
                     ramp.time, ramp.quantity

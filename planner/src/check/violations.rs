@@ -3,6 +3,7 @@
 
 use super::CheckOptions;
 use super::report::{Peak, Violation, ViolationKind};
+use crate::numeric::Num;
 
 /// One instance of a broken rule, before it joins its group.
 #[derive(Debug, Clone, Copy)]
@@ -95,6 +96,7 @@ impl Violations {
                 severity: *ratio,
             },
             || {
+                let (time, value, limit, ratio) = (Num(*time), Num(*value), Num(*limit), Num(*ratio));
                 format!(
                     "sample {index} (t = {time} s): {what} {column} = {value} exceeds the limit {limit} (ratio {ratio})"
                 )

@@ -3,5 +3,8 @@
 //! [`TaskDerivatives`](crate::TaskDerivatives), the jets [`Jet`](trajgen_kinematics::Jet)).
 
 pub(crate) mod cubic;
+pub(crate) mod display;
 pub(crate) mod poly;
 pub(crate) mod roots;
+
+pub(crate) use display::Num;

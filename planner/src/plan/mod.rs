@@ -67,6 +67,7 @@ use crate::lswb::{
     CartesianFit, CartesianLswb, JointFit, JointLswb, LswbError, LswbOptions, LswbWaypoint,
     PieceKind,
 };
+use crate::numeric::Num;
 use crate::ptp::{CartesianPtp, CartesianPtpError, CartesianWaypoint, JointPath, PtpLimits};
 use crate::trajectory::{IkTrajectory, MotionError, SampleGrid, Samples, Trajectory};
 use crate::{Kinematics, TaskKind};
@@ -369,14 +370,16 @@ fn sample_rate_judgeable<K: Kinematics + ?Sized>(job: &Job, robot: &K) -> Result
         return Err(PlanError::new(
             PlanErrorKind::Invalid,
             format!(
-                "{rate} Hz puts the samples {} s apart, more than the check of a sampled motion \
-                 accepts: {longest} s, a quarter of the shortest acceleration ramp ({} s, \
+                "{} Hz puts the samples {} s apart, more than the check of a sampled motion \
+                 accepts: {} s, a quarter of the shortest acceleration ramp ({} s, \
                  acceleration / jerk of {}), so that no jerk phase passes between two samples \
                  unseen; sample at {} Hz or faster",
-                1.0 / rate,
-                ramp.time,
+                Num(rate),
+                Num(1.0 / rate),
+                Num(longest),
+                Num(ramp.time),
                 ramp.quantity,
-                (1.0 / longest).ceil()
+                Num((1.0 / longest).ceil())
             ),
         )
         .at_key("sample_rate"));

@@ -13,8 +13,10 @@
 
 use super::error::{PlanError, PlanErrorKind};
 use crate::Kinematics;
+use crate::check::shortest_ramp;
 use crate::io::job::Job;
 use crate::limits::{Limits, cartesian_axis};
+use crate::numeric::Num;
 use crate::trajectory::{
     MAX_SAMPLES, SampleError, SampleGrid, Trajectory, sample_at, task_derivatives,
 };
@@ -72,9 +74,36 @@ where
         _ => return Ok(()),
     };
     let head = format!(
-        "the motion takes {duration:.6e} s under its limits: at sample_rate = {rate} Hz that is \
-         {samples:.3e} samples, more than the {MAX_SAMPLES} a plan holds"
+        "the motion takes {} s under its limits: at sample_rate = {} Hz that is {} samples, \
+         more than the {MAX_SAMPLES} a plan holds",
+        Num(duration),
+        Num(rate),
+        Num(samples as f64)
     );
+    // The slowest rate the check accepts (a quarter of the shortest ramp between samples):
+    // where the motion fits the plan at some rate from it up, the rate asked is the cause.
+    let names = crate::io::csv::task_column_names(robot.task());
+    let slowest =
+        shortest_ramp(robot.dof(), names, limits).map_or(0.0, |r| 1.0 / r.longest_interval());
+    let fastest = MAX_SAMPLES.saturating_sub(2) as f64 / duration;
+    if slowest <= fastest {
+        return Err(PlanError::new(
+            PlanErrorKind::Sampling,
+            format!(
+                "{head}: sample at {} Hz or slower{}",
+                Num(fastest.floor()),
+                if slowest > 0.0 {
+                    format!(
+                        " (and at {} Hz or faster, for the check)",
+                        Num(slowest.ceil())
+                    )
+                } else {
+                    String::new()
+                }
+            ),
+        )
+        .at_key("sample_rate"));
+    }
     let error = match pace(motion, robot, limits) {
         Some(r) => {
             let order = ORDERS[r.order];
@@ -99,9 +128,9 @@ where
             PlanError::new(
                 PlanErrorKind::Sampling,
                 format!(
-                    "{head}; it runs at the {order} limit of {what}, {:e}{source}, {:.0} % of \
-                     the time: raise that limit (or lower sample_rate)",
-                    r.limit,
+                    "{head}; it runs at the {order} limit of {what}, {}{source}, {:.0} % of \
+                     the time: raise that limit",
+                    Num(r.limit),
                     100.0 * r.instants as f64 / PACE_INSTANTS as f64
                 ),
             )
