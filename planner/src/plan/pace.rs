@@ -78,7 +78,7 @@ where
          more than the {MAX_SAMPLES} a plan holds",
         Num(duration),
         Num(rate),
-        Num(samples as f64)
+        Num(samples)
     );
     // The slowest rate the check accepts (a quarter of the shortest ramp between samples):
     // where the motion fits the plan at some rate from it up, the rate asked is the cause.
