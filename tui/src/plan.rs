@@ -43,7 +43,7 @@ struct Summary<'a> {
     acceleration_limited_refinement: Option<Refinement>,
     /// A `pcm` job: the method, knots and stage times.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pcm: Option<PcmSummary>,
+    pcm: Option<PcmSummary<'a>>,
 }
 
 /// The acceleration-limited bound on `2N` knot intervals.
@@ -59,11 +59,15 @@ struct Refinement {
 
 /// `"pcm"` of `plan --json`.
 #[derive(Debug, Serialize)]
-struct PcmSummary {
+struct PcmSummary<'a> {
     method: &'static str,
     knots: usize,
-    /// The constant bounds on ṡ, |s̈|, |s⃛| of the motion.
-    bounds: [f64; 3],
+    /// The constant bounds on ṡ, |s̈|, |s⃛| of the motion (method `constant-bounds` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bounds: Option<[f64; 3]>,
+    /// The optimiser's iterations and their motion times (method `optimal` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    optimal: Option<&'a trajgen::pcm::OptimalSummary>,
     /// The time factor the check between knots slowed the motion by.
     slowed: f64,
     timings_ms: trajgen::pcm::PcmTimings,
@@ -237,7 +241,12 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
         pcm: result.pcm.as_ref().map(|p| PcmSummary {
             method: p.method,
             knots: p.knots,
-            bounds: [p.bounds.velocity, p.bounds.acceleration, p.bounds.jerk],
+            bounds: (p.method == trajgen::pcm::CONSTANT_BOUNDS).then_some([
+                p.bounds.velocity,
+                p.bounds.acceleration,
+                p.bounds.jerk,
+            ]),
+            optimal: p.optimal.as_ref(),
             slowed: p.slowed,
             timings_ms: p.timings,
         }),
@@ -258,17 +267,21 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
             }
         );
         if let Some(p) = &result.pcm {
+            let how = match &p.optimal {
+                Some(o) => format!("{} convex programs", o.iterations),
+                None => format!(
+                    "ṡ ≤ {:.6}, |s̈| ≤ {:.6}, |s⃛| ≤ {:.6}",
+                    p.bounds.velocity, p.bounds.acceleration, p.bounds.jerk
+                ),
+            };
             t.push_str(&format!(
                 "\nacceleration-limited bound {:.6} s on {} knot intervals ({:.6} s on {}); \
-                 motion by {} (ṡ ≤ {:.6}, |s̈| ≤ {:.6}, |s⃛| ≤ {:.6})",
+                 motion by {} ({how})",
                 p.acceleration_limited.duration,
                 p.knots,
                 p.refined_duration,
                 2 * p.knots,
                 p.method,
-                p.bounds.velocity,
-                p.bounds.acceleration,
-                p.bounds.jerk
             ));
         }
         for n in summary.notes {

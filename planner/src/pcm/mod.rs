@@ -24,12 +24,14 @@
 
 pub mod constant_bounds;
 pub mod constraint;
+pub mod optimal;
 pub mod reachability;
 pub mod rows;
 pub mod solver;
 
 pub use constant_bounds::{BoundsError, ConstantBounds, constant_bounds};
 pub use constraint::{Constraint, Constraints, Knot};
+pub use optimal::{OPTIMAL, Optimal, OptimalError, OptimalSettings, optimal};
 pub use reachability::{AccelerationLimited, ReachError, acceleration_limited};
 pub use rows::{ConeRow, JerkConeRow, JerkRow, KnotRows, LinearRow, RowSource};
 
@@ -50,16 +52,29 @@ pub struct PcmTimings {
     pub bound: f64,
     /// The jerk-limited motion, its joint trajectory, and any slowing after a check (step 5).
     pub motion: f64,
+    /// Of `motion`, the optimiser of method `"optimal"`.
+    pub optimiser: f64,
     /// Evaluating the trajectory on the verification rows.
     pub sampling: f64,
     /// Checking them.
     pub check: f64,
 }
 
+/// What the jerk-limited optimiser of method `"optimal"` did ([`optimal()`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct OptimalSummary {
+    /// Convex programs solved.
+    pub iterations: usize,
+    /// The motion time of each program (its objective), s.
+    pub objectives: Vec<f64>,
+    /// The duration of the optimised motion before any slowing, s.
+    pub duration: f64,
+}
+
 /// What the path-constrained planner found, beside the motion itself.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PcmReport {
-    /// The jerk-limited method ([`CONSTANT_BOUNDS`]).
+    /// The jerk-limited method that made the motion ([`OPTIMAL`] or [`CONSTANT_BOUNDS`]).
     pub method: &'static str,
     /// Knot intervals `N`.
     pub knots: usize,
@@ -67,8 +82,12 @@ pub struct PcmReport {
     pub acceleration_limited: AccelerationLimited,
     /// Its duration on `2N` intervals, s.
     pub refined_duration: f64,
-    /// The constant bounds of the motion (after any slowing).
+    /// The constant-bounds motion (after any slowing, when it is the motion): computed for
+    /// every method, as the preview of the interactive session and the fallback of
+    /// [`OPTIMAL`].
     pub bounds: ConstantBounds,
+    /// The optimiser's figures when [`OPTIMAL`] made the motion.
+    pub optimal: Option<OptimalSummary>,
     /// The time factor the check between knots slowed the motion by (1: not slowed).
     pub slowed: f64,
     /// Wall time per stage.

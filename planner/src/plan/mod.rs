@@ -54,7 +54,7 @@ pub use error::{PlanError, PlanErrorKind};
 pub use events::EventTime;
 pub use motion::{Motion, MotionScratch};
 pub use options::{PlanOptions, Progress, ProgressFn, Stage};
-pub use pcm::{PcmRows, PcmTrajectory, pcm_rows};
+pub use pcm::{PcmLaw, PcmRows, PcmTrajectory, graded_rows, pcm_rows};
 pub use preview::{Preview, PreviewFn};
 pub use start::BRANCH_SEEDS;
 pub use verify::{MIN_ROWS, SHORTEST_PHASE};
@@ -418,9 +418,9 @@ const MAX_SLOWINGS: usize = 8;
 
 /// The time factor that brings every limit violation of `report` within its limit: a
 /// violation of ratio `r` in derivative order `d` needs `r^(1/d)` (a time factor `λ` scales
-/// the order-`d` derivatives of a path motion by `λ^-d`), with a margin of 1e-3; `None` when
+/// the order-`d` derivatives of a path motion by `λ^-d`), with a margin `margin`; `None` when
 /// there is no limit violation to fix that way.
-fn slowing_factor(report: &CheckReport) -> Option<f64> {
+fn slowing_factor(report: &CheckReport, margin: f64) -> Option<f64> {
     let lambda = report
         .violations
         .iter()
@@ -432,7 +432,7 @@ fn slowing_factor(report: &CheckReport) -> Option<f64> {
         .fold(None, |best: Option<f64>, l| {
             Some(best.map_or(l, |b| b.max(l)))
         })?;
-    Some(lambda * (1.0 + 1e-3))
+    Some(lambda * (1.0 + margin))
 }
 
 /// A `pcm` job (module `pcm`): the motion, verified, slowed until the check between the knots
@@ -484,7 +484,14 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
         if verified.report.feasible || rounds >= MAX_SLOWINGS {
             break verified;
         }
-        let Some(lambda) = slowing_factor(&verified.report) else {
+        // A law through knots slows by exact time scaling (every ratio of order n falls by
+        // λⁿ): a margin for rounding alone. The constant bounds are slowed with a margin of
+        // 1e-3, as they always were.
+        let margin = match planned.trajectory.motion().law() {
+            pcm::PcmLaw::Knots(_) => 1e-6,
+            pcm::PcmLaw::Profile(_) => 1e-3,
+        };
+        let Some(lambda) = slowing_factor(&verified.report, margin) else {
             break verified;
         };
         let t = Instant::now();
@@ -502,7 +509,7 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
     }
     let duration = planned.trajectory.duration();
     let bound = planned.report.acceleration_limited.duration;
-    if duration > 2.0 * bound {
+    if planned.report.method == crate::pcm::CONSTANT_BOUNDS && duration > 2.0 * bound {
         notes.push(format!(
             "the constant-bounds motion takes {duration:.6} s against the acceleration-limited \
              bound {bound:.6} s: its speed bound is set where the path is hardest, by {} at \

@@ -10,22 +10,66 @@ use super::task::locate;
 use crate::Kinematics;
 use crate::ik::{GridError, IkSettings, IkTarget, JointGrid, PathIkError, fmt_small};
 use crate::io::job::Job;
+use crate::io::job::PcmMethod;
 use crate::path::{AnyPath, Orientation, TaskPath, TaskPathPoint};
 use crate::pcm::solver::AutoSolver;
 use crate::pcm::{
-    AccelerationLimited, BoundsError, CONSTANT_BOUNDS, ConstantBounds, Constraints, DEFAULT_KNOTS,
-    KnotRows, PcmReport, PcmTimings, ReachError, RowSource, acceleration_limited, constant_bounds,
+    AccelerationLimited, BoundsError, CONSTANT_BOUNDS, Constraints, DEFAULT_KNOTS, KnotRows,
+    OPTIMAL, OptimalSettings, OptimalSummary, PcmReport, PcmTimings, ReachError, RowSource,
+    acceleration_limited, constant_bounds, optimal,
 };
-use crate::trajectory::{IkTrajectory, MotionError, PathAlong, ProfileLaw, TimeLaw};
+use crate::trajectory::{
+    IkTrajectory, KnotLaw, MotionError, PathAlong, PathTime, ProfileLaw, TimeLaw,
+};
 
-/// The joint trajectory of a path-constrained motion: the task path travelled by the 1-D law
+/// The time law `s(t)` of a path-constrained motion: the constant-bounds profile, or the
+/// optimiser's law through its knots.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PcmLaw {
+    /// [`PcmMethod::ConstantBounds`]: a 1-D profile of `s` (boxed: it holds the profile's
+    /// phases inline, ten times the size of the other).
+    Profile(Box<ProfileLaw>),
+    /// [`PcmMethod::Optimal`]: the law through the optimised knots.
+    Knots(KnotLaw),
+}
+
+impl TimeLaw for PcmLaw {
+    fn duration(&self) -> f64 {
+        match self {
+            PcmLaw::Profile(l) => l.duration(),
+            PcmLaw::Knots(l) => l.duration(),
+        }
+    }
+
+    fn at(&self, t: f64) -> PathTime {
+        match self {
+            PcmLaw::Profile(l) => l.at(t),
+            PcmLaw::Knots(l) => l.at(t),
+        }
+    }
+
+    fn phase_times(&self, out: &mut Vec<f64>) {
+        match self {
+            PcmLaw::Profile(l) => l.phase_times(out),
+            PcmLaw::Knots(l) => l.phase_times(out),
+        }
+    }
+}
+
+/// The joint trajectory of a path-constrained motion: the task path travelled by the law
 /// `s(t)`, mapped to the joints by continuation inverse kinematics.
-pub type PcmTrajectory<'k, K> = IkTrajectory<'k, K, PathAlong<AnyPath, ProfileLaw>>;
+pub type PcmTrajectory<'k, K> = IkTrajectory<'k, K, PathAlong<AnyPath, PcmLaw>>;
 
 /// A constant-bounds motion slower than this many times the acceleration-limited bound is
 /// refused: its speed bound is set by a knot next to a singular pose (an arm stretched at the
 /// end of the path), and its joint trajectory could not be followed to its end.
 const SLOWEST: f64 = 1000.0;
+
+/// Most knot intervals the optimiser of method `"optimal"` works on: a job with more (its
+/// `[pcm] knots` above 200) gives it every second, third… knot. Its time grows a little
+/// faster than the knots (the spiral: 120 ms on 200 intervals, 250 ms on 400, 550 ms on 800,
+/// release build); 400 intervals keep the bundled paths within 0.3 % of their optimum.
+pub const OPTIMAL_INTERVALS: usize = 400;
 
 /// A planned path-constrained motion before its verification.
 pub(crate) struct PcmPlanned<'k, K: Kinematics + ?Sized> {
@@ -302,43 +346,87 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
     let bound: AccelerationLimited = acceleration_limited(&coarse, &mut solver, &cancelled)
         .map_err(|e| reach_error(&path, &coarse, e))?;
     options.report(Stage::Planning, 0.5);
-    let refined = acceleration_limited(&fine, &mut solver, &cancelled)
-        .map_err(|e| reach_error(&path, &fine, e))?
-        .duration;
+    let refined_bound = acceleration_limited(&fine, &mut solver, &cancelled)
+        .map_err(|e| reach_error(&path, &fine, e))?;
+    let refined = refined_bound.duration;
     timings.bound = ms(t);
     options.report(Stage::Planning, 0.7);
 
     let t = Instant::now();
     let bounds = constant_bounds(&fine).map_err(|e| bounds_error(&path, e))?;
-    if bounds.duration() > SLOWEST * bound.duration {
-        let at = bounds.speed_set_at;
-        return Err(PlanError::new(
-            PlanErrorKind::Limits,
-            format!(
-                "no usable constant-bounds motion: {} at s = {at:.6} (tool point {} m) \
-                 allows a path speed of at most {:.3e} 1/s, a motion of {:.6e} s against the \
-                 acceleration-limited bound {:.6} s; the path comes too close to a singular \
-                 pose there (the joint speeds grow without bound)",
-                speed_limit_name(bounds.speed_set_by),
-                point_at(&path, at),
-                bounds.velocity,
-                bounds.duration(),
-                bound.duration
-            ),
-        )
-        .at_key("path"));
-    }
     let start = grid.joint(0).q.clone();
-    let trajectory = joint_trajectory(robot, &path, &bounds, &start, &fixed)?;
+    let mut notes = notes;
+    let mut summary = None;
+    let mut law = None;
+    if job.pcm.method == PcmMethod::Optimal {
+        let started = Instant::now();
+        // At most OPTIMAL_INTERVALS intervals: every `stride`-th knot of the fine grid.
+        let stride = (fine.len() - 1).div_ceil(OPTIMAL_INTERVALS).max(1);
+        let picked: Vec<usize> = (0..fine.len())
+            .filter(|k| k % stride == 0 || *k == fine.len() - 1)
+            .collect();
+        let opt_rows: Vec<KnotRows> = picked.iter().map(|&k| fine[k].clone()).collect();
+        let seed: Vec<f64> = picked.iter().map(|&k| refined_bound.x[k]).collect();
+        match optimal(&opt_rows, &seed, &OptimalSettings::default(), &cancelled) {
+            Ok(o) => {
+                summary = Some(OptimalSummary {
+                    iterations: o.iterations(),
+                    objectives: o.objectives.clone(),
+                    duration: o.duration(),
+                });
+                law = Some(PcmLaw::Knots(o.law));
+            }
+            Err(crate::pcm::OptimalError::Cancelled) => {
+                return Err(PlanError::new(
+                    PlanErrorKind::Cancelled,
+                    "planning was cancelled",
+                ));
+            }
+            Err(e) => notes.push(format!(
+                "the optimiser found no motion ({e}): the motion is the constant-bounds one"
+            )),
+        }
+        timings.optimiser = ms(started);
+    }
+    let law = match law {
+        Some(law) => law,
+        None => {
+            if bounds.duration() > SLOWEST * bound.duration {
+                let at = bounds.speed_set_at;
+                return Err(PlanError::new(
+                    PlanErrorKind::Limits,
+                    format!(
+                        "no usable constant-bounds motion: {} at s = {at:.6} (tool point {} m) \
+                         allows a path speed of at most {:.3e} 1/s, a motion of {:.6e} s against \
+                         the acceleration-limited bound {:.6} s; the path comes too close to a \
+                         singular pose there (the joint speeds grow without bound)",
+                        speed_limit_name(bounds.speed_set_by),
+                        point_at(&path, at),
+                        bounds.velocity,
+                        bounds.duration(),
+                        bound.duration
+                    ),
+                )
+                .at_key("path"));
+            }
+            PcmLaw::Profile(Box::new(ProfileLaw::new(bounds.profile.clone(), 1.0)))
+        }
+    };
+    let method = match law {
+        PcmLaw::Knots(_) => OPTIMAL,
+        PcmLaw::Profile(_) => CONSTANT_BOUNDS,
+    };
+    let trajectory = joint_trajectory(robot, &path, law, &start, &fixed)?;
     timings.motion = ms(t);
     Ok(PcmPlanned {
         trajectory,
         report: PcmReport {
-            method: CONSTANT_BOUNDS,
+            method,
             knots,
             acceleration_limited: bound,
             refined_duration: refined,
             bounds,
+            optimal: summary,
             slowed: 1.0,
             timings,
         },
@@ -350,15 +438,14 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
     })
 }
 
-/// The joint trajectory of `path` travelled under `bounds`.
+/// The joint trajectory of `path` travelled by `law`.
 fn joint_trajectory<'k, K: Kinematics + ?Sized>(
     robot: &'k K,
     path: &TaskPath<AnyPath>,
-    bounds: &ConstantBounds,
+    law: PcmLaw,
     start: &[f64],
     fixed: &[bool],
 ) -> Result<PcmTrajectory<'k, K>, PlanError> {
-    let law = ProfileLaw::new(bounds.profile.clone(), 1.0);
     IkTrajectory::with_fixed_joints(
         robot,
         PathAlong::new(path.clone(), law.clone()),
@@ -396,16 +483,69 @@ impl<K: Kinematics + ?Sized> PcmPlanned<'_, K> {
     /// between knots) and map it to the joints again.
     pub fn slow(&mut self, lambda: f64) -> Result<(), PlanError> {
         let started = Instant::now();
-        let bounds = self
-            .report
-            .bounds
-            .slowed(lambda)
-            .map_err(|e| bounds_error(&self.path, e))?;
-        self.trajectory =
-            joint_trajectory(self.robot, &self.path, &bounds, &self.start, &self.fixed)?;
-        self.report.bounds = bounds;
+        let law = match self.trajectory.motion().law() {
+            PcmLaw::Knots(law) => PcmLaw::Knots(law.slowed(lambda)),
+            PcmLaw::Profile(_) => {
+                let bounds = self
+                    .report
+                    .bounds
+                    .slowed(lambda)
+                    .map_err(|e| bounds_error(&self.path, e))?;
+                let law = PcmLaw::Profile(Box::new(ProfileLaw::new(bounds.profile.clone(), 1.0)));
+                self.report.bounds = bounds;
+                law
+            }
+        };
+        self.trajectory = joint_trajectory(self.robot, &self.path, law, &self.start, &self.fixed)?;
         self.report.slowed *= lambda;
         self.report.timings.motion += ms(started);
         Ok(())
     }
+}
+
+/// The rows of `rows`' grid with the first and last `ends` intervals each split into
+/// `factor` (the knots the jerk-limited optimiser works on, [`crate::pcm::optimal`]): near
+/// a rest end `s̈` grows as `s^{1/3}`, which a law with `s̈` linear in `s` between knots
+/// follows only on knots finer than the rest of the path needs. The end grids are solved by
+/// continuation from the uniform grid's knots, like it.
+///
+/// # Errors
+/// A [`PlanError`] at `path` where the path cannot be followed.
+pub fn graded_rows<K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &K,
+    rows: &PcmRows,
+    ends: usize,
+    factor: usize,
+) -> Result<Vec<KnotRows>, PlanError> {
+    let n = rows.rows.len() - 1;
+    let ends = ends.min(n / 4);
+    if ends == 0 || factor < 2 {
+        return Ok(rows.rows.clone());
+    }
+    let limits = job.limits(robot);
+    let constraints = Constraints::from_limits(&limits, robot.task().dim());
+    let end_rows = |from: usize, to: usize| -> Result<Vec<KnotRows>, PlanError> {
+        let range = (rows.rows[from].s, rows.rows[to].s);
+        let grid = JointGrid::along(
+            robot,
+            &rows.path,
+            range,
+            (to - from) * factor,
+            &rows.grid.joint(from).q,
+            &rows.fixed,
+            IkSettings::default(),
+        )
+        .map_err(|e| grid_error(&rows.path, &e))?;
+        Ok(constraints.rows(&grid))
+    };
+    let mut out = end_rows(0, ends)?;
+    out.pop();
+    out.extend(rows.rows[ends..n - ends].iter().cloned());
+    out.extend(end_rows(n - ends, n)?);
+    // The end grids' first and last knots are the uniform grid's parameters exactly.
+    out[0].s = 0.0;
+    let len = out.len();
+    out[len - 1].s = 1.0;
+    Ok(out)
 }

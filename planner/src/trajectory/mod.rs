@@ -13,6 +13,7 @@
 
 mod along;
 mod ik_trajectory;
+mod knot_law;
 mod motion;
 mod sampling;
 mod time_law;
@@ -21,6 +22,7 @@ pub use along::PathAlong;
 pub use ik_trajectory::{
     DEFAULT_KNOT_INTERVALS, IkScratch, IkTrajectory, MotionError, POLISH_TOLERANCE,
 };
+pub use knot_law::{KnotLaw, KnotLawError};
 pub use motion::TaskMotion;
 pub(crate) use sampling::sample_joints_at;
 pub use sampling::{

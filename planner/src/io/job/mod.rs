@@ -385,6 +385,35 @@ impl Waypoint {
     }
 }
 
+/// `[pcm] method`: how the jerk-limited motion along the path is found.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum PcmMethod {
+    /// `"optimal"` (the default): the time-optimal motion under every limit by sequential
+    /// convex programming over the whole grid ([`crate::pcm::optimal`](mod@crate::pcm::optimal)).
+    #[default]
+    Optimal,
+    /// `"constant-bounds"`: the 1-D time-optimal profile of `s` under bounds on `ṡ`, `s̈`,
+    /// `s⃛` that hold at every knot ([`crate::pcm::constant_bounds`](mod@crate::pcm::constant_bounds)):
+    /// optimal on a line, slower on curves.
+    ConstantBounds,
+}
+
+impl PcmMethod {
+    /// Every method with its name in a job file.
+    pub const ALL: [(&'static str, PcmMethod); 2] = [
+        ("optimal", PcmMethod::Optimal),
+        ("constant-bounds", PcmMethod::ConstantBounds),
+    ];
+
+    /// The name in a job file.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PcmMethod::Optimal => "optimal",
+            PcmMethod::ConstantBounds => "constant-bounds",
+        }
+    }
+}
+
 /// `[pcm]`: options of the path-constrained planner (`planner = "pcm"` only).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct PcmOptions {
@@ -392,6 +421,8 @@ pub struct PcmOptions {
     /// [`MIN_PCM_KNOTS`] and at most [`MAX_PCM_KNOTS`] (default
     /// [`crate::pcm::DEFAULT_KNOTS`]).
     pub knots: Option<usize>,
+    /// `method` (default [`PcmMethod::Optimal`]).
+    pub method: PcmMethod,
 }
 
 /// Fewest knot intervals `[pcm] knots` accepts.

@@ -15,8 +15,8 @@ use trajgen_kinematics::description::toml_read::{
 use super::error::{JobError, JobErrorKind, line_of};
 use super::{
     CartesianLimits, Event, EventAt, Job, JointLimitOverrides, PathEvent, PathGeometry,
-    PathOrientation, PathShape, PathSpec, PcmOptions, PlannerKind, Space, Target, Transition,
-    Waypoint,
+    PathOrientation, PathShape, PathSpec, PcmMethod, PcmOptions, PlannerKind, Space, Target,
+    Transition, Waypoint,
 };
 use crate::path::{DEFAULT_NORMAL, DEFAULT_START_ANGLE, DEFAULT_TURNS};
 
@@ -680,8 +680,11 @@ impl Reader<'_> {
             }
             Some(p) => {
                 let t = self.table(&p)?;
-                self.deny_unknown(&t, &["knots"])?;
+                self.deny_unknown(&t, &["knots", "method"])?;
                 let mut options = PcmOptions::default();
+                if let Some(m) = t.get("method") {
+                    options.method = self.named(&m, "pcm method", &PcmMethod::ALL)?;
+                }
                 if let Some(k) = t.get("knots") {
                     self.note(&k);
                     let knots = k.u64().map_err(|e| self.fail(e))?;
