@@ -1,14 +1,14 @@
-//! The acceleration-limited bound of the path-constrained planner on the thesis helix (6.1)
+//! The acceleration-limited estimate (reachability analysis) of the path-constrained planner on the thesis helix (6.1)
 //! with the Table 6.2 process limits per axis and joint limits out of reach — the setup of
 //! `tests/data/pcm/toppra_reference.py --time`, which times TOPP-RA's
 //! `TOPPRA(...)` + `compute_trajectory(0, 0)` on the same problem:
 //!
-//! * `pcm_bound/N`: the rows of every knot (`Constraints::rows`) plus the reachability passes
+//! * `pcm_reach/N`: the rows of every knot (`Constraints::rows`) plus the reachability passes
 //!   (maximum velocity curve, controllable sets, forward pass) with Seidel, on `N` knot
 //!   intervals (TOPP-RA's `gridpoints = N + 1`); the grid (inverse kinematics, derivatives) is
 //!   built in setup, as TOPP-RA's spline is;
 //! * `pcm_grid/N`: building that grid (continuation IK and the exact derivatives at every knot);
-//! * `pcm_bound_cone/{ellipse,clarabel}`: the same passes for the helix with the limits on the
+//! * `pcm_reach_cone/{ellipse,clarabel}`: the same passes for the helix with the limits on the
 //!   magnitude (`norm = true`: a second-order cone at every knot) on 200 intervals, with the
 //!   closed-form one-cone solver and with Clarabel.
 
@@ -78,11 +78,11 @@ fn grid(job: &Job, robot: &RuntimeRobot, intervals: usize) -> JointGrid {
     }
 }
 
-fn bound(c: &mut Criterion) {
+fn reach(c: &mut Criterion) {
     let (job, robot) = helix();
     let constraints = Constraints::from_limits(&job.limits(&robot), robot.task().dim());
     let never = || false;
-    let mut group = c.benchmark_group("pcm_bound");
+    let mut group = c.benchmark_group("pcm_reach");
     for n in [100, 500, 1000, 2000, 4000] {
         let g = grid(&job, &robot, n);
         group.bench_with_input(BenchmarkId::from_parameter(n), &g, |b, g| {
@@ -97,7 +97,7 @@ fn bound(c: &mut Criterion) {
         });
     }
     group.finish();
-    let mut group = c.benchmark_group("pcm_bound_cone");
+    let mut group = c.benchmark_group("pcm_reach_cone");
     let mut norm = job.clone();
     if let Some(c) = norm.cartesian.as_mut() {
         c.norm = true;
@@ -131,5 +131,5 @@ fn bound(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bound);
+criterion_group!(benches, reach);
 criterion_main!(benches);

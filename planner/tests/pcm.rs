@@ -55,13 +55,14 @@ const JOINTS_OUT_OF_REACH: &str = "[limits.joint]\nvelocity = [100.0, 100.0, 100
 const TASK_OUT_OF_REACH: &str =
     "[limits.cartesian]\nvelocity = 100.0\nacceleration = 1000.0\njerk = 10000.0\n";
 
-/// The acceleration-limited duration of a job.
-fn bound(job: &Job, robot: &RuntimeRobot) -> Result<f64, Box<dyn std::error::Error>> {
+/// The acceleration-limited duration of a job (the estimate on its `N` knot intervals).
+fn estimate(job: &Job, robot: &RuntimeRobot) -> Result<f64, Box<dyn std::error::Error>> {
     let p = plan(job, robot, &PlanOptions::default())?;
     assert!(p.report.feasible, "{}", p.report);
     let pcm = p.pcm.as_ref().ok_or("no pcm report")?;
-    // The jerk-limited motion never beats the acceleration-limited bound.
-    assert!(p.duration >= pcm.acceleration_limited.duration * (1.0 - 1e-3));
+    // On the default 200 knots the estimate lies below the jerk-limited motion (README; on
+    // few knots it need not: `tests/pcm_estimate.rs`).
+    assert!(p.duration >= pcm.acceleration_limited.duration);
     Ok(pcm.acceleration_limited.duration)
 }
 
@@ -101,11 +102,12 @@ fn acceleration_limited_duration_equals_toppra() -> TestResult {
         ),
     ];
     for (case, (job, robot)) in &cases {
-        let ours = bound(job, robot)?;
+        let ours = estimate(job, robot)?;
         let theirs = toppra(case)?;
         let rel = (ours - theirs) / theirs;
+        // Measured: −1.58e-4 (helix), −1.55e-6 (spiral), +9.57e-6 (helix, joint limits).
         assert!(
-            rel.abs() < 5e-3,
+            rel.abs() < 5e-4,
             "{case}: ours {ours} s, TOPP-RA {theirs} s ({rel:e})"
         );
     }
@@ -126,7 +128,7 @@ fn the_line_equals_the_closed_form_acceleration_limited_profile() -> TestResult 
         let (v, a) = (0.37, 0.89);
         assert!(v * v / a < distance, "the profile reaches its speed limit");
         let exact = distance / v + v / a;
-        let ours = bound(&job, &robot)?;
+        let ours = estimate(&job, &robot)?;
         assert!(
             ((ours - exact) / exact).abs() < 1e-6,
             "norm = {norm}: {ours} s against {exact} s"
@@ -461,7 +463,7 @@ fn every_bundled_pcm_job_plans_within_its_limits_and_deterministically() -> Test
             / pcm.acceleration_limited.duration;
         assert!(
             change < 1e-3,
-            "{name}: N to 2N changes the bound by {change:e}"
+            "{name}: N to 2N changes the estimate by {change:e}"
         );
         let b = plan(&job, &robot, &PlanOptions::default())?;
         let (sa, sb) = (a.samples().ok_or("samples")?, b.samples().ok_or("samples")?);
@@ -536,15 +538,15 @@ fn lines_at_the_inner_and_outer_edges_of_reach_plan_slowly_or_name_s() -> TestRe
     )?;
     let p = plan(&short, &robot, &PlanOptions::default())?;
     assert!(p.report.feasible, "{}", p.report);
-    let bound = p
+    let estimate = p
         .pcm
         .as_ref()
         .ok_or("no pcm report")?
         .acceleration_limited
         .duration;
     assert!(
-        bound < 2.0 && p.duration > 10.0 * bound,
-        "{} vs {bound}",
+        estimate < 2.0 && p.duration > 10.0 * estimate,
+        "{} vs {estimate}",
         p.duration
     );
     assert!(
@@ -603,7 +605,7 @@ fn limits_that_leave_no_motion_name_the_limit_and_where() -> TestResult {
 }
 
 #[test]
-fn the_bound_holds_the_rows_at_every_knot() -> TestResult {
+fn the_acceleration_limited_motion_holds_the_rows_at_every_knot() -> TestResult {
     // The forward pass's (x, u) is admissible at every knot and x stays under the curve.
     let (job, robot) = bundled("scorbot-helix.toml")?;
     let rows = pcm_rows(&job, &robot, &PlanOptions::default())?.coarse();

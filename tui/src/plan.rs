@@ -35,10 +35,12 @@ struct Summary<'a> {
     events: &'a [EventTime],
     /// What the planner changed (LSwB waypoint adjustments, slowed pieces).
     notes: &'a [String],
-    /// A `pcm` job: the acceleration-limited bound on the duration (s).
+    /// A `pcm` job: the acceleration-limited estimate (s): the duration of the time-optimal
+    /// motion with the jerk unbounded and the limits imposed at `N` knots — an estimate of the
+    /// acceleration-limited optimum, not a bound on the motion (`trajgen::pcm::reachability`).
     #[serde(skip_serializing_if = "Option::is_none")]
     acceleration_limited_duration: Option<f64>,
-    /// A `pcm` job: the bound on twice the knots, and its change.
+    /// A `pcm` job: the estimate on twice the knots, and its change.
     #[serde(skip_serializing_if = "Option::is_none")]
     acceleration_limited_refinement: Option<Refinement>,
     /// A `pcm` job: the method, knots and stage times.
@@ -46,12 +48,12 @@ struct Summary<'a> {
     pcm: Option<PcmSummary>,
 }
 
-/// The acceleration-limited bound on `2N` knot intervals.
+/// The acceleration-limited estimate on `2N` knot intervals.
 #[derive(Debug, Serialize)]
 struct Refinement {
     /// `2N`.
     knots: usize,
-    /// The bound there, s.
+    /// The estimate there, s.
     duration: f64,
     /// Its relative change from `N` knot intervals.
     relative_change: f64,
@@ -259,12 +261,14 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
         );
         if let Some(p) = &result.pcm {
             t.push_str(&format!(
-                "\nacceleration-limited bound {:.6} s on {} knot intervals ({:.6} s on {}); \
-                 motion by {} (ṡ ≤ {:.6}, |s̈| ≤ {:.6}, |s⃛| ≤ {:.6})",
+                "\nacceleration-limited estimate {:.6} s on {} knot intervals ({:.6} s on {}, \
+                 change {:+.2e}); motion by {} (ṡ ≤ {:.6}, |s̈| ≤ {:.6}, |s⃛| ≤ {:.6})",
                 p.acceleration_limited.duration,
                 p.knots,
                 p.refined_duration,
                 2 * p.knots,
+                (p.refined_duration - p.acceleration_limited.duration)
+                    / p.acceleration_limited.duration,
                 p.method,
                 p.bounds.velocity,
                 p.bounds.acceleration,

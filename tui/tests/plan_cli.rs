@@ -479,7 +479,7 @@ fn the_events_file_always_comes_with_its_csv() {
 }
 
 /// Every bundled path-constrained job: `trajtui plan` writes a feasible CSV with its events,
-/// `--json` carries the acceleration-limited bound and the per-stage times, and `trajtui check`
+/// `--json` carries the acceleration-limited estimate and the per-stage times, and `trajtui check`
 /// accepts the CSV against the job's limits.
 #[test]
 fn bundled_pcm_jobs_plan_and_pass_check() {
@@ -503,12 +503,13 @@ fn bundled_pcm_jobs_plan_and_pass_check() {
         assert_eq!(s["planner"], "pcm", "{job}");
         assert_eq!(s["feasible"], true, "{job}");
         let duration = s["duration"].as_f64().unwrap_or(f64::NAN);
-        let bound = s["acceleration_limited_duration"]
+        // On the default 200 knots the estimate is below the motion (README).
+        let estimate = s["acceleration_limited_duration"]
             .as_f64()
             .unwrap_or(f64::NAN);
         assert!(
-            bound > 0.0 && duration >= bound * (1.0 - 1e-3),
-            "{job}: {duration} vs {bound}"
+            estimate > 0.0 && duration >= estimate,
+            "{job}: {duration} vs {estimate}"
         );
         let refined = &s["acceleration_limited_refinement"];
         assert_eq!(
@@ -526,7 +527,7 @@ fn bundled_pcm_jobs_plan_and_pass_check() {
         for stage in [
             "grid",
             "constraints",
-            "bound",
+            "acceleration_limited",
             "motion",
             "sampling",
             "check",
@@ -549,4 +550,31 @@ fn bundled_pcm_jobs_plan_and_pass_check() {
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The text summary of a `pcm` plan names the acceleration-limited figure an estimate (never a
+/// bound: on few knots it can exceed the motion's duration) and gives its change from `N` to
+/// `2N` knot intervals, as `--json` does.
+#[test]
+fn the_pcm_summary_reports_an_estimate_with_its_change() {
+    let o = trajtui(&["plan", "robots/jobs/scorbot-helix.toml"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    let o = trajtui(&["plan", "robots/jobs/scorbot-helix.toml", "--json"]);
+    let s = json(&o);
+    let n = s["acceleration_limited_duration"]
+        .as_f64()
+        .unwrap_or(f64::NAN);
+    let refined = &s["acceleration_limited_refinement"];
+    let r = refined["duration"].as_f64().unwrap_or(f64::NAN);
+    let change = refined["relative_change"].as_f64().unwrap_or(f64::NAN);
+    assert!((change - (r - n) / n).abs() <= 1e-15, "{s}");
+    let line = format!(
+        "acceleration-limited estimate {n:.6} s on 200 knot intervals ({r:.6} s on 400, change \
+         {change:+.2e}); motion by constant-bounds"
+    );
+    assert!(text.contains(&line), "{line}\n{text}");
+    assert!(!text.contains("bound "), "{text}");
+    let s = s.to_string();
+    assert!(!s.contains("bound\""), "{s}");
 }

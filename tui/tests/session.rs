@@ -416,12 +416,12 @@ fn a_pcm_job_has_a_path_panel_whose_edits_re_plan() {
         matches!(path.map(|p| p.geometry), Some(trajgen::path::PathGeometry::Helix { radius, .. }) if radius == 0.3)
     );
     deliver(&mut s, &robot);
-    let bound = s
+    let estimate = s
         .view
         .as_ref()
         .and_then(|v| v.pcm.as_ref())
-        .map(|p| p.bound);
-    assert!(bound.is_some_and(|b| b > 4.6), "{bound:?}");
+        .map(|p| p.estimate);
+    assert!(estimate.is_some_and(|b| b > 4.6), "{estimate:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -400,24 +400,24 @@ fn the_helix_has_its_path_speed_curves() {
         panic!("no curves for a pcm plan")
     };
     let report = plan.pcm.as_ref().map(|r| r.acceleration_limited.duration);
-    assert_eq!(Some(p.bound), report);
+    assert_eq!(Some(p.estimate), report);
     assert!(
-        p.bound > 4.6 && p.bound < view.duration,
+        p.estimate > 4.6 && p.estimate < view.duration,
         "{} {}",
-        p.bound,
+        p.estimate,
         view.duration
     );
     assert_eq!(p.s.len(), p.max_velocity.len());
     assert_eq!(p.s.len(), p.limited.len());
     assert!(p.s.len() > 100);
-    for ((s, mvc), bound) in p.s.iter().zip(&p.max_velocity).zip(&p.limited) {
+    for ((s, mvc), limited) in p.s.iter().zip(&p.max_velocity).zip(&p.limited) {
         assert_eq!(*s, mvc.0);
-        assert_eq!(*s, bound.0);
+        assert_eq!(*s, limited.0);
         assert!(
-            mvc.1 >= bound.1 * (1.0 - 1e-9) - 1e-12,
+            mvc.1 >= limited.1 * (1.0 - 1e-9) - 1e-12,
             "s {s}: {} < {}",
             mvc.1,
-            bound.1
+            limited.1
         );
     }
     // The motion's s(t) at the series' times: from 0 to 1, never back.
@@ -426,8 +426,7 @@ fn the_helix_has_its_path_speed_curves() {
     assert!((p.motion[p.motion.len() - 1].0 - 1.0).abs() < 1e-9);
     assert!(p.motion.windows(2).all(|w| w[1].0 >= w[0].0));
     assert!(p.motion.iter().all(|m| m.1 >= -1e-12));
-    // It is slower than the bound: its peak path speed is at most the bound's peak speed
-    // under the maximum velocity curve.
+    // Its peak path speed is under the maximum velocity curve's peak.
     let peak = p.motion.iter().map(|m| m.1).fold(0.0f64, f64::max);
     let mvc_peak = p.max_velocity.iter().map(|m| m.1).fold(0.0f64, f64::max);
     assert!(peak > 0.0 && peak <= mvc_peak);

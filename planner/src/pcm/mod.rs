@@ -13,8 +13,11 @@
 //! 3. **Per-knot solvers** ([`solver`]): a closed-form two-variable LP (Seidel) for linear
 //!    rows, Clarabel for cones and as its cross-check.
 //! 4. **The acceleration-limited optimum** ([`reachability`]): maximum velocity curve,
-//!    backward controllable sets, forward pass — the lower bound on the duration of every
-//!    jerk-limited motion along the path, reported with its change from `N` to `2N` knots.
+//!    backward controllable sets, forward pass — the time-optimal motion with the jerk
+//!    unbounded and the limits imposed at the knots, an *estimate* of the continuous
+//!    acceleration-limited optimum (which no jerk-limited motion beats), reported with its
+//!    change from `N` to `2N` knots. It is not a bound: on few knots it can exceed the
+//!    duration of a jerk-limited motion that the checker accepts (see [`reachability`]).
 //! 5. **A jerk-limited motion** ([`constant_bounds`](mod@constant_bounds)): the 1-D time-optimal profile of `s`
 //!    under constant bounds on `ṡ`, `|s̈|`, `|s⃛|` that hold every knot's rows with the coupling
 //!    terms bounded; the planner checks it between the knots and slows it where needed.
@@ -46,8 +49,8 @@ pub struct PcmTimings {
     pub grid: f64,
     /// The rows of every knot (step 2).
     pub constraints: f64,
-    /// The acceleration-limited optimum on `N` and `2N` knots (step 4).
-    pub bound: f64,
+    /// The acceleration-limited estimate on `N` and `2N` knots (step 4).
+    pub acceleration_limited: f64,
     /// The jerk-limited motion, its joint trajectory, and any slowing after a check (step 5).
     pub motion: f64,
     /// Evaluating the trajectory on the verification rows.
@@ -63,9 +66,13 @@ pub struct PcmReport {
     pub method: &'static str,
     /// Knot intervals `N`.
     pub knots: usize,
-    /// The acceleration-limited optimum on `N` knot intervals (curves kept for plots).
+    /// The acceleration-limited optimum of the problem discretised on `N` knot intervals
+    /// (curves kept for plots). Its duration is an estimate of the continuous
+    /// acceleration-limited optimum (thesis Sec. 5.3 with the jerk unbounded), not a bound
+    /// on the jerk-limited motion: see [`reachability`].
     pub acceleration_limited: AccelerationLimited,
-    /// Its duration on `2N` intervals, s.
+    /// The same estimate on `2N` intervals, s: its change from
+    /// `acceleration_limited.duration` measures the discretisation error.
     pub refined_duration: f64,
     /// The constant bounds of the motion (after any slowing).
     pub bounds: ConstantBounds,

@@ -34,8 +34,25 @@
 //!    largest admissible `x ≤ x_k` and its `u` are taken, within 1e-5 of `x_k`.
 //! 4. **Duration** `Σ 2Δ_k / (√x_k + √x_{k+1})`, exact for constant `u` per interval.
 //!
-//! Limits hold at the knots only, so the duration is a discretised bound: [`plan`] reports its
-//! change from `N` to `2N` knots.
+//! **What the duration is: an estimate, not a bound.** It is the optimum of the discretised
+//! problem — the time-optimal control problem of thesis Sec. 5.3 ((5.47)–(5.53), cost (5.49))
+//! with the jerk unbounded, its limits (5.9)–(5.46) imposed at the knots only and `s̈`
+//! constant on each interval. The continuous acceleration-limited optimum is a lower bound on
+//! every jerk-limited motion (the jerk limits only remove motions), and this duration tends to
+//! it as the knots are refined, but on a given grid it can lie on either side of it: the rows
+//! between the knots are not imposed (which makes it smaller), and the motion must keep one
+//! `s̈` over a whole interval and meet the rows of knot `k` with that `s̈` at `x_k` (which
+//! makes it larger). On few knots the second wins by far: the helix of
+//! `robots/jobs/scorbot-helix.toml` with `knots = 4` gives 6.368 s for a motion that the
+//! checker accepts at 5.065 s. Relaxations that would make it a guaranteed bound (each
+//! interval's rows widened by the states its `s̈` can reach, the duration of an interval by
+//! the fastest speed envelope its ends allow) were measured: at the default 200 knots they
+//! come out 3–5 % below this estimate on the spiral (`xy-stage-spiral.toml`), 1–2 % on a
+//! Scorbot spline and 0.2 % on the helix, where the estimate itself moves by at most 5e-4
+//! from `N` to `2N`;
+//! and a guaranteed bound would also need bounds on the path's derivatives between the knots,
+//! which the grid does not give. So [`plan`] reports it as an estimate with its change from
+//! `N` to `2N` knot intervals, the measure of its discretisation error.
 //!
 //! [`plan`]: crate::plan::plan
 
@@ -105,7 +122,8 @@ pub struct AccelerationLimited {
     /// Per knot, the limit that gives `max_velocity` when it is a velocity row (`None` when
     /// an acceleration row couples the speed there).
     pub velocity_source: Vec<Option<RowSource>>,
-    /// The motion's duration, s.
+    /// The motion's duration, s: an estimate of the continuous acceleration-limited optimum,
+    /// not a bound (see the module docs).
     pub duration: f64,
 }
 

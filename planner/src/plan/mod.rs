@@ -9,7 +9,7 @@
 //!    ([`crate::ptp::JointPath`]), Cartesian point-to-point ([`crate::ptp::CartesianPtp`]),
 //!    linear segments with blends in joint ([`crate::lswb::JointLswb`]) or Cartesian space
 //!    ([`crate::lswb::CartesianFit`], kept within the joint limits), or path-constrained
-//!    motion along the job's `[path]` ([`crate::pcm`]: the acceleration-limited bound and the
+//!    motion along the job's `[path]` ([`crate::pcm`]: the acceleration-limited estimate and the
 //!    constant-bounds motion, module `pcm`). The result is one [`Motion`].
 //! 3. **Verify** (module `verify`): evaluate the motion on the job's sample grid, densified where
 //!    that grid is too coarse to judge it (at least 1000 rows, four per phase), and check every
@@ -501,11 +501,11 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
         ));
     }
     let duration = planned.trajectory.duration();
-    let bound = planned.report.acceleration_limited.duration;
-    if duration > 2.0 * bound {
+    let estimate = planned.report.acceleration_limited.duration;
+    if duration > 2.0 * estimate {
         notes.push(format!(
             "the constant-bounds motion takes {duration:.6} s against the acceleration-limited \
-             bound {bound:.6} s: its speed bound is set where the path is hardest, by {} at \
+             estimate {estimate:.6} s: its speed bound is set where the path is hardest, by {} at \
              s = {:.6} (tool point {} m)",
             pcm::speed_limit_name(planned.report.bounds.speed_set_by),
             planned.report.bounds.speed_set_at,

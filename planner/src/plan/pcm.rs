@@ -22,8 +22,8 @@ use crate::trajectory::{IkTrajectory, MotionError, PathAlong, ProfileLaw, TimeLa
 /// `s(t)`, mapped to the joints by continuation inverse kinematics.
 pub type PcmTrajectory<'k, K> = IkTrajectory<'k, K, PathAlong<AnyPath, ProfileLaw>>;
 
-/// A constant-bounds motion slower than this many times the acceleration-limited bound is
-/// refused: its speed bound is set by a knot next to a singular pose (an arm stretched at the
+/// A constant-bounds motion slower than this many times the acceleration-limited estimate
+/// is refused: its speed bound is set by a knot next to a singular pose (an arm stretched at the
 /// end of the path), and its joint trajectory could not be followed to its end.
 const SLOWEST: f64 = 1000.0;
 
@@ -299,31 +299,31 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
 
     let t = Instant::now();
     let mut solver = AutoSolver::new();
-    let bound: AccelerationLimited = acceleration_limited(&coarse, &mut solver, &cancelled)
+    let estimate: AccelerationLimited = acceleration_limited(&coarse, &mut solver, &cancelled)
         .map_err(|e| reach_error(&path, &coarse, e))?;
     options.report(Stage::Planning, 0.5);
     let refined = acceleration_limited(&fine, &mut solver, &cancelled)
         .map_err(|e| reach_error(&path, &fine, e))?
         .duration;
-    timings.bound = ms(t);
+    timings.acceleration_limited = ms(t);
     options.report(Stage::Planning, 0.7);
 
     let t = Instant::now();
     let bounds = constant_bounds(&fine).map_err(|e| bounds_error(&path, e))?;
-    if bounds.duration() > SLOWEST * bound.duration {
+    if bounds.duration() > SLOWEST * estimate.duration {
         let at = bounds.speed_set_at;
         return Err(PlanError::new(
             PlanErrorKind::Limits,
             format!(
                 "no usable constant-bounds motion: {} at s = {at:.6} (tool point {} m) \
                  allows a path speed of at most {:.3e} 1/s, a motion of {:.6e} s against the \
-                 acceleration-limited bound {:.6} s; the path comes too close to a singular \
+                 acceleration-limited estimate {:.6} s; the path comes too close to a singular \
                  pose there (the joint speeds grow without bound)",
                 speed_limit_name(bounds.speed_set_by),
                 point_at(&path, at),
                 bounds.velocity,
                 bounds.duration(),
-                bound.duration
+                estimate.duration
             ),
         )
         .at_key("path"));
@@ -336,7 +336,7 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
         report: PcmReport {
             method: CONSTANT_BOUNDS,
             knots,
-            acceleration_limited: bound,
+            acceleration_limited: estimate,
             refined_duration: refined,
             bounds,
             slowed: 1.0,

@@ -186,7 +186,7 @@ pub fn headless(session: &Session, robot: &RuntimeRobot) -> (String, Result<(), 
             );
             if let Some(pcm) = &p.pcm {
                 text += &format!(
-                    "acceleration-limited bound {:.6} s\n",
+                    "acceleration-limited estimate {:.6} s\n",
                     pcm.acceleration_limited.duration
                 );
             }

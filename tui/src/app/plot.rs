@@ -213,10 +213,10 @@ pub fn profile_chart<'a>(
             match &view.pcm {
                 Some(p) => {
                     curves.push(("max velocity".into(), Color::Red, &p.max_velocity));
-                    curves.push(("bound".into(), Color::Cyan, &p.limited));
+                    curves.push(("accel-limited".into(), Color::Cyan, &p.limited));
                     curves.push(("motion".into(), Color::Magenta, &p.motion));
                     // The maximum velocity curve may be far above the motion where the path is
-                    // easy: the range follows the bound and the motion.
+                    // easy: the range follows the acceleration-limited motion and the motion.
                     let top = p
                         .limited
                         .iter()
@@ -637,7 +637,7 @@ fn percent(p: Progress) -> f64 {
 /// The status line: planner, motion time, compute time (`clock_ms` instead of the view's own,
 /// so snapshots are deterministic), feasible or not ([`VIOLATION`] too; `checking…` for the
 /// motion before its verification), the path-constrained
-/// lower bound, the number of notes; `planning… 40 %` first while a plan runs.
+/// acceleration-limited estimate, the number of notes; `planning… 40 %` first while a plan runs.
 pub fn status_line(
     view: Option<&PlanView>,
     busy: Option<Progress>,
@@ -683,7 +683,7 @@ pub fn status_line(
             }
             if let Some(p) = &v.pcm {
                 spans.push(sep());
-                spans.push(Span::raw(format!("bound {:.4} s", p.bound)));
+                spans.push(Span::raw(format!("estimate {:.4} s", p.estimate)));
             }
             spans.push(sep());
             let n = v.notes.len();
@@ -885,7 +885,7 @@ mod tests {
         assert!(all.contains("margins: peak / limit"), "{all}");
         assert!(
             lines[39].starts_with(
-                "pcm │ 5.0657 s │ computed in 2.0 ms │ feasible │ bound 4.6096 s │ 0 notes"
+                "pcm │ 5.0657 s │ computed in 2.0 ms │ feasible │ estimate 4.6096 s │ 0 notes"
             ),
             "{}",
             lines[39]

@@ -500,14 +500,16 @@ pub struct PcmCurves {
     pub s: Vec<f64>,
     /// The maximum velocity curve, `(s, ṡ = √x_max)` per knot, 1/s.
     pub max_velocity: Vec<(f64, f64)>,
-    /// The acceleration-limited optimum (the lower bound), `(s, ṡ)` per knot.
+    /// The acceleration-limited optimum on the knots (the estimate's motion), `(s, ṡ)` per
+    /// knot.
     pub limited: Vec<(f64, f64)>,
     /// The planned motion, `(s(t), ṡ(t))` at the series' sample times.
     pub motion: Vec<(f64, f64)>,
-    /// The acceleration-limited bound on the duration (on `N` knot intervals), s.
-    pub bound: f64,
-    /// The bound on `2N` intervals, s.
-    pub refined_bound: f64,
+    /// The acceleration-limited estimate of the duration (on `N` knot intervals), s: not a
+    /// bound on the motion (`trajgen::pcm::reachability`).
+    pub estimate: f64,
+    /// The estimate on `2N` intervals, s.
+    pub refined_estimate: f64,
     /// The jerk-limited method.
     pub method: String,
 }
@@ -870,7 +872,7 @@ fn pcm_curves(
     motion: Option<&Motion<'_, RuntimeRobot>>,
     series: &Series,
 ) -> PcmCurves {
-    let bound = &report.acceleration_limited;
+    let limited = &report.acceleration_limited;
     let root = |x: f64| x.max(0.0).sqrt();
     let motion = match motion {
         Some(Motion::Pcm(traj)) => {
@@ -898,22 +900,22 @@ fn pcm_curves(
         }
     };
     PcmCurves {
-        s: bound.s.clone(),
-        max_velocity: bound
+        s: limited.s.clone(),
+        max_velocity: limited
             .s
             .iter()
-            .zip(&bound.max_velocity)
+            .zip(&limited.max_velocity)
             .map(|(&s, &x)| (s, root(x)))
             .collect(),
-        limited: bound
+        limited: limited
             .s
             .iter()
-            .zip(&bound.x)
+            .zip(&limited.x)
             .map(|(&s, &x)| (s, root(x)))
             .collect(),
         motion,
-        bound: bound.duration,
-        refined_bound: report.refined_duration,
+        estimate: limited.duration,
+        refined_estimate: report.refined_duration,
         method: report.method.to_string(),
     }
 }
