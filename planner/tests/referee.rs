@@ -197,7 +197,10 @@ fn a_rate_too_fast_to_sample_is_refused_at_sample_rate() -> TestResult {
             .ok_or("planned")?;
         assert_eq!(e.key, "sample_rate", "{e}");
         let text = e.to_string();
-        assert!(text.contains("Hz or slower (and at 40 Hz or faster"), "{text}");
+        assert!(
+            text.contains("Hz or slower (and at 40 Hz or faster"),
+            "{text}"
+        );
         assert!(text.len() < 400 && !text.contains("00000000000"), "{text}");
     }
     Ok(())
