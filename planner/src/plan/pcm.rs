@@ -60,8 +60,8 @@ impl TimeLaw for PcmLaw {
 /// `s(t)`, mapped to the joints by continuation inverse kinematics.
 pub type PcmTrajectory<'k, K> = IkTrajectory<'k, K, PathAlong<AnyPath, PcmLaw>>;
 
-/// A constant-bounds motion slower than this many times the acceleration-limited bound is
-/// refused: its speed bound is set by a knot next to a singular pose (an arm stretched at the
+/// A constant-bounds motion slower than this many times the acceleration-limited estimate
+/// is refused: its speed bound is set by a knot next to a singular pose (an arm stretched at the
 /// end of the path), and its joint trajectory could not be followed to its end.
 const SLOWEST: f64 = 1000.0;
 
@@ -343,13 +343,13 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
 
     let t = Instant::now();
     let mut solver = AutoSolver::new();
-    let bound: AccelerationLimited = acceleration_limited(&coarse, &mut solver, &cancelled)
+    let estimate: AccelerationLimited = acceleration_limited(&coarse, &mut solver, &cancelled)
         .map_err(|e| reach_error(&path, &coarse, e))?;
     options.report(Stage::Planning, 0.5);
-    let refined_bound = acceleration_limited(&fine, &mut solver, &cancelled)
+    let refined_estimate = acceleration_limited(&fine, &mut solver, &cancelled)
         .map_err(|e| reach_error(&path, &fine, e))?;
-    let refined = refined_bound.duration;
-    timings.bound = ms(t);
+    let refined = refined_estimate.duration;
+    timings.acceleration_limited = ms(t);
     options.report(Stage::Planning, 0.7);
 
     let t = Instant::now();
@@ -366,7 +366,7 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
             .filter(|k| k % stride == 0 || *k == fine.len() - 1)
             .collect();
         let opt_rows: Vec<KnotRows> = picked.iter().map(|&k| fine[k].clone()).collect();
-        let seed: Vec<f64> = picked.iter().map(|&k| refined_bound.x[k]).collect();
+        let seed: Vec<f64> = picked.iter().map(|&k| refined_estimate.x[k]).collect();
         match optimal(&opt_rows, &seed, &OptimalSettings::default(), &cancelled) {
             Ok(o) => {
                 summary = Some(OptimalSummary {
@@ -391,20 +391,20 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
     let law = match law {
         Some(law) => law,
         None => {
-            if bounds.duration() > SLOWEST * bound.duration {
+            if bounds.duration() > SLOWEST * estimate.duration {
                 let at = bounds.speed_set_at;
                 return Err(PlanError::new(
                     PlanErrorKind::Limits,
                     format!(
                         "no usable constant-bounds motion: {} at s = {at:.6} (tool point {} m) \
                          allows a path speed of at most {:.3e} 1/s, a motion of {:.6e} s against \
-                         the acceleration-limited bound {:.6} s; the path comes too close to a \
+                         the acceleration-limited estimate {:.6} s; the path comes too close to a \
                          singular pose there (the joint speeds grow without bound)",
                         speed_limit_name(bounds.speed_set_by),
                         point_at(&path, at),
                         bounds.velocity,
                         bounds.duration(),
-                        bound.duration
+                        estimate.duration
                     ),
                 )
                 .at_key("path"));
@@ -423,7 +423,7 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
         report: PcmReport {
             method,
             knots,
-            acceleration_limited: bound,
+            acceleration_limited: estimate,
             refined_duration: refined,
             bounds,
             optimal: summary,
