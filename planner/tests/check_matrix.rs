@@ -305,7 +305,8 @@ fn the_verdict_at_every_rate_follows_the_limits_not_the_rate() -> TestResult {
                         });
                     if !ok {
                         return Err(format!(
-                            "{name} at {rate} Hz, {class:?} at 0.999 of its peak ratio {r}: {low}"
+                            "{name} at {rate} Hz, {class:?} at 0.999 of its peak ratio {r}: {low}; {:#?}",
+                            low.violations
                         ));
                     }
                     let high = judge(

@@ -42,14 +42,21 @@ fn job(
     Ok(Job::load(&path)?)
 }
 
-/// Plan, require the optimiser's feasible motion, and return its duration.
-fn optimal_duration(name: &str, job: &Job, robot: &RuntimeRobot) -> Result<f64, String> {
+/// Plan, require a feasible motion made by the optimiser (or, with `either`, by the
+/// constant-bounds method where that is as fast: on a line it is the optimum), and return its
+/// duration.
+fn optimal_duration(
+    name: &str,
+    job: &Job,
+    robot: &RuntimeRobot,
+    either: bool,
+) -> Result<f64, String> {
     let p = plan(job, robot, &PlanOptions::default()).map_err(|e| format!("{name}: {e}"))?;
     if !p.report.feasible {
         return Err(format!("{name}: {}", p.report));
     }
     let pcm = p.pcm.as_ref().ok_or("no pcm report")?;
-    if pcm.method != "optimal" {
+    if pcm.method != "optimal" && !(either && pcm.method == "constant-bounds") {
         return Err(format!("{name}: made by {} ({:?})", pcm.method, p.notes));
     }
     // The motion is never faster than the acceleration-limited optimum on the same knots.
@@ -97,7 +104,7 @@ fn the_line_is_the_one_dimensional_optimum() -> TestResult {
                  norm = {norm}\n{LINE}"
             ),
         )?;
-        let d = optimal_duration("line", &j, &r)?;
+        let d = optimal_duration("line", &j, &r, true)?;
         near(&format!("line, norm = {norm}"), d, reference, 1e-3)?;
     }
     Ok(())
@@ -162,7 +169,9 @@ fn curved_paths_are_within_one_percent_of_their_optimum() -> TestResult {
     let mut failures = Vec::new();
     for (name, robot, body, reference) in cases {
         let (j, r) = job(&dir, name, robot, &body)?;
-        match optimal_duration(name, &j, &r) {
+        // Under joint limits alone the constant bounds are as fast on this helix (6.9832 s
+        // before the check, the optimiser 6.9993 s): either may make the motion.
+        match optimal_duration(name, &j, &r, name == "helix-joint") {
             Ok(d) => {
                 if let Err(e) = near(name, d, reference, 1e-2) {
                     failures.push(e);

@@ -523,7 +523,12 @@ fn bundled_pcm_jobs_plan_and_pass_check() {
                 .is_some_and(|c| c.abs() < 1e-3),
             "{s}"
         );
-        assert_eq!(s["pcm"]["method"], "constant-bounds");
+        // The optimiser, or the constant bounds where they are as fast (on a line).
+        assert!(
+            s["pcm"]["method"] == "optimal" || s["pcm"]["method"] == "constant-bounds",
+            "{job}: {}",
+            s["pcm"]["method"]
+        );
         for stage in [
             "grid",
             "constraints",
@@ -571,7 +576,7 @@ fn the_pcm_summary_reports_an_estimate_with_its_change() {
     assert!((change - (r - n) / n).abs() <= 1e-15, "{s}");
     let line = format!(
         "acceleration-limited estimate {n:.6} s on 200 knot intervals ({r:.6} s on 400, change \
-         {change:+.2e}); motion by constant-bounds"
+         {change:+.2e}); motion by optimal ("
     );
     assert!(text.contains(&line), "{line}\n{text}");
     assert!(!text.contains("bound "), "{text}");

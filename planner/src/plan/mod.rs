@@ -499,6 +499,27 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
         planning_ms += ms(t);
         rounds += 1;
     };
+    // The optimiser's motion failed the check for another reason than a limit between knots
+    // (which slowing mends): the constant-bounds motion instead, never a motion the check
+    // rejects where the older method has one it accepts.
+    if !verified.report.feasible && planned.report.method == crate::pcm::OPTIMAL {
+        let mut fallback = job.clone();
+        fallback.pcm.method = crate::io::job::PcmMethod::ConstantBounds;
+        let mut p = plan_pcm(&fallback, robot, options, started)?;
+        p.notes.insert(
+            0,
+            format!(
+                "the optimiser's motion failed the check ({}): the motion is the \
+                 constant-bounds one",
+                verified
+                    .report
+                    .violations
+                    .first()
+                    .map_or_else(|| "no detail".to_string(), |v| v.message.clone())
+            ),
+        );
+        return Ok(p);
+    }
     let mut notes = planned.notes.clone();
     if planned.report.slowed > 1.0 {
         notes.push(format!(

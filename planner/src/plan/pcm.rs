@@ -360,14 +360,33 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
     let mut law = None;
     if job.pcm.method == PcmMethod::Optimal {
         let started = Instant::now();
-        // At most OPTIMAL_INTERVALS intervals: every `stride`-th knot of the fine grid.
-        let stride = (fine.len() - 1).div_ceil(OPTIMAL_INTERVALS).max(1);
+        // At most OPTIMAL_INTERVALS intervals, and none shorter than four sample periods
+        // (the estimate's duration over the intervals): every `stride`-th knot of the fine
+        // grid. The law's jerk changes at its knots; with four samples to every interval the
+        // samples resolve it, and the verification checks the job's grid alone, as
+        // `trajtui check` checks the CSV.
+        let resolved = (estimate.duration * job.sample_rate / 4.0).floor();
+        let most = if resolved.is_finite() && resolved >= 8.0 {
+            (resolved as usize).min(OPTIMAL_INTERVALS)
+        } else {
+            8
+        };
+        let stride = (fine.len() - 1).div_ceil(most).max(1);
         let picked: Vec<usize> = (0..fine.len())
             .filter(|k| k % stride == 0 || *k == fine.len() - 1)
             .collect();
         let opt_rows: Vec<KnotRows> = picked.iter().map(|&k| fine[k].clone()).collect();
         let seed: Vec<f64> = picked.iter().map(|&k| refined_estimate.x[k]).collect();
         match optimal(&opt_rows, &seed, &OptimalSettings::default(), &cancelled) {
+            // On knots too few for the path (a circle of 400 turns on 10 intervals) the
+            // rows between knots are unknown to both methods; the slower motion is not taken.
+            Ok(o) if o.duration() > bounds.duration() => notes.push(format!(
+                "the optimiser's motion ({:.6} s) is slower than the constant-bounds one \
+                 ({:.6} s) on these knots: the motion is the constant-bounds one (more knots \
+                 would let the optimiser follow the path)",
+                o.duration(),
+                bounds.duration()
+            )),
             Ok(o) => {
                 summary = Some(OptimalSummary {
                     iterations: o.iterations(),
@@ -388,8 +407,23 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
         }
         timings.optimiser = ms(started);
     }
-    let law = match law {
-        Some(law) => law,
+    // The optimiser's motion mapped to the joints; where that fails (a path ending at a
+    // singular pose), the constant bounds decide, with their own refusal.
+    let mut optimised = None;
+    if let Some(law) = law {
+        match joint_trajectory(robot, &path, law, &start, &fixed) {
+            Ok(trajectory) => optimised = Some(trajectory),
+            Err(e) => {
+                summary = None;
+                notes.push(format!(
+                    "the optimiser's motion cannot be followed ({e}): the motion is the \
+                     constant-bounds one"
+                ));
+            }
+        }
+    }
+    let trajectory = match optimised {
+        Some(trajectory) => trajectory,
         None => {
             if bounds.duration() > SLOWEST * estimate.duration {
                 let at = bounds.speed_set_at;
@@ -409,14 +443,14 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
                 )
                 .at_key("path"));
             }
-            PcmLaw::Profile(Box::new(ProfileLaw::new(bounds.profile.clone(), 1.0)))
+            let law = PcmLaw::Profile(Box::new(ProfileLaw::new(bounds.profile.clone(), 1.0)));
+            joint_trajectory(robot, &path, law, &start, &fixed)?
         }
     };
-    let method = match law {
+    let method = match trajectory.motion().law() {
         PcmLaw::Knots(_) => OPTIMAL,
         PcmLaw::Profile(_) => CONSTANT_BOUNDS,
     };
-    let trajectory = joint_trajectory(robot, &path, law, &start, &fixed)?;
     timings.motion = ms(t);
     Ok(PcmPlanned {
         trajectory,

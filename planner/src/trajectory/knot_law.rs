@@ -47,6 +47,17 @@ pub enum KnotLawError {
         /// The offending knot.
         index: usize,
     },
+    /// The speed reached at a knot is not the knot's `x` (the knots' `x` and `u` do not obey
+    /// `x_{k+1} = x_k + (u_k + u_{k+1}) Δs`).
+    #[error("at s = {s} the law reaches ṡ² = {reached}, not the knot's {x}")]
+    Speed {
+        /// The knot.
+        s: f64,
+        /// Its `x`.
+        x: f64,
+        /// The `ṡ²` the law reaches there.
+        reached: f64,
+    },
     /// The path speed is not positive at an interior knot, or falls to zero between two.
     #[error("the path speed comes to rest between s = {from} and s = {to}")]
     Rest {
@@ -80,6 +91,10 @@ pub struct KnotLaw {
     /// The time scale λ ≥ 1 of [`KnotLaw::slowed`].
     scale: f64,
 }
+
+/// The largest relative difference between the `ṡ²` a piece ends at and the next knot's `x`
+/// (the optimiser's equalities hold to its solver tolerance, 1e-9).
+const AGREEMENT: f64 = 1e-6;
 
 /// `z` below which the series of [`s_c`] are used.
 const SERIES: f64 = 1e-3;
@@ -164,25 +179,29 @@ impl KnotLaw {
         let mut t = Vec::with_capacity(n);
         let mut pieces = Vec::with_capacity(n - 1);
         t.push(0.0);
+        // The speed each piece starts from is the speed the one before ends at, so ṡ is
+        // continuous by construction; it must agree with the knot's x (to [`AGREEMENT`]).
+        let mut v = 0.0f64;
         for k in 0..n - 1 {
             let len = s[k + 1] - s[k];
-            let (piece, tau) = if k == 0 || k == n - 2 {
-                // The start (or stop) reaches x at the inner knot over `len`.
-                let inner = if k == 0 { x[1] } else { x[n - 2] };
-                if inner.is_nan() || inner <= 0.0 {
+            let (piece, tau) = if k == 0 {
+                // The start reaches x₁ over `len`.
+                if x[1].is_nan() || x[1] <= 0.0 {
                     return Err(rest(k));
                 }
-                let j = 2.0 / 9.0 * inner * inner.sqrt() / (len * len);
-                let tau = 3.0 * len / inner.sqrt();
-                let piece = if k == 0 {
-                    Piece::Start { j }
-                } else {
-                    Piece::Stop { j }
-                };
-                (piece, tau)
+                v = x[1].sqrt();
+                let j = 2.0 / 9.0 * x[1] * v / (len * len);
+                (Piece::Start { j }, 3.0 * len / v)
+            } else if k == n - 2 {
+                // The stop from the speed reached.
+                if v.is_nan() || v <= 0.0 {
+                    return Err(rest(k));
+                }
+                let j = 2.0 / 9.0 * v * v * v / (len * len);
+                (Piece::Stop { j }, 3.0 * len / v)
             } else {
-                let (xa, xb) = (x[k], x[k + 1]);
                 let kappa = (u[k + 1] - u[k]) / len;
+                let xa = v * v;
                 // x(σ) = xa + 2uσ + κσ² must stay positive over the interval.
                 let inner_min = if kappa > 0.0 {
                     let at = -u[k] / kappa;
@@ -190,15 +209,20 @@ impl KnotLaw {
                 } else {
                     None
                 };
+                let xb = xa + (u[k] + u[k + 1]) * len;
                 if !(xa > 0.0 && xb > 0.0 && inner_min.is_none_or(|m| m > 0.0)) {
                     return Err(rest(k));
                 }
-                let piece = Piece::Linear {
-                    v: xa.sqrt(),
-                    u: u[k],
-                    kappa,
-                };
+                let piece = Piece::Linear { v, u: u[k], kappa };
                 let tau = interval_time(&piece, len, xa, xb).ok_or_else(|| rest(k))?;
+                v = piece.at(tau, tau, len)[1];
+                if (v * v - x[k + 1]).abs() > AGREEMENT * x[k + 1] {
+                    return Err(KnotLawError::Speed {
+                        s: s[k + 1],
+                        x: x[k + 1],
+                        reached: v * v,
+                    });
+                }
                 (piece, tau)
             };
             pieces.push(piece);
@@ -419,7 +443,7 @@ mod tests {
     fn a_speed_that_falls_to_rest_inside_is_refused() {
         let s = [0.0, 0.25, 0.5, 0.75, 1.0];
         let x = [0.0, 1.0, 0.0, 1.0, 0.0];
-        let u = [0.0, 2.0, 0.0, -2.0, 0.0];
+        let u = [0.0, -2.0, -2.0, -2.0, 0.0];
         assert!(matches!(
             KnotLaw::new(&s, &x, &u),
             Err(KnotLawError::Rest { .. })

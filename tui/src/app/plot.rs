@@ -885,7 +885,7 @@ mod tests {
         assert!(all.contains("margins: peak / limit"), "{all}");
         assert!(
             lines[39].starts_with(
-                "pcm │ 5.0657 s │ computed in 2.0 ms │ feasible │ estimate 4.6096 s │ 0 notes"
+                "pcm │ 4.8212 s │ computed in 2.0 ms │ feasible │ estimate 4.6096 s │ 1 note"
             ),
             "{}",
             lines[39]

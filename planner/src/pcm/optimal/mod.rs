@@ -210,6 +210,11 @@ pub fn optimal(
     })
 }
 
+/// The share of the first jerk phase the start (and the stop) covers: the linear pieces take
+/// over before the acceleration limit is reached, so the jerk never has to turn at once
+/// where the start ends.
+const START_SHARE: f64 = 0.5;
+
 /// A path's coupling terms (`3 y_ss ṡ s̈ + y_sss ṡ³` of a jerk row) may reach this share of
 /// the row's limit inside the start or stop, where the path jerk is taken constant.
 const COUPLING: f64 = 0.1;
@@ -227,7 +232,8 @@ fn rest_pieces(rows: &[KnotRows]) -> (usize, usize) {
         let end = if toward_end { &rows[m] } else { &rows[0] };
         let j = program::rest_jerk(end);
         let a = program::rest_acceleration(end);
-        let phase = (a * a * a / (6.0 * j * j)).min(end.x_max.sqrt().powf(1.5) / (6.0 * j.sqrt()));
+        let phase = START_SHARE
+            * (a * a * a / (6.0 * j * j)).min(end.x_max.sqrt().powf(1.5) / (6.0 * j.sqrt()));
         let mut last = 1;
         for i in 1..=quarter {
             let row = if toward_end { &rows[m - i] } else { &rows[i] };

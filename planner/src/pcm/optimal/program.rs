@@ -75,6 +75,8 @@ pub(super) struct Layout {
     pub start: usize,
     /// The first knot of the stop.
     pub stop: usize,
+    /// The scale `X₀` of `x` and `u` (the largest `x̄`).
+    pub scale: f64,
 }
 
 impl Layout {
@@ -193,10 +195,16 @@ pub(super) fn solve(
 ) -> Result<Iterate, ProgramError> {
     let n = rows.len();
     let m = n - 1;
+    let top = xbar.iter().copied().fold(0.0, f64::max);
     let l = Layout {
         knots: n,
         start,
         stop,
+        scale: if top > 0.0 && top.is_finite() {
+            top
+        } else {
+            1.0
+        },
     };
     let s: Vec<f64> = rows.iter().map(|r| r.s).collect();
     let mut b = Builder::default();
@@ -340,17 +348,60 @@ pub(super) fn solve(
     run(&b, &l, settings)
 }
 
+/// Weight of the smoothing term of the objective (see [`smoothing`]), relative to the motion
+/// time in the solver's units.
+pub(super) const SMOOTHING: f64 = 1e-6;
+
+/// `½ zᵀ P z = w Σ (u'_{k+1} − 2u'_k + u'_{k−1})²` over the linear pieces: where no limit
+/// binds the path jerk, the program alone leaves `κ` free to zigzag from knot to knot (the
+/// jerk reversing within a sample period, which a check at a low rate cannot tell from a
+/// jerk that breaks no limit); this picks the smoothest of the motions as fast, at a cost
+/// below 1e-5 of the time.
+fn smoothing(l: &Layout) -> CscMatrix<f64> {
+    let n = 2 * l.knots + (l.stop - l.start + 1) + l.pieces();
+    let mut entries = std::collections::BTreeMap::new();
+    for k in l.start + 1..l.stop {
+        let d = [(l.u(k - 1), 1.0), (l.u(k), -2.0), (l.u(k + 1), 1.0)];
+        for &(i, a) in &d {
+            for &(j, b) in &d {
+                if i <= j {
+                    *entries.entry((j, i)).or_insert(0.0) += 2.0 * SMOOTHING * a * b;
+                }
+            }
+        }
+    }
+    let (mut ri, mut ci, mut vals) = (Vec::new(), Vec::new(), Vec::new());
+    for ((col, row), v) in entries {
+        ri.push(row);
+        ci.push(col);
+        vals.push(v);
+    }
+    CscMatrix::new_from_triplets(n, n, ri, ci, vals)
+}
+
 /// Assemble `A`, `b`, the cones, and solve.
 fn run(b: &Builder, l: &Layout, settings: &DefaultSettings<f64>) -> Result<Iterate, ProgramError> {
     let nvar = l.len();
     let (mut ri, mut ci, mut vals, mut rhs) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut cones = Vec::new();
     let mut row = 0;
+    // The variables the solver sees are scaled to about 1: x = X₀ x', u = X₀ u',
+    // r = √X₀ r', τ = τ'/√X₀ (a path of 400 turns has x ≈ 1e-5, far below the cones' 1).
+    let x0 = l.scale;
+    let unit = |i: usize| {
+        if i < 2 * l.knots {
+            x0
+        } else if i < l.tau(0) {
+            x0.sqrt()
+        } else {
+            1.0 / x0.sqrt()
+        }
+    };
     let mut push = |e: &Affine, row: &mut usize| {
         for &(i, a) in &e.terms {
             ri.push(*row);
             ci.push(i);
-            vals.push(-a);
+            vals.push(-a * unit(i));
         }
         rhs.push(e.c);
         *row += 1;
@@ -370,7 +421,7 @@ fn run(b: &Builder, l: &Layout, settings: &DefaultSettings<f64>) -> Result<Itera
         cones.push(SupportedConeT::SecondOrderConeT(cone.len()));
     }
     let a = CscMatrix::new_from_triplets(row, nvar, ri, ci, vals);
-    let p = CscMatrix::zeros((nvar, nvar));
+    let p = smoothing(l);
     let mut q = vec![0.0; nvar];
     for p in 0..l.pieces() {
         q[l.tau(p)] = 1.0;
@@ -397,8 +448,8 @@ fn run(b: &Builder, l: &Layout, settings: &DefaultSettings<f64>) -> Result<Itera
         return Err(ProgramError::Status(status));
     }
     let n = l.knots;
-    let mut x: Vec<f64> = (0..n).map(|k| z[l.x(k)].max(0.0)).collect();
-    let mut u: Vec<f64> = (0..n).map(|k| z[l.u(k)]).collect();
+    let mut x: Vec<f64> = (0..n).map(|k| (x0 * z[l.x(k)]).max(0.0)).collect();
+    let mut u: Vec<f64> = (0..n).map(|k| x0 * z[l.u(k)]).collect();
     // The ends are at rest exactly.
     x[0] = 0.0;
     x[n - 1] = 0.0;
@@ -407,6 +458,6 @@ fn run(b: &Builder, l: &Layout, settings: &DefaultSettings<f64>) -> Result<Itera
     Ok(Iterate {
         x,
         u,
-        objective: (0..l.pieces()).map(|p| z[l.tau(p)]).sum(),
+        objective: (0..l.pieces()).map(|p| z[l.tau(p)]).sum::<f64>() / x0.sqrt(),
     })
 }
