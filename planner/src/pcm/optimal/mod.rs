@@ -165,18 +165,32 @@ pub fn optimal(
         tol_feas: settings.solver_tolerance,
         ..DefaultSettings::default()
     };
+    // Each program holds the rows near their limit at the last iterate — the first one at
+    // the seed, with `u = x'/2` by central differences — and any its solution breaks,
+    // solved again.
+    let seed_u: Vec<f64> = (0..n)
+        .map(|k| {
+            if k == 0 || k == m {
+                0.0
+            } else {
+                (xbar[k + 1] - xbar[k - 1]) / (2.0 * (s[k + 1] - s[k - 1]))
+            }
+        })
+        .collect();
+    let mut keep = near_active(rows, &program::ratios(rows, (start, stop), &xbar, &seed_u));
     let mut best: Option<program::Iterate> = None;
     let mut objectives = Vec::new();
     for _ in 0..settings.max_iterations {
         if cancelled() {
             return Err(OptimalError::Cancelled);
         }
-        let it = match program::solve(rows, &xbar, (start, stop), &clarabel) {
+        let it = match solve_held(rows, &xbar, (start, stop), &mut keep, &clarabel) {
             Ok(it) => it,
             Err(e) if best.is_none() => return Err(OptimalError::Solver(format!("{e:?}"))),
             // A later program that fails leaves the last iterate, which is feasible.
             Err(_) => break,
         };
+        keep = near_active(rows, &program::ratios(rows, (start, stop), &it.x, &it.u));
         let previous = best.as_ref().map(|b| b.objective);
         objectives.push(it.objective);
         if previous.is_some_and(|p| it.objective > p) {
@@ -210,10 +224,9 @@ pub fn optimal(
     })
 }
 
-/// The share of the first jerk phase the start (and the stop) covers: the linear pieces take
-/// over before the acceleration limit is reached, so the jerk never has to turn at once
-/// where the start ends.
-const START_SHARE: f64 = 0.5;
+/// The share of the first jerk phase the start (and the stop) covers (0.5 made the line
+/// 0.04 % slower and changed nothing else measured).
+const START_SHARE: f64 = 1.0;
 
 /// A path's coupling terms (`3 y_ss ṡ s̈ + y_sss ṡ³` of a jerk row) may reach this share of
 /// the row's limit inside the start or stop, where the path jerk is taken constant.
@@ -262,4 +275,74 @@ fn rest_pieces(rows: &[KnotRows]) -> (usize, usize) {
     let start = reach(false);
     let stop = m - reach(true);
     (start, stop.max(start + 1))
+}
+
+/// A row's share of its limit from which the next program holds it ([`near_active`]).
+const NEAR_ACTIVE: f64 = 0.5;
+
+/// Most times one iteration's program is solved again with the rows its solution broke.
+const MAX_RESOLVES: usize = 4;
+
+/// Whether every knot has the same rows (the same limits in the same order): then a row is
+/// held or left out at every knot alike.
+fn uniform(ratios: &[Vec<f64>]) -> bool {
+    ratios.windows(2).all(|w| w[0].len() == w[1].len())
+}
+
+/// The rows at or above [`NEAR_ACTIVE`] of their limit anywhere at `ratios`, held at every
+/// knot (a limit matters along the path, or nowhere); every row where the knots' rows differ.
+fn near_active(rows: &[KnotRows], ratios: &[Vec<f64>]) -> program::Keep {
+    if !uniform(ratios) {
+        return program::keep_all(rows);
+    }
+    let width = ratios.first().map_or(0, Vec::len);
+    let mut held: Vec<bool> = (0..width)
+        .map(|i| ratios.iter().any(|r| r[i].is_nan() || r[i] >= NEAR_ACTIVE))
+        .collect();
+    // A row whose ratio equals an earlier held row's at every knot is the same limit twice
+    // (the XY stage's joint and task axes): one is held (the check after the solve catches a
+    // row that only looked the same).
+    for i in 0..width {
+        if held[i]
+            && (0..i).any(|e| held[e] && ratios.iter().all(|r| r[e].to_bits() == r[i].to_bits()))
+        {
+            held[i] = false;
+        }
+    }
+    ratios.iter().map(|_| held.clone()).collect()
+}
+
+/// [`program::solve`] with the rows of `keep`; where its solution breaks a row left out, that
+/// row is added to `keep` and the program solved again (at most [`MAX_RESOLVES`] times, then
+/// with every row).
+fn solve_held(
+    rows: &[KnotRows],
+    xbar: &[f64],
+    pieces: (usize, usize),
+    keep: &mut program::Keep,
+    settings: &DefaultSettings<f64>,
+) -> Result<program::Iterate, program::ProgramError> {
+    for _ in 0..MAX_RESOLVES {
+        let it = program::solve(rows, xbar, pieces, keep, settings)?;
+        let ratios = program::ratios(rows, pieces, &it.x, &it.u);
+        // A row the solution breaks anywhere is held everywhere.
+        let width = keep.first().map_or(0, Vec::len);
+        let mut broken = false;
+        for i in 0..width {
+            let breaks = keep.iter().zip(&ratios).any(|(held, r)| {
+                !held[i] && r.get(i).is_some_and(|&v| v.is_nan() || v > 1.0 + 1e-9)
+            });
+            if breaks {
+                for held in keep.iter_mut() {
+                    held[i] = true;
+                }
+                broken = true;
+            }
+        }
+        if !broken {
+            return Ok(it);
+        }
+    }
+    *keep = program::keep_all(rows);
+    program::solve(rows, xbar, pieces, keep, settings)
 }

@@ -185,12 +185,95 @@ pub(super) fn rest_cap(end: &KnotRows, len: f64) -> f64 {
     (rest_jerk(end) * len * len / START_KAPPA).powf(2.0 / 3.0)
 }
 
+/// Which acceleration and jerk rows of each knot a program holds, in the order of
+/// [`ratios`] (velocity bounds and the time's cones are always held).
+pub(super) type Keep = Vec<Vec<bool>>;
+
+/// Every row held.
+pub(super) fn keep_all(rows: &[KnotRows]) -> Keep {
+    rows.iter().map(|r| vec![true; row_count(r)]).collect()
+}
+
+/// The acceleration and jerk rows of a knot: linear, cones, then for each of the two
+/// intervals next to it the jerk rows and the jerk cones.
+pub(super) fn row_count(r: &KnotRows) -> usize {
+    r.linear.len() + r.cones.len() + 2 * (r.jerk.len() + r.jerk_cones.len())
+}
+
+/// Each row's value over its limit at the motion `(x, u)` (the true rows, not their tangents;
+/// 0 at the rest ends), in the order of [`Keep`].
+pub(super) fn ratios(
+    rows: &[KnotRows],
+    (start, stop): (usize, usize),
+    x: &[f64],
+    u: &[f64],
+) -> Vec<Vec<f64>> {
+    let n = rows.len();
+    let m = n - 1;
+    let l = Layout {
+        knots: n,
+        start,
+        stop,
+        scale: 1.0,
+    };
+    let s: Vec<f64> = rows.iter().map(|r| r.s).collect();
+    let value = |e: &Affine| {
+        e.c + e
+            .terms
+            .iter()
+            .map(|&(i, a)| a * if i < n { x[i] } else { u[i - n] })
+            .sum::<f64>()
+    };
+    let norm = |v: [f64; 3]| v.iter().map(|c| c * c).sum::<f64>().sqrt();
+    rows.iter()
+        .enumerate()
+        .map(|(k, row)| {
+            let mut out = Vec::with_capacity(row_count(row));
+            if k == 0 || k == m {
+                out.resize(row_count(row), 0.0);
+                return out;
+            }
+            let (xk, uk) = (x[k], u[k]);
+            for r in &row.linear {
+                let v = r.a * uk + r.b * xk;
+                let up = if r.hi.is_finite() && r.hi > 0.0 {
+                    v / r.hi
+                } else {
+                    0.0
+                };
+                let down = if r.lo.is_finite() && r.lo < 0.0 {
+                    v / r.lo
+                } else {
+                    0.0
+                };
+                out.push(up.max(down));
+            }
+            for c in &row.cones {
+                out.push(norm([0, 1, 2].map(|i| c.a[i] * uk + c.b[i] * xk)) / c.limit);
+            }
+            let speed = xk.max(0.0).sqrt();
+            for side in [k - 1, k] {
+                let kap = value(&kappa(&l, &s, k, side));
+                for r in &row.jerk {
+                    out.push((r.s * kap + r.ss3 * uk + r.sss * xk).abs() * speed / r.limit);
+                }
+                for r in &row.jerk_cones {
+                    let v = [0, 1, 2].map(|i| r.s[i] * kap + r.ss3[i] * uk + r.sss[i] * xk);
+                    out.push(norm(v) * speed / r.limit);
+                }
+            }
+            out
+        })
+        .collect()
+}
+
 /// Build and solve the program with the jerk rows' right sides `J/√x` replaced by their
 /// tangents at `xbar` (an inner approximation: `J/√x` is convex).
 pub(super) fn solve(
     rows: &[KnotRows],
     xbar: &[f64],
     (start, stop): (usize, usize),
+    keep: &Keep,
     settings: &DefaultSettings<f64>,
 ) -> Result<Iterate, ProgramError> {
     let n = rows.len();
@@ -262,10 +345,13 @@ pub(super) fn solve(
             let scale = 1.0 / row.x_max.max(f64::MIN_POSITIVE);
             b.nonneg.push(Affine::constant(1.0).plus(xk, -scale));
         }
+        // The rows this program holds, in the order of `ratios`.
+        let mut held = keep[k].iter().copied();
+        let mut next = || held.next().unwrap_or(true);
         // Acceleration rows: lo ≤ a u + b x ≤ hi.
         for r in &row.linear {
             let size = r.a.abs().max(r.b.abs());
-            if size == 0.0 {
+            if !next() || size == 0.0 {
                 continue;
             }
             let e = Affine::var(uk, r.a / size).plus(xk, r.b / size);
@@ -277,6 +363,9 @@ pub(super) fn solve(
             }
         }
         for c in &row.cones {
+            if !next() {
+                continue;
+            }
             let mut cone = vec![Affine::constant(1.0)];
             for i in 0..3 {
                 cone.push(Affine::var(uk, c.a[i] / c.limit).plus(xk, c.b[i] / c.limit));
@@ -288,6 +377,9 @@ pub(super) fn solve(
         for side in [k - 1, k] {
             let kap = kappa(&l, &s, k, side);
             for r in &row.jerk {
+                if !next() {
+                    continue;
+                }
                 let alpha = 1.5 * r.limit / xb.sqrt();
                 let beta = 0.5 * r.limit / (xb * xb.sqrt());
                 let lin = Affine::default()
@@ -300,6 +392,9 @@ pub(super) fn solve(
                 b.nonneg.push(tangent.add(&lin, 1.0).scaled(1.0 / alpha));
             }
             for r in &row.jerk_cones {
+                if !next() {
+                    continue;
+                }
                 let alpha = 1.5 * r.limit / xb.sqrt();
                 let beta = 0.5 * r.limit / (xb * xb.sqrt());
                 let mut cone = vec![Affine::constant(1.0).plus(xk, -beta / alpha)];
