@@ -244,3 +244,51 @@ fn the_method_is_chosen_by_its_key_and_deterministic() -> TestResult {
     );
     Ok(())
 }
+
+/// A Scorbot spline through four points at knots 4, 7 and 200: the motion is never slower than
+/// the constant-bounds one (on 8 intervals the optimiser's, slowed 8 % between its knots, is:
+/// the constant bounds are taken), and on the default knots it is a quarter faster (1.805 s
+/// against 2.447 s; a peak between samples found again after each slowing no longer sends it
+/// back to the constant bounds).
+#[test]
+fn a_spline_is_never_slower_than_the_constant_bounds() -> TestResult {
+    let dir = tempfile::tempdir()?;
+    for knots in [4, 7, 200] {
+        let body = format!(
+            "[limits.cartesian]\nvelocity = 0.37\nacceleration = 0.89\njerk = 4.45\n[path]\n\
+             shape = \"waypoints\"\n\
+             points = [[0.45, -0.15, 0.25], [0.5, 0.0, 0.3], [0.42, 0.12, 0.35], [0.35, 0.2, 0.3]]\n\
+             [pcm]\nknots = {knots}\n"
+        );
+        let (j, r) = job(&dir, &format!("spline-{knots}"), "scorbot.toml", &body)?;
+        let p = plan(&j, &r, &PlanOptions::default())?;
+        let mut cb = j.clone();
+        cb.pcm.method = trajgen::io::job::PcmMethod::ConstantBounds;
+        let q = plan(&cb, &r, &PlanOptions::default())?;
+        assert!(
+            p.report.feasible && q.report.feasible,
+            "{} / {}",
+            p.report,
+            q.report
+        );
+        eprintln!(
+            "spline, knots = {knots}: {} s against {} s",
+            p.duration, q.duration
+        );
+        assert!(
+            p.duration <= q.duration,
+            "knots = {knots}: {} > {}",
+            p.duration,
+            q.duration
+        );
+        if knots == 200 {
+            assert!(
+                p.duration < 0.8 * q.duration,
+                "{} vs {}",
+                p.duration,
+                q.duration
+            );
+        }
+    }
+    Ok(())
+}

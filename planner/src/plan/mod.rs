@@ -487,8 +487,10 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
         // A law through knots slows by exact time scaling (every ratio of order n falls by
         // λⁿ): a margin for rounding alone. The constant bounds are slowed with a margin of
         // 1e-3, as they always were.
+        // A slowed motion samples its peaks at other instants; where a peak between samples
+        // still shows over the limit, the margin grows tenfold a round (to 1e-3).
         let margin = match planned.trajectory.motion().law() {
-            pcm::PcmLaw::Knots(_) => 1e-6,
+            pcm::PcmLaw::Knots(_) => (1e-6 * 10f64.powi(rounds as i32)).min(1e-3),
             pcm::PcmLaw::Profile(_) => 1e-3,
         };
         let Some(lambda) = slowing_factor(&verified.report, margin) else {
@@ -499,6 +501,31 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
         planning_ms += ms(t);
         rounds += 1;
     };
+    // The optimiser's motion slowed much to keep the limits between its knots (few knots for
+    // the path): the constant-bounds motion where that is faster.
+    if verified.report.feasible
+        && planned.report.method == crate::pcm::OPTIMAL
+        && planned.report.slowed > 1.0 + 1e-3
+    {
+        let mut fallback = job.clone();
+        fallback.pcm.method = crate::io::job::PcmMethod::ConstantBounds;
+        if let Ok(mut p) = plan_pcm(&fallback, robot, options, started)
+            && p.report.feasible
+            && p.duration < planned.trajectory.duration()
+        {
+            p.notes.insert(
+                0,
+                format!(
+                    "the optimiser's motion, slowed by the time factor {:.6} to keep the limits \
+                     between its knots, takes {:.6} s: the constant-bounds motion is faster on \
+                     these knots (more knots would let the optimiser follow the path)",
+                    planned.report.slowed,
+                    planned.trajectory.duration()
+                ),
+            );
+            return Ok(p);
+        }
+    }
     // The optimiser's motion failed the check for another reason than a limit between knots
     // (which slowing mends): the constant-bounds motion instead, never a motion the check
     // rejects where the older method has one it accepts.
