@@ -89,6 +89,11 @@ pub const LIMIT_ORDERS: [&str; 3] = ["velocity", "acceleration", "jerk"];
 static PLANNERS: [&str; 3] = ["ptp", "lswb", "pcm"];
 /// The space choices.
 static SPACES: [&str; 2] = ["cartesian", "joint"];
+/// The `[pcm] method` names, in cycling order (the job reader's, `PcmMethod::ALL`).
+static PCM_METHODS: [&str; 2] = [
+    trajgen::io::job::PcmMethod::ALL[0].0,
+    trajgen::io::job::PcmMethod::ALL[1].0,
+];
 /// The target kinds of a waypoint.
 static TARGETS: [&str; 3] = ["position", "cylindrical", "joints"];
 /// The transition choices.
@@ -128,6 +133,8 @@ pub enum Cell {
     SampleRate,
     /// `[pcm] knots` (a whole number; empty for the default).
     Knots,
+    /// `[pcm] method`: `optimal` or `constant-bounds`.
+    PcmMethod,
     /// `seed` (a whole number; empty for the default, 0).
     Seed,
     /// `start_joints` of a Cartesian job (numbers, one per joint; empty: the robot's home).
@@ -628,6 +635,7 @@ impl JobDocument {
         match cell {
             Cell::Planner => Some(&PLANNERS),
             Cell::Space => Some(&SPACES),
+            Cell::PcmMethod => Some(&PCM_METHODS),
             Cell::Coordinates { .. } => Some(&TARGETS),
             Cell::Transition { .. } => Some(&TRANSITIONS),
             Cell::Norm => Some(&BOOLS),
@@ -644,6 +652,7 @@ impl JobDocument {
             Cell::Space => "space".into(),
             Cell::SampleRate => "sample_rate".into(),
             Cell::Knots => "pcm.knots".into(),
+            Cell::PcmMethod => "pcm.method".into(),
             Cell::Seed => "seed".into(),
             Cell::StartJoints => "start_joints".into(),
             Cell::HoldJoints => "hold_joints".into(),
@@ -1009,6 +1018,7 @@ fn edit_cell(
             Ok(())
         }
         Cell::Knots => set_knots(doc, text, key),
+        Cell::PcmMethod => set_pcm_method(doc, choice(text, &PCM_METHODS, key)?),
         Cell::Seed => set_seed(doc, text, key),
         Cell::StartJoints => {
             let root = doc.as_table_mut();
@@ -1252,6 +1262,16 @@ fn set_knots(doc: &mut DocumentMut, text: &str, key: &str) -> Result<(), String>
     let table = edit::table_or_create(doc, "", "pcm", at)?;
     if table.get("knots").and_then(Item::as_integer) != Some(knots) {
         set_value(table, "knots", Value::from(knots), &["knots"]);
+    }
+    Ok(())
+}
+
+/// `[pcm] method` (the table made where missing).
+fn set_pcm_method(doc: &mut DocumentMut, name: &str) -> Result<(), String> {
+    let at = edit::end_position(doc);
+    let table = edit::table_or_create(doc, "", "pcm", at)?;
+    if table.get("method").and_then(Item::as_str) != Some(name) {
+        set_value(table, "method", Value::from(name), &["knots", "method"]);
     }
     Ok(())
 }

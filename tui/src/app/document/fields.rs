@@ -391,6 +391,11 @@ impl JobDocument {
                 "knots",
                 given("pcm.knots", knots.to_string()),
             ));
+            fields.push(field(
+                Cell::PcmMethod,
+                "method",
+                given("pcm.method", self.job.pcm.method.as_str().to_string()),
+            ));
         }
         fields.push(field(
             Cell::Seed,

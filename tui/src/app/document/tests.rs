@@ -375,6 +375,21 @@ fn pcm_and_back_adds_and_removes_the_path() {
     assert!(doc.text().contains("[path]\nshape = \"line\""));
     ok(doc.set(&Cell::Knots, "300", &robot));
     assert_eq!(doc.job().pcm.knots, Some(300));
+    // The method: a choice, written under [pcm], refused by name otherwise.
+    assert_eq!(doc.job().pcm.method, trajgen::io::job::PcmMethod::Optimal);
+    ok(doc.set(&Cell::PcmMethod, "constant-bounds", &robot));
+    assert_eq!(
+        doc.job().pcm.method,
+        trajgen::io::job::PcmMethod::ConstantBounds
+    );
+    assert!(
+        doc.text().contains("method = \"constant-bounds\""),
+        "{}",
+        doc.text()
+    );
+    assert!(doc.set(&Cell::PcmMethod, "thesis", &robot).is_err());
+    ok(doc.set(&Cell::PcmMethod, "optimal", &robot));
+    assert_eq!(doc.job().pcm.method, trajgen::io::job::PcmMethod::Optimal);
     ok(doc.set(&Cell::Planner, "lswb", &robot));
     assert_eq!(doc.text(), before);
     assert!(doc.undo(&robot));
