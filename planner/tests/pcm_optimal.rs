@@ -292,3 +292,53 @@ fn a_spline_is_never_slower_than_the_constant_bounds() -> TestResult {
     }
     Ok(())
 }
+
+/// Progress: one `Optimising` report per convex program with the motion time reached, never
+/// rising; a cancel raised during the optimiser ends the plan with "cancelled".
+#[test]
+fn the_optimiser_reports_its_programs_and_stops_when_cancelled() -> TestResult {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::{Arc, Mutex};
+    use trajgen::plan::{PlanErrorKind, Progress, Stage};
+
+    let (job, robot) = Job::load(&robots().join("jobs/xy-stage-spiral.toml"))?;
+    let seen: Arc<Mutex<Vec<Progress>>> = Arc::new(Mutex::new(Vec::new()));
+    let sink = seen.clone();
+    let options = PlanOptions {
+        progress: Some(Arc::new(move |p| {
+            if let Ok(mut v) = sink.lock() {
+                v.push(p);
+            }
+        })),
+        ..PlanOptions::default()
+    };
+    plan(&job, &robot, &options)?;
+    let best: Vec<f64> = seen
+        .lock()
+        .map_err(|e| e.to_string())?
+        .iter()
+        .filter(|p| p.stage == Stage::Optimising)
+        .filter_map(|p| p.best)
+        .collect();
+    assert!(best.len() >= 2, "{best:?}");
+    assert!(
+        best.windows(2).all(|w| w[1] <= w[0] * (1.0 + 1e-9)),
+        "{best:?}"
+    );
+
+    let cancel = Arc::new(AtomicBool::new(false));
+    let flag = cancel.clone();
+    let options = PlanOptions {
+        cancel: Some(cancel),
+        progress: Some(Arc::new(move |p: Progress| {
+            if p.stage == Stage::Optimising {
+                flag.store(true, Ordering::Relaxed);
+            }
+        })),
+        ..PlanOptions::default()
+    };
+    let e = plan(&job, &robot, &options).err().ok_or("not cancelled")?;
+    assert_eq!(e.kind, PlanErrorKind::Cancelled, "{e}");
+    assert!(e.to_string().contains("cancelled"), "{e}");
+    Ok(())
+}

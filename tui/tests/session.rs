@@ -287,6 +287,7 @@ fn a_plan_in_progress_and_a_violated_margin_show_on_screen() {
     s.progress = Some(trajgen::plan::Progress {
         stage: trajgen::plan::Stage::Planning,
         fraction: 0.4,
+        best: None,
     });
     snapshot!("plan_in_progress", render(&s, &robot, 100, 30), dir);
     s.progress = None;

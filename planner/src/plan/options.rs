@@ -15,6 +15,9 @@ use crate::check::CheckOptions;
 pub enum Stage {
     /// Building the trajectory (waypoint checks, profiles, inverse kinematics, limit fitting).
     Planning,
+    /// The jerk-limited optimiser of a `pcm` job (`[pcm] method = "optimal"`): one report per
+    /// convex program, with the motion time it reached in [`Progress::best`].
+    Optimising,
     /// Evaluating the trajectory at the sample times and checking it.
     Verifying,
 }
@@ -26,6 +29,9 @@ pub struct Progress {
     pub stage: Stage,
     /// Fraction of the stage done.
     pub fraction: f64,
+    /// The best motion time found so far, s, in a stage that searches for one
+    /// ([`Stage::Optimising`]); `None` elsewhere.
+    pub best: Option<f64>,
 }
 
 /// A progress callback, called from the planning thread.
@@ -99,10 +105,16 @@ impl PlanOptions {
 
     /// Report progress, if there is a callback.
     pub fn report(&self, stage: Stage, fraction: f64) {
+        self.report_best(stage, fraction, None);
+    }
+
+    /// [`report`](PlanOptions::report) with the best motion time found so far.
+    pub(crate) fn report_best(&self, stage: Stage, fraction: f64, best: Option<f64>) {
         if let Some(f) = &self.progress {
             f(Progress {
                 stage,
                 fraction: fraction.clamp(0.0, 1.0),
+                best,
             });
         }
     }

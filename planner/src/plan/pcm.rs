@@ -377,7 +377,12 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
             .collect();
         let opt_rows: Vec<KnotRows> = picked.iter().map(|&k| fine[k].clone()).collect();
         let seed: Vec<f64> = picked.iter().map(|&k| refined_estimate.x[k]).collect();
-        match optimal(&opt_rows, &seed, &OptimalSettings::default(), &cancelled) {
+        let settings = OptimalSettings::default();
+        let most = settings.max_iterations as f64;
+        let progress = |iteration: usize, time: f64| {
+            options.report_best(Stage::Optimising, iteration as f64 / most, Some(time));
+        };
+        match optimal(&opt_rows, &seed, &settings, &cancelled, &progress) {
             // On knots too few for the path (a circle of 400 turns on 10 intervals) the
             // rows between knots are unknown to both methods; the slower motion is not taken.
             Ok(o) if o.duration() > bounds.duration() => notes.push(format!(

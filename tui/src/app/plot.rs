@@ -628,7 +628,7 @@ fn percent(p: Progress) -> f64 {
         0.0
     };
     match p.stage {
-        Stage::Planning => 50.0 * f,
+        Stage::Planning | Stage::Optimising => 50.0 * f,
         Stage::Verifying => 50.0 + 50.0 * f,
         _ => 100.0 * f,
     }
@@ -646,8 +646,18 @@ pub fn status_line(
     let sep = || Span::styled(" │ ", Style::default().add_modifier(Modifier::DIM));
     let mut spans: Vec<Span<'static>> = Vec::new();
     if let Some(p) = busy {
+        let text = match (p.stage, p.best) {
+            // The optimiser: its program count and the motion time reached so far.
+            (Stage::Optimising, Some(best)) => format!(
+                "optimising… program {:.0}, {best:.4} s",
+                // The fraction is the program count over the optimiser's most programs.
+                (p.fraction * trajgen::pcm::OptimalSettings::default().max_iterations as f64)
+                    .round()
+            ),
+            _ => format!("planning… {:.0} %", percent(p)),
+        };
         spans.push(Span::styled(
-            format!("planning… {:.0} %", percent(p)),
+            text,
             Style::default().add_modifier(Modifier::BOLD),
         ));
     }
@@ -826,6 +836,7 @@ mod tests {
         let busy = Progress {
             stage: Stage::Verifying,
             fraction: 0.5,
+            best: None,
         };
         status_line(None, Some(busy), None).render(area, &mut buf);
         render_dashboard(view, cursor, Some(busy), None, area, &mut buf);
@@ -944,6 +955,7 @@ mod tests {
         let busy = Progress {
             stage: Stage::Planning,
             fraction: 0.8,
+            best: None,
         };
         assert_eq!(plain(status_line(None, Some(busy), None)), "planning… 40 %");
         assert!(
@@ -951,6 +963,16 @@ mod tests {
                 .starts_with("planning… 40 % │ lswb")
         );
         assert_eq!(plain(status_line(None, None, None)), "no plan");
+        // The optimiser of a pcm job: its program and the motion time so far.
+        let optimising = Progress {
+            stage: Stage::Optimising,
+            fraction: 2.0 / trajgen::pcm::OptimalSettings::default().max_iterations as f64,
+            best: Some(4.82012),
+        };
+        assert_eq!(
+            plain(status_line(None, Some(optimising), None)),
+            "optimising… program 2, 4.8201 s"
+        );
         let mut preview = v.clone();
         preview.preview = Some(250.0);
         preview.notes = vec!["one".to_string()];

@@ -275,10 +275,12 @@ impl Worker {
             (Some(_), _) => shared.progress.or(Some(Progress {
                 stage: Stage::Planning,
                 fraction: 0.0,
+                best: None,
             })),
             (None, Some(_)) => Some(Progress {
                 stage: Stage::Planning,
                 fraction: 0.0,
+                best: None,
             }),
             (None, None) => None,
         }
@@ -334,6 +336,7 @@ fn run(channel: &Arc<Channel>, robot: &Arc<RuntimeRobot>, options: WorkerOptions
                     shared.progress = Some(Progress {
                         stage: Stage::Planning,
                         fraction: 0.0,
+                        best: None,
                     });
                     break (generation, job, cancel);
                 }

@@ -116,7 +116,8 @@ pub enum OptimalError {
 }
 
 /// The jerk-limited time-optimal motion over `rows` (see the module docs), from the speeds
-/// `seed` (`x` at every knot, positive inside: the acceleration-limited optimum).
+/// `seed` (`x` at every knot, positive inside: the acceleration-limited optimum); `cancelled`
+/// is asked before each program, `progress` told each program's number and motion time.
 ///
 /// # Errors
 /// [`OptimalError`].
@@ -125,6 +126,7 @@ pub fn optimal(
     seed: &[f64],
     settings: &OptimalSettings,
     cancelled: &dyn Fn() -> bool,
+    progress: &dyn Fn(usize, f64),
 ) -> Result<Optimal, OptimalError> {
     let n = rows.len();
     if n < 5 || seed.len() != n {
@@ -193,6 +195,7 @@ pub fn optimal(
         keep = near_active(rows, &program::ratios(rows, (start, stop), &it.x, &it.u));
         let previous = best.as_ref().map(|b| b.objective);
         objectives.push(it.objective);
+        progress(objectives.len(), it.objective);
         if previous.is_some_and(|p| it.objective > p) {
             break; // no progress beyond the solver's tolerance
         }
