@@ -156,7 +156,17 @@ fn a_robot_file_opens_its_default_job_and_plans_it() {
         matches!(view, Some((true, d)) if (d - 5.767).abs() < 1e-3),
         "{view:?}"
     );
-    snapshot!("start_screen", render(&s, &robot, 100, 30), dir);
+    let screen = render(&s, &robot, 100, 30);
+    // Every margin row is on screen, the last (z: its acceleration binds) too (issue 18, 3).
+    let rows: Vec<&str> = screen
+        .lines()
+        .filter_map(|l| l.split("││").nth(1))
+        .filter_map(|r| r.split_whitespace().next())
+        .collect();
+    for axis in ["q1", "q2", "q3", "x", "y", "z"] {
+        assert!(rows.contains(&axis), "{axis} not in the margins: {rows:?}\n{screen}");
+    }
+    snapshot!("start_screen", screen, dir);
 }
 
 #[test]

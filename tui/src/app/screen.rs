@@ -68,13 +68,14 @@ pub fn draw(frame: &mut Frame, session: &Session, robot: &RuntimeRobot, evaluati
     let [left, right] =
         Layout::horizontal([Constraint::Length(left_width), Constraint::Fill(1)]).areas(main);
     draw_panel(frame, left, session, robot);
+    // One row per margin, the header row and the two borders.
     let margin_height = session
         .view
         .as_ref()
         .map_or(3, |v| {
             u16::try_from(v.margins.len())
                 .unwrap_or(u16::MAX)
-                .saturating_add(2)
+                .saturating_add(3)
         })
         .min(right.height / 2);
     let [plot_area, margins] =
