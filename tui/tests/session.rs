@@ -164,7 +164,10 @@ fn a_robot_file_opens_its_default_job_and_plans_it() {
         .filter_map(|r| r.split_whitespace().next())
         .collect();
     for axis in ["q1", "q2", "q3", "x", "y", "z"] {
-        assert!(rows.contains(&axis), "{axis} not in the margins: {rows:?}\n{screen}");
+        assert!(
+            rows.contains(&axis),
+            "{axis} not in the margins: {rows:?}\n{screen}"
+        );
     }
     snapshot!("start_screen", screen, dir);
 }
@@ -537,4 +540,37 @@ fn a_preview_is_shown_until_its_verdict_and_an_error_brings_the_last_checked_pla
     // An error after a checked plan keeps that plan.
     s.deliver(Err("again".to_string()));
     assert_eq!(s.view.as_ref(), Some(&checked));
+}
+
+/// Issue 18, item 1: after a re-plan fails, the screen says so and keeps no verdict: the status
+/// line names the motion still drawn the last good one (no "feasible"), the margins are titled
+/// as the last good motion's; a plan that succeeds again brings the verdict back.
+#[test]
+fn a_failed_re_plan_shows_no_verdict_for_the_job_on_screen() {
+    let dir = scorbot_copy("failed");
+    let (mut s, robot) = session(&dir);
+    let Some(good) = s.view.clone() else {
+        panic!("no first plan");
+    };
+    let before = render(&s, &robot, 100, 30);
+    assert!(before.contains("│ feasible │"), "{before}");
+    s.deliver(Err("limits.cartesian.acceleration: no motion".to_string()));
+    let after = render(&s, &robot, 100, 30);
+    let status = after
+        .lines()
+        .find(|l| l.contains("plan failed"))
+        .unwrap_or_default()
+        .to_string();
+    assert!(
+        status.starts_with("✗ plan failed │ showing the last good motion (lswb, 5.7667 s)"),
+        "{after}"
+    );
+    assert!(!after.contains("feasible"), "{after}");
+    assert!(after.contains("margins of the last good motion"), "{after}");
+    s.deliver(Ok(good));
+    let again = render(&s, &robot, 100, 30);
+    assert!(
+        again.contains("│ feasible │") && !again.contains("plan failed"),
+        "{again}"
+    );
 }

@@ -478,6 +478,7 @@ pub fn path_canvas(
 #[derive(Debug, Clone, Copy)]
 pub struct Margins<'a> {
     view: &'a PlanView,
+    title: &'static str,
 }
 
 /// Per joint and task axis, one row: bars of peak / limit for velocity, acceleration and jerk
@@ -485,7 +486,20 @@ pub struct Margins<'a> {
 /// [`VIOLATION`] (and red) on a ratio over its limit, and the time of the binding order's worst
 /// sample. Rows beyond the area's height are cut; narrow areas drop the bars first.
 pub fn margins(view: &PlanView) -> Margins<'_> {
-    Margins { view }
+    Margins {
+        view,
+        title: "margins: peak / limit",
+    }
+}
+
+impl<'a> Margins<'a> {
+    /// The margins of a motion that is no longer the job's (its re-plan failed), titled so.
+    pub fn of_last_good(self) -> Margins<'a> {
+        Margins {
+            title: "margins of the last good motion (its re-plan failed)",
+            ..self
+        }
+    }
 }
 
 /// Eighths of a cell, for bars.
@@ -611,7 +625,7 @@ impl Margins<'_> {
 
 impl Widget for Margins<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let block = Block::bordered().title("margins: peak / limit");
+        let block = Block::bordered().title(self.title);
         let inner = block.inner(area);
         Paragraph::new(self.lines(inner.width))
             .block(block)

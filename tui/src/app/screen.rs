@@ -55,7 +55,7 @@ pub fn draw(frame: &mut Frame, session: &Session, robot: &RuntimeRobot, evaluati
         draw_overlay(frame, session);
         return;
     }
-    let [title, main, message, status, keys] = Layout::vertical([
+    let [title, main, message, status_area, keys] = Layout::vertical([
         Constraint::Length(1),
         Constraint::Fill(1),
         Constraint::Length(1),
@@ -81,15 +81,13 @@ pub fn draw(frame: &mut Frame, session: &Session, robot: &RuntimeRobot, evaluati
     let [plot_area, margins] =
         Layout::vertical([Constraint::Fill(1), Constraint::Length(margin_height)]).areas(right);
     draw_plot(frame, plot_area, session);
-    match &session.view {
-        Some(view) => frame.render_widget(plot::margins(view), margins),
-        None => frame.render_widget(Block::bordered().title("margins"), margins),
+    match (&session.view, &session.plan_error) {
+        (Some(view), None) => frame.render_widget(plot::margins(view), margins),
+        (Some(view), Some(_)) => frame.render_widget(plot::margins(view).of_last_good(), margins),
+        (None, _) => frame.render_widget(Block::bordered().title("margins"), margins),
     }
     frame.render_widget(message_line(session), message);
-    frame.render_widget(
-        plot::status_line(session.view.as_ref(), session.progress, session.clock_ms),
-        status,
-    );
+    frame.render_widget(status(session), status_area);
     frame.render_widget(
         Line::from("?: keys  Tab: panel  Enter: edit  u: undo  s: save  1-8: plot  q: quit").dim(),
         keys,
@@ -114,6 +112,34 @@ fn title_line(session: &Session) -> Line<'static> {
         ),
         Span::raw(format!("  {job}{dirty}")),
     ])
+}
+
+/// The status line; after a failed re-plan it says so first and names the motion still shown
+/// the last good one, with no verdict of its own (the job on screen has none).
+fn status(session: &Session) -> Line<'static> {
+    let line = plot::status_line(session.view.as_ref(), session.progress, session.clock_ms);
+    if session.plan_error.is_none() {
+        return line;
+    }
+    let mut spans = vec![
+        Span::styled(
+            "✗ plan failed",
+            Style::default().fg(Color::Red).add_modifier(Modifier::BOLD),
+        ),
+        Span::raw(" │ "),
+    ];
+    match &session.view {
+        Some(v) => spans.push(Span::raw(format!(
+            "showing the last good motion ({}, {:.4} s), not this job's",
+            v.planner, v.duration
+        ))),
+        None => spans.push(Span::raw("no motion")),
+    }
+    if let Some(p) = session.progress {
+        spans.push(Span::raw(" │ "));
+        spans.extend(plot::status_line(None, Some(p), None).spans);
+    }
+    Line::from(spans)
 }
 
 fn message_line(session: &Session) -> Line<'static> {
