@@ -461,6 +461,23 @@ fn a_urdf_robot_shows_the_limits_it_lacks() {
 fn export_writes_the_csv_and_events_that_check_accepts() {
     let dir = scorbot_copy("export");
     let (mut s, robot) = session(&dir);
+    // Unsaved edits are not exported beside the unchanged job file (issue 18, item 5).
+    edit_blend(&mut s, &robot);
+    typed(&mut s, &robot, "0.05");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert!(s.document.is_dirty());
+    press(&mut s, &robot, &[KeyCode::Char('e')]);
+    assert!(
+        s.message
+            .as_ref()
+            .is_some_and(|m| m.error && m.text.contains("save the job first")),
+        "{:?}",
+        s.message
+    );
+    assert!(!dir.join("jobs/pick-and-place.csv").exists());
+    press(&mut s, &robot, &[KeyCode::Char('u')]);
+    assert!(!s.document.is_dirty());
+    deliver(&mut s, &robot);
     press(&mut s, &robot, &[KeyCode::Char('e')]);
     assert!(
         s.message

@@ -228,6 +228,22 @@ fn export(session: &mut Session, robot: &RuntimeRobot) {
         );
         return;
     };
+    // The CSV goes next to the job file and is checked against it: it must be the job planned.
+    if session.document.is_dirty() {
+        session.say(
+            "unsaved edits: save the job first (s), so the job file beside the CSV is the job it \
+             was planned from",
+            true,
+        );
+        return;
+    }
+    if session.plan_error.is_some() {
+        session.say(
+            "the job on screen has no motion (its plan failed): nothing to export",
+            true,
+        );
+        return;
+    }
     let output = job_file.with_extension("csv");
     match crate::plan::export(session.document.job(), robot, &job_file, &output) {
         Ok(text) => session.say(text, false),
