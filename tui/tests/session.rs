@@ -591,3 +591,28 @@ fn a_failed_re_plan_shows_no_verdict_for_the_job_on_screen() {
         "{again}"
     );
 }
+
+/// Issue 18, item 8: the target kind of a Cartesian job's waypoint cycles position →
+/// cylindrical → position; `joints`, which a Cartesian job refuses, is skipped instead of
+/// trapping the cycle in a refusal.
+#[test]
+fn choices_cycle_through_what_the_job_accepts() {
+    use trajgen::io::job::Target;
+    let dir = scorbot_copy("cycle");
+    let (mut s, robot) = session(&dir);
+    let kind = |s: &Session| match s.document.job().waypoints[0].target {
+        Target::Position(_) => "position",
+        Target::Cylindrical { .. } => "cylindrical",
+        _ => "other",
+    };
+    assert_eq!(kind(&s), "position");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert_eq!(kind(&s), "cylindrical", "{:?}", s.message);
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert_eq!(kind(&s), "position", "{:?}", s.message);
+    assert!(
+        s.message.as_ref().is_none_or(|m| !m.error),
+        "{:?}",
+        s.message
+    );
+}

@@ -262,10 +262,30 @@ fn start_edit(session: &mut Session, robot: &RuntimeRobot) {
             v.strip_prefix(mark.trim_end()).unwrap_or(v).trim()
         });
     if let Some(choices) = JobDocument::choices(&field.cell) {
-        // A choice: the next one.
+        // A choice: the next one the job accepts (a joint target in a Cartesian job is
+        // skipped, not refused: cycling never traps).
         let at = choices.iter().position(|c| *c == value);
-        let next = choices[at.map_or(0, |i| (i + 1) % choices.len())];
-        apply(session, &field.cell, next, robot);
+        let first = at.map_or(0, |i| i + 1);
+        let mut refusal = None;
+        for step in 0..choices.len() {
+            let next = choices[(first + step) % choices.len()];
+            if Some(next) == at.map(|i| choices[i]) {
+                break;
+            }
+            match session.document.set(&field.cell, next, robot) {
+                Ok(()) => {
+                    session.replan = true;
+                    session.message = None;
+                    return;
+                }
+                Err(e) => {
+                    refusal.get_or_insert(e);
+                }
+            }
+        }
+        if let Some(e) = refusal {
+            session.say(format!("refused: {e}"), true);
+        }
         return;
     }
     let buffer = if value == fields::NONE { "" } else { value };
