@@ -616,3 +616,32 @@ fn choices_cycle_through_what_the_job_accepts() {
         s.message
     );
 }
+
+/// Issue 18, item 2: `n` lists every note of the plan and the full error, wrapped (the
+/// status line says how to open it); Esc closes it.
+#[test]
+fn the_notes_overlay_shows_every_note_and_the_whole_error() {
+    let dir = scorbot_copy("notes");
+    let (mut s, robot) = session(&dir);
+    let screen = render(&s, &robot, 100, 30);
+    assert!(screen.contains("1 note (n: read)"), "{screen}");
+    press(&mut s, &robot, &[KeyCode::Char('n')]);
+    let shown = render(&s, &robot, 100, 30);
+    // The note in full: its end, cut on the message line, is inside the overlay.
+    assert!(shown.contains("notes (↑ ↓ scroll, Esc closes)"), "{shown}");
+    assert!(shown.contains("velocity limit factor 0.741894)"), "{shown}");
+    assert!(
+        !screen.contains("velocity limit factor 0.741894)"),
+        "{screen}"
+    );
+    press(&mut s, &robot, &[KeyCode::Esc]);
+    assert!(!render(&s, &robot, 100, 30).contains("notes (↑ ↓ scroll"));
+    let long = format!(
+        "limits.cartesian.acceleration: {} the end",
+        "word ".repeat(60)
+    );
+    s.deliver(Err(long));
+    press(&mut s, &robot, &[KeyCode::Char('n')]);
+    let shown = render(&s, &robot, 100, 30);
+    assert!(shown.contains("the end"), "{shown}");
+}

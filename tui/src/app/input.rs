@@ -56,6 +56,26 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
             }
             return;
         }
+        Overlay::Notes { scroll } => {
+            let scroll = match key.code {
+                KeyCode::Esc | KeyCode::Char('n') | KeyCode::Char('q') => {
+                    session.overlay = Overlay::None;
+                    return;
+                }
+                _ if ctrl(&key, 'c') => {
+                    session.overlay = Overlay::None;
+                    return;
+                }
+                KeyCode::Down | KeyCode::Char('j') => scroll.saturating_add(1),
+                KeyCode::Up | KeyCode::Char('k') => scroll.saturating_sub(1),
+                KeyCode::PageDown => scroll.saturating_add(10),
+                KeyCode::PageUp => scroll.saturating_sub(10),
+                KeyCode::Home => 0,
+                _ => scroll,
+            };
+            session.overlay = Overlay::Notes { scroll };
+            return;
+        }
         Overlay::ConfirmQuit => {
             match key.code {
                 KeyCode::Char('y') => session.quit = true,
@@ -121,6 +141,9 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
     }
     match key.code {
         KeyCode::Char('?') => session.overlay = Overlay::Help,
+        KeyCode::Char('n') if session.screen == Screen::Plan => {
+            session.overlay = Overlay::Notes { scroll: 0 };
+        }
         KeyCode::Char('v') => {
             session.screen = match session.screen {
                 Screen::Plan => Screen::Jog,

@@ -15,7 +15,7 @@ use super::session::{Overlay, Panel, Plot, Screen, Session};
 use crate::eval::Evaluation;
 
 /// The key help, one `(keys, what)` per line.
-pub const KEYS: [(&str, &str); 17] = [
+pub const KEYS: [(&str, &str); 18] = [
     ("Tab / Shift-Tab", "next / previous panel"),
     ("arrows, h j k l", "move the selection"),
     (
@@ -33,6 +33,10 @@ pub const KEYS: [(&str, &str); 17] = [
     ("7 8", "the tool path from above, from the side"),
     (", .  < >", "move the time cursor (small, big steps)"),
     ("v", "joint jog view and back"),
+    (
+        "n",
+        "every note of the plan and its full error (↑ ↓ scroll)",
+    ),
     ("?", "this help"),
     ("q  Ctrl-C", "quit (asks first with unsaved changes)"),
     (
@@ -117,8 +121,12 @@ fn title_line(session: &Session) -> Line<'static> {
 /// The status line; after a failed re-plan it says so first and names the motion still shown
 /// the last good one, with no verdict of its own (the job on screen has none).
 fn status(session: &Session) -> Line<'static> {
-    let line = plot::status_line(session.view.as_ref(), session.progress, session.clock_ms);
+    let mut line = plot::status_line(session.view.as_ref(), session.progress, session.clock_ms);
+    let noted = session.view.as_ref().is_some_and(|v| !v.notes.is_empty());
     if session.plan_error.is_none() {
+        if noted {
+            line.spans.push(Span::raw(" (n: read)").dim());
+        }
         return line;
     }
     let mut spans = vec![
@@ -139,7 +147,28 @@ fn status(session: &Session) -> Line<'static> {
         spans.push(Span::raw(" │ "));
         spans.extend(plot::status_line(None, Some(p), None).spans);
     }
+    spans.push(Span::raw(" │ n: the error in full").dim());
     Line::from(spans)
+}
+
+/// The lines of the notes overlay: the plan's error in full, then every note.
+fn notes_lines(session: &Session) -> Vec<Line<'static>> {
+    let mut lines = Vec::new();
+    if let Some(e) = &session.plan_error {
+        lines.push(Line::from(format!("✗ the plan failed: {e}")).fg(Color::Red));
+        lines.push(Line::default());
+    }
+    let notes = session
+        .view
+        .as_ref()
+        .map_or(&[][..], |v| v.notes.as_slice());
+    for n in notes {
+        lines.push(Line::from(format!("• {n}")));
+    }
+    if lines.is_empty() {
+        lines.push(Line::from("no notes").dim());
+    }
+    lines
 }
 
 fn message_line(session: &Session) -> Line<'static> {
@@ -360,6 +389,20 @@ fn draw_overlay(frame: &mut Frame, session: &Session) {
                 Paragraph::new(lines)
                     .block(Block::bordered().title("keys (Esc closes)"))
                     .wrap(Wrap { trim: false }),
+                boxed,
+            );
+        }
+        Overlay::Notes { scroll } => {
+            let lines = notes_lines(session);
+            let width = area.width.saturating_sub(4).min(110);
+            let height = area.height.saturating_sub(4).max(3);
+            let boxed = centred(area, width, height);
+            frame.render_widget(Clear, boxed);
+            frame.render_widget(
+                Paragraph::new(lines)
+                    .block(Block::bordered().title("notes (↑ ↓ scroll, Esc closes)"))
+                    .wrap(Wrap { trim: false })
+                    .scroll((*scroll, 0)),
                 boxed,
             );
         }

@@ -105,6 +105,11 @@ pub enum Overlay {
     Help,
     /// Quit with unsaved changes: `y` quits, `s` saves first, `n` / Esc stays.
     ConfirmQuit,
+    /// Every note of the plan and its full error (`n`), scrolled by `scroll` lines.
+    Notes {
+        /// Lines scrolled off the top.
+        scroll: u16,
+    },
     /// The file name to save a job that has none yet.
     SaveAs {
         /// What is typed.
