@@ -645,3 +645,33 @@ fn the_notes_overlay_shows_every_note_and_the_whole_error() {
     let shown = render(&s, &robot, 100, 30);
     assert!(shown.contains("the end"), "{shown}");
 }
+
+/// Issue 18, item 4: the UR5's limits panel (more rows than fit) scrolls with its selection:
+/// its last row, selected, is on screen at 100×30 and at 80×24.
+#[test]
+fn a_long_table_scrolls_with_its_selection() {
+    let (mut s, robot) = open_bundled("ur5.toml");
+    press(&mut s, &robot, &[KeyCode::Tab]);
+    while s.panel != trajtui::app::session::Panel::Limits {
+        press(&mut s, &robot, &[KeyCode::Tab]);
+    }
+    let fields = s.fields(s.panel, &robot);
+    assert!(fields.len() > 30, "{} limit rows", fields.len());
+    for _ in 0..fields.len() {
+        press(&mut s, &robot, &[KeyCode::Down]);
+    }
+    assert_eq!(s.row, fields.len() - 1);
+    let label = fields[fields.len() - 1].label.clone();
+    for (w, h) in [(100, 30), (80, 24)] {
+        // At 80 columns the label is cut to the column (item 7): its first 20 characters.
+        let last: String = label
+            .chars()
+            .take(if w < 100 { 20 } else { label.len() })
+            .collect();
+        let screen = render(&s, &robot, w, h);
+        assert!(
+            screen.lines().any(|l| l.contains(&last)),
+            "{last} not on screen at {w}x{h}:\n{screen}"
+        );
+    }
+}

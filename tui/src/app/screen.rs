@@ -7,7 +7,7 @@ use ratatui::Frame;
 use ratatui::layout::{Constraint, Flex, Layout, Rect};
 use ratatui::style::{Color, Modifier, Style, Stylize};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Clear, Paragraph, Row, Table, Tabs, Wrap};
+use ratatui::widgets::{Block, Clear, Paragraph, Row, Table, TableState, Tabs, Wrap};
 use trajgen::RuntimeRobot;
 
 use super::plot;
@@ -305,12 +305,16 @@ fn draw_panel(frame: &mut Frame, area: Rect, session: &Session, robot: &RuntimeR
         _ => vec![Constraint::Percentage(55), Constraint::Percentage(45)],
     };
     let header_row = Row::new(header).style(Style::new().add_modifier(Modifier::BOLD));
-    frame.render_widget(
+    // The table scrolls with its selection (a state made for this frame: the view keeps
+    // nothing, the selected row is always in sight).
+    let mut scroll = TableState::default().with_selected(Some(session.row));
+    frame.render_stateful_widget(
         Table::new(body, widths)
             .header(header_row)
             .column_spacing(1)
             .block(Block::bordered().title(session.panel.title())),
         table,
+        &mut scroll,
     );
 }
 
