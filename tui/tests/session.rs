@@ -657,6 +657,12 @@ fn a_long_table_scrolls_with_its_selection() {
     }
     let fields = s.fields(s.panel, &robot);
     assert!(fields.len() > 30, "{} limit rows", fields.len());
+    press(&mut s, &robot, &[KeyCode::End]);
+    assert_eq!(s.row, fields.len() - 1);
+    press(&mut s, &robot, &[KeyCode::PageUp]);
+    assert_eq!(s.row, fields.len() - 11);
+    press(&mut s, &robot, &[KeyCode::Home]);
+    assert_eq!(s.row, 0);
     for _ in 0..fields.len() {
         press(&mut s, &robot, &[KeyCode::Down]);
     }

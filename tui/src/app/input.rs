@@ -172,6 +172,11 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
         }
         KeyCode::Up | KeyCode::Char('k') => session.row = session.row.saturating_sub(1),
         KeyCode::Down | KeyCode::Char('j') => session.row += 1,
+        // Page and ends (the selection is clamped to the table after every key).
+        KeyCode::PageUp => session.row = session.row.saturating_sub(PAGE),
+        KeyCode::PageDown => session.row = session.row.saturating_add(PAGE),
+        KeyCode::Home => session.row = 0,
+        KeyCode::End => session.row = usize::MAX,
         KeyCode::Left | KeyCode::Char('h') => session.col = session.col.saturating_sub(1),
         KeyCode::Right | KeyCode::Char('l') => session.col += 1,
         KeyCode::Enter => start_edit(session, robot),
@@ -211,6 +216,9 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
 }
 
 /// Keep the selection on a row and column that exist.
+/// Rows `PgUp` and `PgDn` move the selection by.
+const PAGE: usize = 10;
+
 fn clamp_selection(session: &mut Session, robot: &RuntimeRobot) {
     if !session.panels().contains(&session.panel) {
         session.panel = Panel::Waypoints;

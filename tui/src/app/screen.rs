@@ -15,9 +15,13 @@ use super::session::{Overlay, Panel, Plot, Screen, Session};
 use crate::eval::Evaluation;
 
 /// The key help, one `(keys, what)` per line.
-pub const KEYS: [(&str, &str); 18] = [
+pub const KEYS: [(&str, &str); 19] = [
     ("Tab / Shift-Tab", "next / previous panel"),
     ("arrows, h j k l", "move the selection"),
+    (
+        "PgUp PgDn Home End",
+        "move it by a page, to the first / last row",
+    ),
     (
         "Enter",
         "edit the cell (a choice: the next one); Enter applies",
