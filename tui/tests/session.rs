@@ -409,7 +409,7 @@ fn a_pcm_job_has_a_path_panel_whose_edits_re_plan() {
         s.panels(),
         vec![Panel::Waypoints, Panel::Path, Panel::Limits, Panel::Planner]
     );
-    press(&mut s, &robot, &[KeyCode::Tab]);
+    // A pcm job opens on its path (issue 18, item 10).
     assert_eq!(s.panel, Panel::Path);
     let fields = s.fields(Panel::Path, &robot);
     let radius = fields

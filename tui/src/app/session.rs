@@ -183,13 +183,20 @@ pub struct Session {
 
 impl Session {
     /// A session on `document` for the robot `robot_name` read from `robot_file`, with the
-    /// jog view `jog`; the first plan is requested.
+    /// jog view `jog`; the first plan is requested. A pcm job opens on its path panel, any
+    /// other on its waypoints.
     pub fn new(
         robot_name: String,
         robot_file: PathBuf,
         document: JobDocument,
         jog: State,
     ) -> Session {
+        // A pcm job is its path: it opens there (its waypoints are not followed).
+        let panel = if document.job().planner == PlannerKind::Pcm {
+            Panel::Path
+        } else {
+            Panel::Waypoints
+        };
         Session {
             robot_name,
             robot_file,
@@ -197,7 +204,7 @@ impl Session {
             view: None,
             plan_error: None,
             progress: None,
-            panel: Panel::Waypoints,
+            panel,
             row: 0,
             col: 0,
             edit: None,
