@@ -1,8 +1,9 @@
 //! A scripted session in a real terminal: tmux runs `trajtui` on a temporary copy of
 //! `robots/scorbot.toml` and its default job (the pick and place), changes a blend radius,
 //! sees the motion time change on the screen, saves, quits, and the saved file keeps its
-//! comments. `.ci/run` installs tmux when it is missing; without tmux this test fails (it
-//! never passes by doing nothing).
+//! comments; and SIGTERM ends a session with the terminal restored. `.ci/run` installs tmux
+//! and `pgrep` (procps) when they are missing; without them these tests fail (they never pass
+//! by doing nothing).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -139,5 +140,61 @@ fn edit_a_blend_radius_watch_the_motion_time_change_save_and_quit() {
         .and_then(toml::Value::as_float);
     assert_eq!(blend, Some(0.02), "{saved}");
     assert!(before.is_finite() && after.is_finite() && before != after);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Issue 18, item 11: SIGTERM ends the session as `q` does: the terminal is back in its normal
+/// screen with the cursor shown (tmux's `alternate_on` 0, `cursor_flag` 1), and trajtui exits 0.
+/// A shell runs it and stays, so the pane can be read after it ends.
+#[test]
+fn sigterm_restores_the_terminal() {
+    let dir = std::env::temp_dir().join(format!("trajtui-sigterm-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(std::fs::create_dir_all(dir.join("jobs")).is_ok());
+    for file in ["scorbot.toml", "jobs/pick-and-place.toml"] {
+        assert!(std::fs::copy(root().join("robots").join(file), dir.join(file)).is_ok());
+    }
+    let session = format!("trajtui-sigterm-{}", std::process::id());
+    let command = format!(
+        "sh -c '\"$0\" \"$1\"; echo \"EXITED $?\"; sleep 60' {} {}",
+        env!("CARGO_BIN_EXE_trajtui"),
+        dir.join("scorbot.toml").display()
+    );
+    tmux(&[
+        "new-session",
+        "-d",
+        "-s",
+        &session,
+        "-x",
+        "120",
+        "-y",
+        "36",
+        &command,
+    ]);
+    wait_for(&session, 60, "the first plan", |t| motion_time(t).is_some());
+    let flag = |name: &str| tmux(&["display", "-p", "-t", &session, &format!("#{{{name}}}")]);
+    assert_eq!(
+        flag("alternate_on").trim(),
+        "1",
+        "the session is not in the alternate screen"
+    );
+    let shell = flag("pane_pid");
+    let child = Command::new("pgrep")
+        .args(["-P", shell.trim()])
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_default();
+    assert!(!child.is_empty(), "no trajtui under the shell {shell}");
+    let killed = Command::new("kill").args(["-TERM", &child]).status();
+    assert!(killed.is_ok_and(|s| s.success()), "kill -TERM {child}");
+    let after = wait_for(&session, 10, "trajtui to end", |t| t.contains("EXITED"));
+    assert!(after.contains("EXITED 0"), "{after}");
+    assert_eq!(
+        flag("alternate_on").trim(),
+        "0",
+        "left in the alternate screen"
+    );
+    assert_eq!(flag("cursor_flag").trim(), "1", "the cursor left hidden");
+    let _ = tmux(&["kill-session", "-t", &session]);
     let _ = std::fs::remove_dir_all(&dir);
 }

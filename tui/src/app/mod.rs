@@ -203,12 +203,19 @@ pub fn headless(session: &Session, robot: &RuntimeRobot) -> (String, Result<(), 
 }
 
 /// The terminal session; the terminal is restored however it ends (ratatui's panic hook
-/// restores it on a panic; Ctrl-C arrives as a key in raw mode).
+/// restores it on a panic; Ctrl-C arrives as a key in raw mode; SIGTERM and SIGHUP end the
+/// loop as `q` does, within a tick).
 fn interactive(robot: RuntimeRobot, session: Session) -> Result<(), Failure> {
     let robot = Arc::new(robot);
+    let stop = Arc::new(std::sync::atomic::AtomicBool::new(false));
+    #[cfg(unix)]
+    for signal in [signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP] {
+        signal_hook::flag::register(signal, Arc::clone(&stop))
+            .map_err(|e| Failure::File(format!("cannot watch for termination signals: {e}")))?;
+    }
     let mut terminal = ratatui::try_init()
         .map_err(|e| Failure::File(format!("cannot start the terminal session: {e}")))?;
-    let result = event_loop(&mut terminal, &robot, session);
+    let result = event_loop(&mut terminal, &robot, session, &stop);
     ratatui::restore();
     result.map_err(|e| Failure::File(format!("terminal session failed: {e}")))
 }
@@ -217,6 +224,7 @@ fn event_loop(
     terminal: &mut ratatui::DefaultTerminal,
     robot: &Arc<RuntimeRobot>,
     mut session: Session,
+    stop: &std::sync::atomic::AtomicBool,
 ) -> std::io::Result<()> {
     let mut worker = Worker::spawn(robot.clone());
     let mut evaluation = Evaluation::new(robot.as_ref(), &session.jog.q, ORDER);
@@ -224,6 +232,9 @@ fn event_loop(
     let mut drawn: Option<std::time::Instant> = None;
     let mut changed = true;
     loop {
+        if stop.load(std::sync::atomic::Ordering::Relaxed) {
+            return Ok(());
+        }
         if session.replan {
             session.replan = false;
             latest = worker.submit(session.document.job().clone());
