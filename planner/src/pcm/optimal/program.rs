@@ -3,7 +3,9 @@
 //! linearised at the last iterate.
 //!
 //! Variables, for knots `0..=M` (`M` intervals): `x_k = ṡ²`, `u_k = s̈` at every knot,
-//! `r_k ≤ √x_k` at the interior knots, `τ_k` the time of every interval. Every constraint is
+//! `r_k ≤ √x_k` from the start's last knot to the stop's first, `τ_p` the time of every piece
+//! (the start, each interval between, the stop). The acceleration and jerk rows held are those
+//! of [`Keep`]. Every constraint is
 //! written as an affine expression `e(z)` that must lie in a cone (`= 0`, `≥ 0`, or a
 //! second-order cone `e₀ ≥ ‖e₁…‖`), which is Clarabel's `s = b − A z ∈ K` with `A = −∇e`,
 //! `b = e(0)`.
@@ -524,16 +526,6 @@ fn run(b: &Builder, l: &Layout, settings: &DefaultSettings<f64>) -> Result<Itera
     let mut solver = DefaultSolver::new(&p, &q, &a, &rhs, &cones, settings.clone())
         .map_err(|e| ProgramError::Setup(e.to_string()))?;
     solver.solve();
-    if std::env::var_os("TRAJGEN_SCP_DEBUG").is_some() {
-        eprintln!(
-            "scp: {} vars {} rows, {} ipm iterations, {:.1} ms, status {:?}",
-            nvar,
-            row,
-            solver.info.iterations,
-            solver.info.solve_time * 1e3,
-            solver.solution.status
-        );
-    }
     let status = solver.solution.status;
     if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
         return Err(ProgramError::Status(status));
