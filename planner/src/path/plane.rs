@@ -40,7 +40,7 @@ impl Plane {
     }
 
     /// The plane through `origin` with the given normal (any length from 1e-12 up to the
-    /// largest finite components: it is normalised without overflow, [`direction`]).
+    /// largest finite components: it is normalised without overflow, `direction`).
     ///
     /// The in-plane axis `u` is the world axis most nearly perpendicular to the normal (the
     /// first of x, y, z on a tie), projected into the plane and normalised; `v = n × u`. So a
@@ -65,7 +65,7 @@ impl Plane {
 
     /// The plane through `origin` spanned by the in-plane axes `u` and `v`.
     ///
-    /// Both are normalised ([`direction`]: any length of at least 1e-12) but must be orthogonal
+    /// Both are normalised (`direction`: any length of at least 1e-12) but must be orthogonal
     /// (`|û·v̂| ≤ 1e-9`); the normal is `n = û × v̂`.
     pub fn from_axes(origin: [f64; 3], u: [f64; 3], v: [f64; 3]) -> Result<Plane, PathError> {
         finite3("plane origin", origin)?;

@@ -12,7 +12,7 @@
 //! 2. **Controllable sets**, backward: `K_N = {0}` (the path ends at rest); `K_k` is the set
 //!    of `x_k` from which some admissible `u_k` reaches `K_{k+1}`: two programs per knot
 //!    (largest and smallest `x`) with the extra row `lo_{k+1} ≤ x + 2Δ_k u ≤ hi_{k+1}`.
-//!    Each set is then **cut where its states stop paying** ([`set_top`]): the greedy pass
+//!    Each set is then **cut where its states stop paying** (`set_top`): the greedy pass
 //!    of step 3 is optimal because a higher `x_k` never reaches a lower `x_{k+1}` — true in
 //!    continuous time, not always on the knots. The best landing from `x_k`,
 //!    `y(x_k) = max x_k + 2Δ_k u_k`, is concave in `x_k` (the admissible `(x, u)` are

@@ -543,7 +543,7 @@ impl<K: Kinematics + ?Sized> PcmPlanned<'_, K> {
 }
 
 /// The rows of `rows`' grid with the first and last `ends` intervals each split into
-/// `factor` (the knots the jerk-limited optimiser works on, [`crate::pcm::optimal`]): near
+/// `factor` (the knots the jerk-limited optimiser works on, [`crate::pcm::optimal`](mod@crate::pcm::optimal)): near
 /// a rest end `s̈` grows as `s^{1/3}`, which a law with `s̈` linear in `s` between knots
 /// follows only on knots finer than the rest of the path needs. The end grids are solved by
 /// continuation from the uniform grid's knots, like it.

@@ -4,7 +4,7 @@
 //!
 //! The method, in steps:
 //!
-//! 1. **Model** (the law of [`KnotLaw`](crate::trajectory::KnotLaw)): `x_k`, `u_k = s̈` at every
+//! 1. **Model** (the law of [`KnotLaw`]): `x_k`, `u_k = s̈` at every
 //!    knot; `s̈` linear in `s` between interior knots, so `x_{k+1} = x_k + (u_k + u_{k+1}) Δs_k`
 //!    and `s⃛ = κ_k ṡ` with `κ_k = (u_{k+1} − u_k)/Δs_k`; the first and last interval the
 //!    jerk-limited start and stop `s = j t³/6` (`u₁ = (2/3) x₁/s₁`, `κ₀ = (2/9) x₁/s₁²`), which
