@@ -31,6 +31,8 @@
 
 use std::fmt;
 
+use crate::numeric::Short;
+
 use super::error::LswbError;
 
 /// Two waypoints closer than this (relative to `max(1, largest |coordinate|)`) coincide, and a
@@ -181,10 +183,12 @@ impl Adjustment {
 
 impl fmt::Display for Adjustment {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // Radii in notes to six significant digits (float noise is no information).
         match *self {
             Adjustment::EndpointStop { waypoint, radius } => write!(
                 f,
-                "waypoints[{waypoint}]: blend radius {radius} ignored, the first and last waypoints are stops"
+                "waypoints[{waypoint}]: blend radius {} ignored, the first and last waypoints are stops",
+                Short(radius)
             ),
             Adjustment::NegligibleRadius { waypoint, radius } => write!(
                 f,
@@ -196,7 +200,8 @@ impl fmt::Display for Adjustment {
                 radius,
             } => write!(
                 f,
-                "waypoints[{dropped}] (blend radius {radius}) lies on waypoints[{kept}] and was merged into it"
+                "waypoints[{dropped}] (blend radius {}) lies on waypoints[{kept}] and was merged into it",
+                Short(radius)
             ),
             Adjustment::Intersecting {
                 waypoint,
@@ -205,7 +210,9 @@ impl fmt::Display for Adjustment {
                 to,
             } => write!(
                 f,
-                "waypoints[{waypoint}]: blend sphere intersects the one of waypoints[{neighbour}], radius {from} -> {to} (4.40)-(4.43)"
+                "waypoints[{waypoint}]: blend sphere intersects the one of waypoints[{neighbour}], radius {} -> {} (4.40)-(4.43)",
+                Short(from),
+                Short(to)
             ),
             Adjustment::BeforeStop {
                 waypoint,
@@ -214,7 +221,9 @@ impl fmt::Display for Adjustment {
                 to,
             } => write!(
                 f,
-                "waypoints[{waypoint}]: blend sphere reaches towards the stop at waypoints[{stop}], radius {from} -> {to}"
+                "waypoints[{waypoint}]: blend sphere reaches towards the stop at waypoints[{stop}], radius {} -> {}",
+                Short(from),
+                Short(to)
             ),
         }
     }

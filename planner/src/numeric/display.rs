@@ -16,9 +16,34 @@ impl std::fmt::Display for Num {
     }
 }
 
+/// A number in a note, to six significant digits (a shrunk blend radius of
+/// `0.009999999999999995` reads `0.01`), in the form of [`Num`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Short(pub(crate) f64);
+
+impl std::fmt::Display for Short {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v == 0.0 || !v.is_finite() {
+            return write!(f, "{}", Num(v));
+        }
+        let rounded: f64 = format!("{v:.5e}").parse().unwrap_or(v);
+        write!(f, "{}", Num(rounded))
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::Num;
+    use super::{Num, Short};
+
+    #[test]
+    fn short_numbers_have_six_significant_digits() {
+        assert_eq!(Short(0.009999999999999995).to_string(), "0.01");
+        assert_eq!(Short(0.123456789).to_string(), "0.123457");
+        assert_eq!(Short(1e20).to_string(), "1e20");
+        assert_eq!(Short(-2.5e-7).to_string(), "-2.5e-7");
+        assert_eq!(Short(0.0).to_string(), "0");
+    }
 
     #[test]
     fn numbers_in_messages_are_short_and_exact() {

@@ -7,4 +7,4 @@ pub(crate) mod display;
 pub(crate) mod poly;
 pub(crate) mod roots;
 
-pub(crate) use display::Num;
+pub(crate) use display::{Num, Short};
