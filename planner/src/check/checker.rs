@@ -241,16 +241,10 @@ impl<'k, K: Kinematics + ?Sized> Checker<'k, K> {
     pub fn push_rows(&mut self, rows: &[f64]) {
         let width = self.width;
         let whole = rows.len() / width * width;
-        let (full, rest) = rows.split_at(whole);
         if let Some(task) = &mut self.task {
-            task.eval_mut().block(full, width);
+            task.eval_mut().block(&rows[..whole], width);
         }
-        for (r, row) in full.chunks(width).enumerate() {
-            self.push_evaluated(row, r, true, true);
-        }
-        if !rest.is_empty() {
-            self.push_evaluated(rest, 0, true, true);
-        }
+        self.push_block(rows, true, true);
     }
 
     /// [`push_rows`](Checker::push_rows) of rows whose task columns are left to the checker:
@@ -266,13 +260,7 @@ impl<'k, K: Kinematics + ?Sized> Checker<'k, K> {
             task.eval_mut().block(&rows[..whole], width);
             task.fill(&mut rows[..whole], width);
         }
-        let (full, rest) = rows.split_at(whole);
-        for (r, row) in full.chunks(width).enumerate() {
-            self.push_evaluated(row, r, false, true);
-        }
-        if !rest.is_empty() {
-            self.push_evaluated(rest, 0, true, true);
-        }
+        self.push_block(rows, false, true);
     }
 
     /// [`push_rows`](Checker::push_rows) of rows whose task columns are the forward kinematics
@@ -283,16 +271,24 @@ impl<'k, K: Kinematics + ?Sized> Checker<'k, K> {
     pub fn push_rows_with_kinematics(&mut self, rows: &[f64]) {
         let width = self.width;
         let whole = rows.len() / width * width;
-        let (full, rest) = rows.split_at(whole);
         let evaluated = match &mut self.task {
             Some(task) if task.checks_rates() => {
-                task.eval_mut().block(full, width);
+                task.eval_mut().block(&rows[..whole], width);
                 true
             }
             _ => false,
         };
+        self.push_block(rows, false, evaluated);
+    }
+
+    /// Push the whole rows of `rows` (row `r` of the block is row `r` of the task evaluation,
+    /// see [`push_evaluated`](Checker::push_evaluated) for `compare` and `evaluated`), then a
+    /// trailing partial row, which is a layout violation and reaches no task check.
+    fn push_block(&mut self, rows: &[f64], compare: bool, evaluated: bool) {
+        let width = self.width;
+        let (full, rest) = rows.split_at(rows.len() / width * width);
         for (r, row) in full.chunks(width).enumerate() {
-            self.push_evaluated(row, r, false, evaluated);
+            self.push_evaluated(row, r, compare, evaluated);
         }
         if !rest.is_empty() {
             self.push_evaluated(rest, 0, false, false);
