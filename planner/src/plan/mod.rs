@@ -460,92 +460,57 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
             planning_ms,
         },
     );
-    pace::check_sample_count(job, &planned.trajectory, robot, &limits)?;
     let mut timings = Timings::default();
-    let mut rounds = 0;
-    let verified = loop {
-        if options.cancelled() {
-            return Err(PlanError::new(
-                PlanErrorKind::Cancelled,
-                "planning was cancelled",
-            ));
-        }
-        let t = Instant::now();
-        let verified = verify::verify(
-            &planned.trajectory,
-            robot,
-            job.sample_rate,
-            &limits,
-            options,
-        )?;
-        timings.add_verification(ms(t), &verified);
-        planned.report.timings.sampling += verified.sampling_ms;
-        planned.report.timings.check += verified.check_ms;
-        if verified.report.feasible || rounds >= MAX_SLOWINGS {
-            break verified;
-        }
-        // A law through knots slows by exact time scaling (every ratio of order n falls by
-        // λⁿ): a margin for rounding alone. The constant bounds are slowed with a margin of
-        // 1e-3, as they always were.
-        // A slowed motion samples its peaks at other instants; where a peak between samples
-        // still shows over the limit, the margin grows tenfold a round (to 1e-3).
-        let margin = match planned.trajectory.motion().law() {
-            pcm::PcmLaw::Knots(_) => (1e-6 * 10f64.powi(rounds as i32)).min(1e-3),
-            pcm::PcmLaw::Profile(_) => 1e-3,
-        };
-        let Some(lambda) = slowing_factor(&verified.report, margin) else {
-            break verified;
-        };
-        let t = Instant::now();
-        planned.slow(lambda)?;
-        planning_ms += ms(t);
-        rounds += 1;
-    };
-    // The optimiser's motion slowed much to keep the limits between its knots (few knots for
-    // the path): the constant-bounds motion where that is faster.
-    if verified.report.feasible
-        && planned.report.method == crate::pcm::OPTIMAL
-        && planned.report.slowed > 1.0 + 1e-3
+    let mut verified = verify_slowing(job, robot, &limits, options, &mut planned, &mut timings)?;
+    planning_ms = ms(started) - timings.verifying_ms;
+    if planned.report.method == crate::pcm::OPTIMAL
+        && (!verified.report.feasible || planned.report.slowed > 1.0 + 1e-3)
     {
-        let mut fallback = job.clone();
-        fallback.pcm.method = crate::io::job::PcmMethod::ConstantBounds;
-        if let Ok(mut p) = plan_pcm(&fallback, robot, options, started)
-            && p.report.feasible
-            && p.duration < planned.trajectory.duration()
-        {
-            p.notes.insert(
-                0,
-                format!(
-                    "the optimiser's motion, slowed by the time factor {:.6} to keep the limits \
-                     between its knots, takes {:.6} s: the constant-bounds motion is faster on \
-                     these knots (more knots would let the optimiser follow the path)",
-                    planned.report.slowed,
-                    planned.trajectory.duration()
-                ),
-            );
-            return Ok(p);
+        // The optimiser's motion failed the check for another reason than a limit between
+        // knots (which slowing mends), or slowed much to keep the limits between its knots
+        // (few knots for the path): the constant-bounds motion this plan computed too, where
+        // the check accepts it (and, against a feasible optimised motion, it is faster).
+        let optimised = (planned.report.slowed, planned.trajectory.duration());
+        let failure = (!verified.report.feasible).then(|| {
+            verified
+                .report
+                .violations
+                .first()
+                .map_or_else(|| "no detail".to_string(), |v| v.message.clone())
+        });
+        let fallback = planned.with_constant_bounds().and_then(|mut cb| {
+            let v = verify_slowing(job, robot, &limits, options, &mut cb, &mut timings)?;
+            Ok((cb, v))
+        });
+        match (fallback, failure) {
+            (Err(e), Some(_)) => return Err(e),
+            (Ok((cb, v)), Some(failure)) => {
+                planned = cb;
+                verified = v;
+                planned.notes.insert(
+                    0,
+                    format!(
+                        "the optimiser's motion failed the check ({failure}): the motion is the \
+                         constant-bounds one"
+                    ),
+                );
+            }
+            (Ok((cb, v)), None) if v.report.feasible && cb.trajectory.duration() < optimised.1 => {
+                planned = cb;
+                verified = v;
+                planned.notes.insert(
+                    0,
+                    format!(
+                        "the optimiser's motion, slowed by the time factor {:.6} to keep the \
+                         limits between its knots, takes {:.6} s: the constant-bounds motion is \
+                         faster on these knots (more knots would let the optimiser follow the \
+                         path)",
+                        optimised.0, optimised.1
+                    ),
+                );
+            }
+            _ => {}
         }
-    }
-    // The optimiser's motion failed the check for another reason than a limit between knots
-    // (which slowing mends): the constant-bounds motion instead, never a motion the check
-    // rejects where the older method has one it accepts.
-    if !verified.report.feasible && planned.report.method == crate::pcm::OPTIMAL {
-        let mut fallback = job.clone();
-        fallback.pcm.method = crate::io::job::PcmMethod::ConstantBounds;
-        let mut p = plan_pcm(&fallback, robot, options, started)?;
-        p.notes.insert(
-            0,
-            format!(
-                "the optimiser's motion failed the check ({}): the motion is the \
-                 constant-bounds one",
-                verified
-                    .report
-                    .violations
-                    .first()
-                    .map_or_else(|| "no detail".to_string(), |v| v.message.clone())
-            ),
-        );
-        return Ok(p);
     }
     let mut notes = planned.notes.clone();
     if planned.report.slowed > 1.0 {
@@ -587,6 +552,51 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
         pcm: Some(planned.report),
         samples: verified.samples,
     })
+}
+
+/// Verify `planned` at the job's rate, slowing it until the check between the knots accepts
+/// it (at most [`MAX_SLOWINGS`] rounds): the last verification, its time counted in `timings`.
+fn verify_slowing<K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &K,
+    limits: &Limits,
+    options: &PlanOptions,
+    planned: &mut pcm::PcmPlanned<'_, K>,
+    timings: &mut Timings,
+) -> Result<verify::Verified, PlanError> {
+    pace::check_sample_count(job, &planned.trajectory, robot, limits)?;
+    let mut rounds = 0;
+    loop {
+        if options.cancelled() {
+            return Err(PlanError::new(
+                PlanErrorKind::Cancelled,
+                "planning was cancelled",
+            ));
+        }
+        let t = Instant::now();
+        let verified =
+            verify::verify(&planned.trajectory, robot, job.sample_rate, limits, options)?;
+        timings.add_verification(ms(t), &verified);
+        planned.report.timings.sampling += verified.sampling_ms;
+        planned.report.timings.check += verified.check_ms;
+        if verified.report.feasible || rounds >= MAX_SLOWINGS {
+            return Ok(verified);
+        }
+        // A law through knots slows by exact time scaling (every ratio of order n falls by
+        // λⁿ): a margin for rounding alone, 1e-6, growing tenfold a round (to 1e-3) where a
+        // peak between samples still shows over the limit (a slowed motion samples its peaks
+        // at other instants). The constant bounds are slowed with a margin of 1e-3, as they
+        // always were.
+        let margin = match planned.trajectory.motion().law() {
+            pcm::PcmLaw::Knots(_) => (1e-6 * 10f64.powi(rounds as i32)).min(1e-3),
+            pcm::PcmLaw::Profile(_) => 1e-3,
+        };
+        let Some(lambda) = slowing_factor(&verified.report, margin) else {
+            return Ok(verified);
+        };
+        planned.slow(lambda)?;
+        rounds += 1;
+    }
 }
 
 /// The derivative order of a checker column: the number of `d`s before its joint number

@@ -14,9 +14,9 @@ use crate::io::job::PcmMethod;
 use crate::path::{AnyPath, Orientation, TaskPath, TaskPathPoint};
 use crate::pcm::solver::AutoSolver;
 use crate::pcm::{
-    AccelerationLimited, BoundsError, CONSTANT_BOUNDS, Constraints, DEFAULT_KNOTS, KnotRows,
-    OPTIMAL, OptimalSettings, OptimalSummary, PcmReport, PcmTimings, ReachError, RowSource,
-    acceleration_limited, constant_bounds, optimal,
+    AccelerationLimited, BoundsError, CONSTANT_BOUNDS, ConstantBounds, Constraints, DEFAULT_KNOTS,
+    KnotRows, OPTIMAL, OptimalSettings, OptimalSummary, PcmReport, PcmTimings, ReachError,
+    RowSource, acceleration_limited, constant_bounds, optimal,
 };
 use crate::trajectory::{
     IkTrajectory, KnotLaw, MotionError, PathAlong, PathTime, ProfileLaw, TimeLaw,
@@ -430,26 +430,7 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
     let trajectory = match optimised {
         Some(trajectory) => trajectory,
         None => {
-            if bounds.duration() > SLOWEST * estimate.duration {
-                let at = bounds.speed_set_at;
-                return Err(PlanError::new(
-                    PlanErrorKind::Limits,
-                    format!(
-                        "no usable constant-bounds motion: {} at s = {at:.6} (tool point {} m) \
-                         allows a path speed of at most {:.3e} 1/s, a motion of {:.6e} s against \
-                         the acceleration-limited estimate {:.6} s; the path comes too close to a \
-                         singular pose there (the joint speeds grow without bound)",
-                        speed_limit_name(bounds.speed_set_by),
-                        point_at(&path, at),
-                        bounds.velocity,
-                        bounds.duration(),
-                        estimate.duration
-                    ),
-                )
-                .at_key("path"));
-            }
-            let law = PcmLaw::Profile(Box::new(ProfileLaw::new(bounds.profile.clone(), 1.0)));
-            joint_trajectory(robot, &path, law, &start, &fixed)?
+            constant_bounds_trajectory(robot, &path, &bounds, estimate.duration, &start, &fixed)?
         }
     };
     let method = match trajectory.motion().law() {
@@ -475,6 +456,38 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
         start,
         fixed,
     })
+}
+
+/// The joint trajectory of `path` travelled under the constant `bounds`; refused where they are
+/// more than [`SLOWEST`] times slower than the acceleration-limited `estimate` (s).
+fn constant_bounds_trajectory<'k, K: Kinematics + ?Sized>(
+    robot: &'k K,
+    path: &TaskPath<AnyPath>,
+    bounds: &ConstantBounds,
+    estimate: f64,
+    start: &[f64],
+    fixed: &[bool],
+) -> Result<PcmTrajectory<'k, K>, PlanError> {
+    if bounds.duration() > SLOWEST * estimate {
+        let at = bounds.speed_set_at;
+        return Err(PlanError::new(
+            PlanErrorKind::Limits,
+            format!(
+                "no usable constant-bounds motion: {} at s = {at:.6} (tool point {} m) \
+                 allows a path speed of at most {:.3e} 1/s, a motion of {:.6e} s against \
+                 the acceleration-limited estimate {:.6} s; the path comes too close to a \
+                 singular pose there (the joint speeds grow without bound)",
+                speed_limit_name(bounds.speed_set_by),
+                point_at(path, at),
+                bounds.velocity,
+                bounds.duration(),
+                estimate
+            ),
+        )
+        .at_key("path"));
+    }
+    let law = PcmLaw::Profile(Box::new(ProfileLaw::new(bounds.profile.clone(), 1.0)));
+    joint_trajectory(robot, path, law, start, fixed)
 }
 
 /// The joint trajectory of `path` travelled by `law`.
@@ -512,10 +525,42 @@ fn joint_trajectory<'k, K: Kinematics + ?Sized>(
     })
 }
 
-impl<K: Kinematics + ?Sized> PcmPlanned<'_, K> {
+impl<'k, K: Kinematics + ?Sized> PcmPlanned<'k, K> {
     /// `P(s)` of the path, formatted for a message.
     pub fn point_at(&self, s: f64) -> String {
         point_at(&self.path, s)
+    }
+
+    /// The same path travelled under the constant bounds this plan computed (its report's
+    /// `bounds`), unslowed: the fallback of an optimised motion, with no grid or bound solved
+    /// again.
+    ///
+    /// # Errors
+    /// As the constant-bounds motion of [`pcm_motion`].
+    pub fn with_constant_bounds(&self) -> Result<PcmPlanned<'k, K>, PlanError> {
+        let report = &self.report;
+        let trajectory = constant_bounds_trajectory(
+            self.robot,
+            &self.path,
+            &report.bounds,
+            report.acceleration_limited.duration,
+            &self.start,
+            &self.fixed,
+        )?;
+        Ok(PcmPlanned {
+            trajectory,
+            report: PcmReport {
+                method: CONSTANT_BOUNDS,
+                optimal: None,
+                slowed: 1.0,
+                ..report.clone()
+            },
+            notes: self.notes.clone(),
+            robot: self.robot,
+            path: self.path.clone(),
+            start: self.start.clone(),
+            fixed: self.fixed.clone(),
+        })
     }
 
     /// Slow the motion by the time factor `lambda > 1` (after a check found it over a limit
