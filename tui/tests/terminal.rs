@@ -66,14 +66,36 @@ fn keys(session: &str, keys: &[&str]) {
     }
 }
 
-#[test]
-fn edit_a_blend_radius_watch_the_motion_time_change_save_and_quit() {
-    let dir = std::env::temp_dir().join(format!("trajtui-terminal-{}", std::process::id()));
+/// A fresh copy of `robots/scorbot.toml` and its default job in a temporary folder named
+/// after `name` and this process.
+fn scorbot_copy(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("trajtui-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     assert!(std::fs::create_dir_all(dir.join("jobs")).is_ok());
     for file in ["scorbot.toml", "jobs/pick-and-place.toml"] {
         assert!(std::fs::copy(root().join("robots").join(file), dir.join(file)).is_ok());
     }
+    dir
+}
+
+/// A detached tmux session `session`, 120×36, running `command`.
+fn start(session: &str, command: &str) {
+    tmux(&[
+        "new-session",
+        "-d",
+        "-s",
+        session,
+        "-x",
+        "120",
+        "-y",
+        "36",
+        command,
+    ]);
+}
+
+#[test]
+fn edit_a_blend_radius_watch_the_motion_time_change_save_and_quit() {
+    let dir = scorbot_copy("terminal");
     let job = dir.join("jobs/pick-and-place.toml");
     let original = std::fs::read_to_string(&job).unwrap_or_default();
     let session = format!("trajtui-test-{}", std::process::id());
@@ -82,17 +104,7 @@ fn edit_a_blend_radius_watch_the_motion_time_change_save_and_quit() {
         env!("CARGO_BIN_EXE_trajtui"),
         dir.join("scorbot.toml").display()
     );
-    tmux(&[
-        "new-session",
-        "-d",
-        "-s",
-        &session,
-        "-x",
-        "120",
-        "-y",
-        "36",
-        &command,
-    ]);
+    start(&session, &command);
     let first = wait_for(&session, 60, "the first plan", |t| motion_time(t).is_some());
     let before = motion_time(&first).unwrap_or(f64::NAN);
     // Waypoint 1's blend: down one row, right to the blend column (target kind, x, y, z,
@@ -148,29 +160,14 @@ fn edit_a_blend_radius_watch_the_motion_time_change_save_and_quit() {
 /// A shell runs it and stays, so the pane can be read after it ends.
 #[test]
 fn sigterm_restores_the_terminal() {
-    let dir = std::env::temp_dir().join(format!("trajtui-sigterm-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    assert!(std::fs::create_dir_all(dir.join("jobs")).is_ok());
-    for file in ["scorbot.toml", "jobs/pick-and-place.toml"] {
-        assert!(std::fs::copy(root().join("robots").join(file), dir.join(file)).is_ok());
-    }
+    let dir = scorbot_copy("sigterm");
     let session = format!("trajtui-sigterm-{}", std::process::id());
     let command = format!(
         "sh -c '\"$0\" \"$1\"; echo \"EXITED $?\"; sleep 60' {} {}",
         env!("CARGO_BIN_EXE_trajtui"),
         dir.join("scorbot.toml").display()
     );
-    tmux(&[
-        "new-session",
-        "-d",
-        "-s",
-        &session,
-        "-x",
-        "120",
-        "-y",
-        "36",
-        &command,
-    ]);
+    start(&session, &command);
     wait_for(&session, 60, "the first plan", |t| motion_time(t).is_some());
     let flag = |name: &str| tmux(&["display", "-p", "-t", &session, &format!("#{{{name}}}")]);
     assert_eq!(
