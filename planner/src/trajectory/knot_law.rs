@@ -92,6 +92,10 @@ pub struct KnotLaw {
     scale: f64,
 }
 
+/// `2/9`: the start `s = j t³/6` has `s⃛/ṡ = (2/9) x/s²` and `j = (2/9) x^{3/2}/s²` (module
+/// docs); the optimiser's start and stop rows use it too.
+pub(crate) const START_KAPPA: f64 = 2.0 / 9.0;
+
 /// The largest relative difference between the `ṡ²` a piece ends at and the next knot's `x`
 /// (the optimiser's equalities hold to its solver tolerance, 1e-9).
 const AGREEMENT: f64 = 1e-6;
@@ -190,14 +194,14 @@ impl KnotLaw {
                     return Err(rest(k));
                 }
                 v = x[1].sqrt();
-                let j = 2.0 / 9.0 * x[1] * v / (len * len);
+                let j = START_KAPPA * x[1] * v / (len * len);
                 (Piece::Start { j }, 3.0 * len / v)
             } else if k == n - 2 {
                 // The stop from the speed reached.
                 if v.is_nan() || v <= 0.0 {
                     return Err(rest(k));
                 }
-                let j = 2.0 / 9.0 * v * v * v / (len * len);
+                let j = START_KAPPA * v * v * v / (len * len);
                 (Piece::Stop { j }, 3.0 * len / v)
             } else {
                 let kappa = (u[k + 1] - u[k]) / len;

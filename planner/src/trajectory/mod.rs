@@ -13,7 +13,7 @@
 
 mod along;
 mod ik_trajectory;
-mod knot_law;
+pub(crate) mod knot_law;
 mod motion;
 mod sampling;
 mod time_law;

@@ -15,8 +15,7 @@ use ::clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus,
 
 use crate::pcm::rows::KnotRows;
 
-/// `(2/9)`: the start `s = j t³/6` has `s⃛/ṡ = (2/9) x/s²` (see `trajectory::knot_law`).
-pub(super) const START_KAPPA: f64 = 2.0 / 9.0;
+use crate::trajectory::knot_law::START_KAPPA;
 
 /// An affine expression `c + Σ a_i z_i`.
 #[derive(Debug, Clone, Default)]
