@@ -4,6 +4,8 @@ use std::error::Error;
 use std::fmt;
 use std::path::PathBuf;
 
+use crate::ik::{GridError, IkFailure, PathIkError};
+
 /// What kind of problem stopped the planner.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
@@ -65,6 +67,11 @@ impl PlanError {
         }
     }
 
+    /// The error of a plan stopped by [`PlanOptions::cancel`](super::PlanOptions::cancel).
+    pub fn cancelled() -> PlanError {
+        PlanError::new(PlanErrorKind::Cancelled, "planning was cancelled")
+    }
+
     /// The same error with its cause attached.
     pub fn caused_by(mut self, source: impl Error + Send + Sync + 'static) -> PlanError {
         self.source = Some(Box::new(source));
@@ -97,5 +104,26 @@ impl fmt::Display for PlanError {
 impl Error for PlanError {
     fn source(&self) -> Option<&(dyn Error + 'static)> {
         self.source.as_deref().map(|e| e as &(dyn Error + 'static))
+    }
+}
+
+/// The plan error kind of a joint-grid failure.
+pub(super) fn grid_kind(e: &GridError) -> PlanErrorKind {
+    match e {
+        GridError::BranchFlip { .. } => PlanErrorKind::BranchFlip,
+        GridError::SingularPose { .. } => PlanErrorKind::Singular,
+        GridError::Path {
+            error: PathIkError::Singular { .. } | PathIkError::TaskRates { .. },
+            ..
+        } => PlanErrorKind::Singular,
+        GridError::Path {
+            error: PathIkError::Ik { error, .. },
+            ..
+        } if matches!(error.reason, IkFailure::JointLimit { .. }) => PlanErrorKind::JointRange,
+        GridError::Path {
+            error: PathIkError::Ik { .. },
+            ..
+        } => PlanErrorKind::Unreachable,
+        _ => PlanErrorKind::Invalid,
     }
 }

@@ -4,13 +4,17 @@
 use std::time::Instant;
 
 use super::error::{PlanError, PlanErrorKind};
-use super::ms;
+use super::events::{self, EventTime};
+use super::motion::Motion;
 use super::options::{PlanOptions, Stage};
 use super::task::locate;
+use super::{Plan, Request, Timings, derivative_order, ms, pace, preview, verify};
 use crate::Kinematics;
+use crate::check::{CheckReport, ViolationKind};
 use crate::ik::{GridError, IkSettings, IkTarget, JointGrid, PathIkError, fmt_small};
 use crate::io::job::Job;
 use crate::io::job::PcmMethod;
+use crate::limits::Limits;
 use crate::path::{AnyPath, Orientation, TaskPath, TaskPathPoint};
 use crate::pcm::solver::AutoSolver;
 use crate::pcm::{
@@ -19,7 +23,8 @@ use crate::pcm::{
     RowSource, acceleration_limited, constant_bounds, optimal,
 };
 use crate::trajectory::{
-    IkTrajectory, KnotLaw, MotionError, PathAlong, PathTime, ProfileLaw, TimeLaw,
+    IkTrajectory, KnotLaw, MotionError, PathAlong, PathTime, ProfileLaw, SampleGrid, TimeLaw,
+    Trajectory,
 };
 
 /// The time law `s(t)` of a path-constrained motion: the constant-bounds profile, or the
@@ -632,4 +637,200 @@ pub fn graded_rows<K: Kinematics + ?Sized>(
     let len = out.len();
     out[len - 1].s = 1.0;
     Ok(out)
+}
+
+/// The I/O events of a path-constrained motion on the job's sample grid.
+fn path_events<K: Kinematics + ?Sized>(
+    job: &Job,
+    trajectory: &PcmTrajectory<'_, K>,
+) -> Result<Vec<EventTime>, PlanError> {
+    let grid = SampleGrid::new(trajectory.duration(), job.sample_rate)
+        .map_err(|e| PlanError::new(PlanErrorKind::Sampling, e.to_string()))?;
+    events::path_event_times(job, trajectory, &grid)
+}
+
+/// Most rounds of slowing a path-constrained motion after its verification.
+const MAX_SLOWINGS: usize = 8;
+
+/// The time factor that brings every limit violation of `report` within its limit: a
+/// violation of ratio `r` in derivative order `d` needs `r^(1/d)` (a time factor `λ` scales
+/// the order-`d` derivatives of a path motion by `λ^-d`), with a margin `margin`; `None` when
+/// there is no limit violation to fix that way.
+fn slowing_factor(report: &CheckReport, margin: f64) -> Option<f64> {
+    let lambda = report
+        .violations
+        .iter()
+        .filter(|v| v.kind == ViolationKind::Limit && v.severity.is_finite() && v.severity > 1.0)
+        .map(|v| {
+            let order = derivative_order(&v.column).clamp(1, 3) as f64;
+            v.severity.powf(1.0 / order)
+        })
+        .fold(None, |best: Option<f64>, l| {
+            Some(best.map_or(l, |b| b.max(l)))
+        })?;
+    Some(lambda * (1.0 + margin))
+}
+
+/// A `pcm` job end to end: the motion, verified, slowed until the check between the knots
+/// accepts it, the constant-bounds motion where the optimiser's fails or is slower.
+pub(super) fn plan_path<'k, K: Kinematics + ?Sized>(
+    request: &Request<'_, 'k, K>,
+) -> Result<Plan<'k, K>, PlanError> {
+    let &Request {
+        job,
+        robot,
+        options,
+        ref limits,
+        started,
+    } = request;
+    let mut planned = pcm_motion(job, robot, options)?;
+    planned.notes.extend(super::task::pcm_ignored_keys(job));
+    let mut planning_ms = ms(started);
+    options.report(Stage::Planning, 1.0);
+    preview::send(
+        options,
+        &planned.trajectory,
+        robot,
+        preview::PreviewOf {
+            planner: job.planner,
+            events: &|| path_events(job, &planned.trajectory).unwrap_or_default(),
+            notes: &planned.notes,
+            pcm: Some(&planned.report),
+            planning_ms,
+        },
+    );
+    let mut timings = Timings::default();
+    let mut verified = verify_slowing(job, robot, limits, options, &mut planned, &mut timings)?;
+    planning_ms = ms(started) - timings.verifying_ms;
+    if planned.report.method == crate::pcm::OPTIMAL
+        && (!verified.report.feasible || planned.report.slowed > 1.0 + 1e-3)
+    {
+        // The optimiser's motion failed the check for another reason than a limit between
+        // knots (which slowing mends), or slowed much to keep the limits between its knots
+        // (few knots for the path): the constant-bounds motion this plan computed too, where
+        // the check accepts it (and, against a feasible optimised motion, it is faster).
+        let optimised = (planned.report.slowed, planned.trajectory.duration());
+        let failure = (!verified.report.feasible).then(|| {
+            verified
+                .report
+                .violations
+                .first()
+                .map_or_else(|| "no detail".to_string(), |v| v.message.clone())
+        });
+        let fallback = planned.with_constant_bounds().and_then(|mut cb| {
+            let v = verify_slowing(job, robot, limits, options, &mut cb, &mut timings)?;
+            Ok((cb, v))
+        });
+        match (fallback, failure) {
+            (Err(e), Some(_)) => return Err(e),
+            (Ok((cb, v)), Some(failure)) => {
+                planned = cb;
+                verified = v;
+                planned.notes.insert(
+                    0,
+                    format!(
+                        "the optimiser's motion failed the check ({failure}): the motion is the \
+                         constant-bounds one"
+                    ),
+                );
+            }
+            (Ok((cb, v)), None) if v.report.feasible && cb.trajectory.duration() < optimised.1 => {
+                planned = cb;
+                verified = v;
+                planned.notes.insert(
+                    0,
+                    format!(
+                        "the optimiser's motion, slowed by the time factor {:.6} to keep the \
+                         limits between its knots, takes {:.6} s: the constant-bounds motion is \
+                         faster on these knots (more knots would let the optimiser follow the \
+                         path)",
+                        optimised.0, optimised.1
+                    ),
+                );
+            }
+            _ => {}
+        }
+    }
+    let mut notes = planned.notes.clone();
+    if planned.report.slowed > 1.0 {
+        notes.push(format!(
+            "the motion along the path is slowed by the time factor {:.6} to keep the limits \
+             between the knots (found by the check of the sampled motion)",
+            planned.report.slowed
+        ));
+    }
+    let duration = planned.trajectory.duration();
+    let estimate = planned.report.acceleration_limited.duration;
+    if planned.report.method == crate::pcm::CONSTANT_BOUNDS && duration > 2.0 * estimate {
+        notes.push(format!(
+            "the constant-bounds motion takes {duration:.6} s against the acceleration-limited \
+             estimate {estimate:.6} s: its speed bound is set where the path is hardest, by {} at \
+             s = {:.6} (tool point {} m)",
+            speed_limit_name(planned.report.bounds.speed_set_by),
+            planned.report.bounds.speed_set_at,
+            planned.point_at(planned.report.bounds.speed_set_at)
+        ));
+    }
+    let events = path_events(job, &planned.trajectory)?;
+    Ok(Plan {
+        planner: job.planner,
+        duration,
+        motion: Motion::Pcm(Box::new(planned.trajectory)),
+        robot,
+        sample_rate: job.sample_rate,
+        compute_ms: ms(started),
+        timings: Timings {
+            planning_ms,
+            ..timings
+        },
+        report: verified.report,
+        sample_count: verified.grid_len,
+        verified_rows: verified.rows,
+        events,
+        notes,
+        pcm: Some(planned.report),
+        samples: verified.samples,
+    })
+}
+
+/// Verify `planned` at the job's rate, slowing it until the check between the knots accepts
+/// it (at most [`MAX_SLOWINGS`] rounds): the last verification, its time counted in `timings`.
+fn verify_slowing<K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &K,
+    limits: &Limits,
+    options: &PlanOptions,
+    planned: &mut PcmPlanned<'_, K>,
+    timings: &mut Timings,
+) -> Result<verify::Verified, PlanError> {
+    pace::check_sample_count(job, &planned.trajectory, robot, limits)?;
+    let mut rounds = 0;
+    loop {
+        if options.cancelled() {
+            return Err(PlanError::cancelled());
+        }
+        let t = Instant::now();
+        let verified =
+            verify::verify(&planned.trajectory, robot, job.sample_rate, limits, options)?;
+        timings.add_verification(ms(t), &verified);
+        planned.report.timings.sampling += verified.sampling_ms;
+        planned.report.timings.check += verified.check_ms;
+        if verified.report.feasible || rounds >= MAX_SLOWINGS {
+            return Ok(verified);
+        }
+        // A law through knots slows by exact time scaling (every ratio of order n falls by
+        // λⁿ): a margin for rounding alone, 1e-6, growing tenfold a round (to 1e-3) where a
+        // peak between samples still shows over the limit (a slowed motion samples its peaks
+        // at other instants). The constant bounds are slowed with a margin of 1e-3, as they
+        // always were.
+        let margin = match planned.trajectory.motion().law() {
+            PcmLaw::Knots(_) => (1e-6 * 10f64.powi(rounds as i32)).min(1e-3),
+            PcmLaw::Profile(_) => 1e-3,
+        };
+        let Some(lambda) = slowing_factor(&verified.report, margin) else {
+            return Ok(verified);
+        };
+        planned.slow(lambda)?;
+        rounds += 1;
+    }
 }
