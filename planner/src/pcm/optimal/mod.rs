@@ -43,9 +43,14 @@ pub const OPTIMAL: &str = "optimal";
 pub struct OptimalSettings {
     /// Most iterations (convex programs).
     pub max_iterations: usize,
-    /// Stop when an iteration improves the motion time by less than this share of it.
+    /// Stop when an iteration improves the motion time by less than this share of it. The
+    /// improvements shrink fast (the spiral: 1.5e-2, 6.4e-4, 2.1e-6 of the time), so what a
+    /// stop leaves is far below this share: 1e-3 stops the spiral after its third program,
+    /// 2e-6 s from where a fourth would have gone.
     pub tolerance: f64,
-    /// Clarabel's relative and absolute gap and feasibility tolerances.
+    /// Clarabel's relative and absolute gap and feasibility tolerances (1e-7: the motion
+    /// times of the test paths agree with those at 1e-9 to 2e-10 s, two interior-point
+    /// iterations fewer a program).
     pub solver_tolerance: f64,
 }
 
@@ -53,8 +58,8 @@ impl Default for OptimalSettings {
     fn default() -> OptimalSettings {
         OptimalSettings {
             max_iterations: 30,
-            tolerance: 1e-5,
-            solver_tolerance: 1e-9,
+            tolerance: 1e-3,
+            solver_tolerance: 1e-7,
         }
     }
 }
@@ -165,6 +170,10 @@ pub fn optimal(
         tol_gap_abs: settings.solver_tolerance,
         tol_gap_rel: settings.solver_tolerance,
         tol_feas: settings.solver_tolerance,
+        // Without iterative refinement of the KKT solves (37 % of the instructions of a
+        // helix plan, and the motion times equal to 1e-12); a program it does not solve is
+        // solved again with it (`program::solve`).
+        iterative_refinement_enable: false,
         ..DefaultSettings::default()
     };
     // Each program holds the rows near their limit at the last iterate — the first one at
@@ -292,8 +301,14 @@ fn uniform(ratios: &[Vec<f64>]) -> bool {
     ratios.windows(2).all(|w| w[0].len() == w[1].len())
 }
 
-/// The rows at or above [`NEAR_ACTIVE`] of their limit anywhere at `ratios`, held at every
-/// knot (a limit matters along the path, or nowhere); every row where the knots' rows differ.
+/// A row near its limit at a knot ([`near_active`]) is held at the knots this many either
+/// side too: the next program moves the motion along the path a little (10 holds the helix's
+/// program at 6 100 rows instead of 9 200, with the same motion to 2e-9 of its time; 3
+/// costs more programs solved again than it saves).
+const HOLD_WINDOW: usize = 10;
+
+/// The rows at or above [`NEAR_ACTIVE`] of their limit at a knot, held there and at the
+/// [`HOLD_WINDOW`] knots either side; every row where the knots' rows differ.
 fn near_active(rows: &[KnotRows], ratios: &[Vec<f64>]) -> program::Keep {
     if !uniform(ratios) {
         return program::keep_all(rows);
@@ -312,7 +327,16 @@ fn near_active(rows: &[KnotRows], ratios: &[Vec<f64>]) -> program::Keep {
             held[i] = false;
         }
     }
-    ratios.iter().map(|_| held.clone()).collect()
+    let near = |r: f64| r.is_nan() || r >= NEAR_ACTIVE;
+    let n = ratios.len();
+    (0..n)
+        .map(|k| {
+            let window = k.saturating_sub(HOLD_WINDOW)..=(k + HOLD_WINDOW).min(n - 1);
+            (0..width)
+                .map(|i| held[i] && window.clone().any(|j| near(ratios[j][i])))
+                .collect()
+        })
+        .collect()
 }
 
 /// [`program::solve`] with the rows of `keep`; where its solution breaks a row left out, that
@@ -328,19 +352,25 @@ fn solve_held(
     for _ in 0..MAX_RESOLVES {
         let it = program::solve(rows, xbar, pieces, keep, settings)?;
         let ratios = program::ratios(rows, pieces, &it.x, &it.u);
-        // A row the solution breaks anywhere is held everywhere.
+        // A row the solution breaks at a knot is held there and within the window.
         let width = keep.first().map_or(0, Vec::len);
+        let n = keep.len();
         let mut broken = false;
         for i in 0..width {
-            let breaks = keep.iter().zip(&ratios).any(|(held, r)| {
-                !held[i] && r.get(i).is_some_and(|&v| v.is_nan() || v > 1.0 + 1e-9)
-            });
-            if breaks {
-                for held in keep.iter_mut() {
+            let breaks: Vec<usize> = (0..n)
+                .filter(|&k| {
+                    !keep[k][i]
+                        && ratios[k]
+                            .get(i)
+                            .is_some_and(|&v| v.is_nan() || v > 1.0 + 1e-9)
+                })
+                .collect();
+            for (k, held) in keep.iter_mut().enumerate() {
+                if breaks.iter().any(|&b| b.abs_diff(k) <= HOLD_WINDOW) {
                     held[i] = true;
                 }
-                broken = true;
             }
+            broken |= !breaks.is_empty();
         }
         if !broken {
             return Ok(it);

@@ -525,6 +525,16 @@ fn run(b: &Builder, l: &Layout, settings: &DefaultSettings<f64>) -> Result<Itera
     let mut solver = DefaultSolver::new(&p, &q, &a, &rhs, &cones, settings.clone())
         .map_err(|e| ProgramError::Setup(e.to_string()))?;
     solver.solve();
+    if solver.solution.status != SolverStatus::Solved && !settings.iterative_refinement_enable {
+        // Not solved without iterative refinement of the KKT solves: again, with it.
+        let refined = DefaultSettings {
+            iterative_refinement_enable: true,
+            ..settings.clone()
+        };
+        solver = DefaultSolver::new(&p, &q, &a, &rhs, &cones, refined)
+            .map_err(|e| ProgramError::Setup(e.to_string()))?;
+        solver.solve();
+    }
     let status = solver.solution.status;
     if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
         return Err(ProgramError::Status(status));
