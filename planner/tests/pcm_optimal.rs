@@ -342,3 +342,63 @@ fn the_optimiser_reports_its_programs_and_stops_when_cancelled() -> TestResult {
     assert!(e.to_string().contains("cancelled"), "{e}");
     Ok(())
 }
+
+/// Paths drawn at random (`docs/reference/random_cases.py`, seed 17: splines through five
+/// points, helices, tilted circles under magnitude limits), each within 1 % of its own IPOPT
+/// optimum (`docs/reference/random_cases.json`).
+#[test]
+fn random_paths_are_within_one_percent_of_their_optimum() -> TestResult {
+    let data: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/reference/random_cases.json"),
+    )?)?;
+    let cases = data["cases"].as_array().ok_or("no cases")?;
+    assert_eq!(cases.len(), 6, "two splines, two helices, two circles");
+    let dir = tempfile::tempdir()?;
+    let mut failures = Vec::new();
+    for c in cases {
+        let name = c["case"].as_str().ok_or("no case name")?;
+        assert_eq!(c["status"], "solved", "{name}: the reference did not solve");
+        let list = |v: &serde_json::Value| v.to_string();
+        let [v, a, j] = [0, 1, 2].map(|i| c["limits"][i].as_f64().unwrap_or(f64::NAN));
+        let path = match c["kind"].as_str() {
+            Some("spline") => format!(
+                "[path]\nshape = \"waypoints\"\npoints = {}\n",
+                list(&c["points"])
+            ),
+            Some("helix") => format!(
+                "[path]\nshape = \"helix\"\ncentre = {}\nradius = {}\nnormal = [0.0, 0.0, 1.0]\n\
+                 start_angle = {}\nturns = {}\nrise = {}\n",
+                list(&c["centre"]),
+                c["radius"],
+                c["start_angle"],
+                c["turns"],
+                c["rise"]
+            ),
+            Some("circle") => format!(
+                "[path]\nshape = \"circle\"\ncentre = {}\nradius = {}\nnormal = {}\nturns = {}\n",
+                list(&c["centre"]),
+                c["radius"],
+                list(&c["normal"]),
+                c["turns"]
+            ),
+            other => return Err(format!("{name}: unknown kind {other:?}").into()),
+        };
+        let body = format!(
+            "[limits.cartesian]\nvelocity = {v}\nacceleration = {a}\njerk = {j}\nnorm = {}\n\
+             {FREE_JOINTS}{path}",
+            c["norm"]
+        );
+        let (job, robot) = job(&dir, name, "scorbot.toml", &body)?;
+        let reference = c["duration"].as_f64().ok_or("no duration")?;
+        match optimal_duration(name, &job, &robot, false) {
+            Ok(d) => {
+                if let Err(e) = near(name, d, reference, 1e-2) {
+                    failures.push(e);
+                }
+            }
+            Err(e) => failures.push(e),
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+    Ok(())
+}

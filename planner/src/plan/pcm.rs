@@ -382,6 +382,8 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
             .collect();
         let opt_rows: Vec<KnotRows> = picked.iter().map(|&k| fine[k].clone()).collect();
         let seed: Vec<f64> = picked.iter().map(|&k| refined_estimate.x[k]).collect();
+        let (opt_rows, seed) =
+            with_breakpoints(job, robot, (&path, &grid, &fixed), &picked, opt_rows, seed)?;
         let settings = OptimalSettings::default();
         let most = settings.max_iterations as f64;
         let progress = |iteration: usize, time: f64| {
@@ -833,4 +835,70 @@ fn verify_slowing<K: Kinematics + ?Sized>(
         planned.slow(lambda)?;
         rounds += 1;
     }
+}
+
+/// Where a breakpoint falls inside an interval of the optimiser's knots, its two knots are
+/// this share of the interval either side of it.
+const BREAKPOINT_SPLIT: f64 = 1e-3;
+
+/// The optimiser's knots `rows` (the fine grid's knots `picked`, with the speeds `seed`) with
+/// two knots more at each of the path's breakpoints (a spline's knots, where `P_sss` jumps):
+/// just before and just after it, each with the rows of its side. Without them a breakpoint
+/// inside an interval holds the rows of one side at the knot before it and those of the other
+/// at the knot after, and the motion between them is free of both (a spline through five
+/// points came out 5.5 % over its jerk limit just before a breakpoint and was slowed by 1.8 %).
+/// A breakpoint within two splits of a knot is left to that knot (and the check).
+///
+/// # Errors
+/// A [`PlanError`] at `path` where the path cannot be followed at the new knots.
+fn with_breakpoints<K: Kinematics + ?Sized>(
+    job: &Job,
+    robot: &K,
+    (path, grid, fixed): (&TaskPath<AnyPath>, &JointGrid, &[bool]),
+    picked: &[usize],
+    rows: Vec<KnotRows>,
+    seed: Vec<f64>,
+) -> Result<(Vec<KnotRows>, Vec<f64>), PlanError> {
+    let breaks = crate::path::Path::breakpoints(path.path());
+    if breaks.is_empty() {
+        return Ok((rows, seed));
+    }
+    let constraints = Constraints::from_limits(&job.limits(robot), robot.task().dim());
+    let (mut out_rows, mut out_seed) = (Vec::with_capacity(rows.len()), Vec::new());
+    let mut next = breaks.iter().copied().peekable();
+    for k in 0..rows.len() {
+        out_rows.push(rows[k].clone());
+        out_seed.push(seed[k]);
+        let Some(after) = rows.get(k + 1) else {
+            break;
+        };
+        let (a, b) = (rows[k].s, after.s);
+        while next.peek().is_some_and(|&p| p <= a) {
+            next.next();
+        }
+        let Some(&p) = next.peek() else {
+            continue;
+        };
+        let delta = BREAKPOINT_SPLIT * (b - a);
+        if p >= b || p - a < 2.0 * delta || b - p < 2.0 * delta {
+            continue;
+        }
+        next.next();
+        let split = JointGrid::along(
+            robot,
+            path,
+            (p - delta, p + delta),
+            1,
+            &grid.joint(picked[k]).q,
+            fixed,
+            IkSettings::default(),
+        )
+        .map_err(|e| grid_error(path, &e))?;
+        let at = |s: f64| seed[k] + (seed[k + 1] - seed[k]) * (s - a) / (b - a);
+        for r in constraints.rows(&split) {
+            out_seed.push(at(r.s));
+            out_rows.push(r);
+        }
+    }
+    Ok((out_rows, out_seed))
 }
