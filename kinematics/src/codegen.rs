@@ -387,6 +387,11 @@ pub fn function(
                 let (y, x) = (get(y), get(x));
                 quote!(#y.atan2(#x))
             }
+            // Typed: the constant may be the receiver of a method (`0.0.atan2(x)` is ambiguous).
+            Instr::Const(c) => {
+                let c = signed_lit(c);
+                quote!((#c as f64))
+            }
             Instr::Q(_) | Instr::Sin(_) | Instr::Cos(_) => unreachable!("leaves handled above"),
         };
         if program.is_node[k] {

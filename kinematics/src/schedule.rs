@@ -58,6 +58,9 @@ pub enum Instr {
     Sqrt(Reg),
     /// atan2(y, x).
     Atan2(Reg, Reg),
+    /// The constant c: an operand the graph could not fold into its user (`atan2(0, x)` in the
+    /// orientation of an arm whose roll is fixed, such as a pose task on a three-joint arm).
+    Const(f64),
 }
 
 /// A straight-line program computing a list of outputs from the joint values.
@@ -152,7 +155,12 @@ impl Program {
     pub fn op_count(&self) -> usize {
         self.instrs
             .iter()
-            .filter(|i| !matches!(i, Instr::Q(_) | Instr::Sin(_) | Instr::Cos(_)))
+            .filter(|i| {
+                !matches!(
+                    i,
+                    Instr::Q(_) | Instr::Sin(_) | Instr::Cos(_) | Instr::Const(_)
+                )
+            })
             .count()
     }
 }
@@ -219,9 +227,17 @@ impl Scheduler<'_> {
     fn emit(&mut self, id: Id) -> Reg {
         let g = self.graph;
         match g.node(id) {
-            Node::Const(_) | Node::Var(_) => {
-                unreachable!("leaves and constants are not emitted here")
-            }
+            // Joint leaves are emitted first, in joint order (`schedule`); a constant only
+            // where an operation cannot take it as a coefficient.
+            Node::Var(v) => self.push(
+                match *v {
+                    Var::Q(j) => Instr::Q(j),
+                    Var::Sin(j) => Instr::Sin(j),
+                    Var::Cos(j) => Instr::Cos(j),
+                },
+                true,
+            ),
+            Node::Const(c) => self.push(Instr::Const(f64::from_bits(*c)), false),
             Node::Sum { constant, terms } => {
                 let terms: Vec<(Reg, f64)> = terms
                     .iter()

@@ -28,6 +28,7 @@ enum Kind {
     AddConst,
     Sqrt,
     Atan2,
+    Const,
 }
 
 /// One instruction in batch form: `dst = op(a, b, c)`; unused fields are zero.
@@ -53,6 +54,8 @@ struct Batch {
 pub struct Tape {
     program: Program,
     leaves: Vec<Leaf>,
+    /// The constant registers (`Instr::Const`) and their values, written with the leaves.
+    constants: Vec<(u32, f64)>,
     ops: Vec<Op>,
     batches: Vec<Batch>,
 }
@@ -83,13 +86,14 @@ fn decode(instr: Instr) -> (Kind, [Reg; 2], f64) {
         Instr::AddConst(a, c) => (Kind::AddConst, [a, 0], c),
         Instr::Sqrt(a) => (Kind::Sqrt, [a, 0], 0.0),
         Instr::Atan2(y, x) => (Kind::Atan2, [y, x], 0.0),
+        Instr::Const(c) => (Kind::Const, [0, 0], c),
     }
 }
 
 /// How many register operands an operation reads.
 fn arity(kind: Kind) -> usize {
     match kind {
-        Kind::Q | Kind::Sin | Kind::Cos => 0,
+        Kind::Q | Kind::Sin | Kind::Cos | Kind::Const => 0,
         Kind::Recip | Kind::Neg | Kind::Scale | Kind::AddConst | Kind::Sqrt => 1,
         _ => 2,
     }
@@ -160,9 +164,16 @@ impl Tape {
                 c,
             });
         }
+        let constants = decoded
+            .iter()
+            .enumerate()
+            .filter(|(_, d)| d.0 == Kind::Const)
+            .map(|(i, d)| (i as u32, d.2))
+            .collect();
         Tape {
             program,
             leaves,
+            constants,
             ops,
             batches,
         }
@@ -212,6 +223,9 @@ impl Tape {
                 (None, None) => {}
             }
         }
+        for &(k, c) in &self.constants {
+            r[k as usize] = c;
+        }
         for batch in &self.batches {
             let ops = &self.ops[batch.start..batch.end];
             macro_rules! run {
@@ -222,7 +236,9 @@ impl Tape {
                 };
             }
             match batch.kind {
-                Kind::Q | Kind::Sin | Kind::Cos => unreachable!("leaves are evaluated first"),
+                Kind::Q | Kind::Sin | Kind::Cos | Kind::Const => {
+                    unreachable!("leaves and constants are written first")
+                }
                 Kind::Add => run!(|o| r[o.a as usize] + r[o.b as usize]),
                 Kind::Sub => run!(|o| r[o.a as usize] - r[o.b as usize]),
                 Kind::Mul => run!(|o| r[o.a as usize] * r[o.b as usize]),
@@ -281,6 +297,9 @@ impl Tape {
                 }
             }
         }
+        for &(k, c) in &self.constants {
+            r[k as usize] = Jet::constant(c);
+        }
         for batch in &self.batches {
             let ops = &self.ops[batch.start..batch.end];
             macro_rules! run {
@@ -291,7 +310,9 @@ impl Tape {
                 };
             }
             match batch.kind {
-                Kind::Q | Kind::Sin | Kind::Cos => unreachable!("leaves are evaluated first"),
+                Kind::Q | Kind::Sin | Kind::Cos | Kind::Const => {
+                    unreachable!("leaves and constants are written first")
+                }
                 Kind::Add => run!(|o| r[o.a as usize] + r[o.b as usize]),
                 Kind::Sub => run!(|o| r[o.a as usize] - r[o.b as usize]),
                 Kind::Mul => run!(|o| r[o.a as usize] * r[o.b as usize]),

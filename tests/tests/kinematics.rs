@@ -17,6 +17,11 @@ trajgen::robot!(struct XyStage from "../robots/xy-stage.toml");
 trajgen::robot!(struct Ur5 from "../robots/ur5.urdf", tip = "tool0");
 trajgen::robot!(struct Ur5Dh from "../robots/ur5.toml");
 trajgen::robot!(struct Iiwa7 from "../robots/iiwa7.toml");
+// Pose tasks on arms of fewer than six joints: orientation rows with constant operands
+// (`atan2(0, x)`), which the scheduler once could not emit ("proc macro panicked").
+trajgen::robot!(struct ScorbotPose from "../robots/scorbot.toml", task = "pose");
+trajgen::robot!(struct ScorbotUrdfPose from "../robots/scorbot.urdf", tip = "tool", task = "pose");
+trajgen::robot!(struct Planar2RPose from "../robots/planar2r.toml", task = "pose");
 
 const CONFIGS: usize = 100;
 
@@ -65,14 +70,47 @@ fn bundled() -> Vec<Bundled> {
         (Box::new(Ur5), "ur5.urdf", Some("tool0"), None),
         (Box::new(Ur5Dh), "ur5.toml", None, None),
         (Box::new(Iiwa7), "iiwa7.toml", None, None),
+        (
+            Box::new(ScorbotPose),
+            "scorbot.toml",
+            None,
+            Some(trajgen::TaskKind::Pose),
+        ),
+        (
+            Box::new(ScorbotUrdfPose),
+            "scorbot.urdf",
+            Some("tool"),
+            Some(trajgen::TaskKind::Pose),
+        ),
+        (
+            Box::new(Planar2RPose),
+            "planar2r.toml",
+            None,
+            Some(trajgen::TaskKind::Pose),
+        ),
     ]
 }
+
+/// Central differences lose their accuracy near a gimbal lock of the roll-pitch-yaw angles
+/// (pitch ±π/2, where roll and yaw rates grow without bound): configurations whose pitch is
+/// within this of ±π/2 are left out of the comparison (at most a tenth of them).
+const NEAR_GIMBAL_LOCK: f64 = 0.05;
 
 #[test]
 fn derivatives_match_central_finite_differences() {
     for (generated, file, tip, task) in bundled() {
         let (desc, runtime) = load(file, tip, task);
+        let mut value = TaskDerivatives::for_robot(&runtime, 0);
+        let mut left_out = 0;
         for (seed, q) in random_configs(&desc, CONFIGS, 1).into_iter().enumerate() {
+            runtime.evaluate(&q, &mut value);
+            let pose = value.value().len() == 6;
+            if pose
+                && (value.value()[4].abs() - std::f64::consts::FRAC_PI_2).abs() < NEAR_GIMBAL_LOCK
+            {
+                left_out += 1;
+                continue;
+            }
             for (backend, kin) in [
                 ("generated", generated.as_ref()),
                 ("tape", &runtime as &dyn Kinematics),
@@ -87,6 +125,10 @@ fn derivatives_match_central_finite_differences() {
                 );
             }
         }
+        assert!(
+            left_out <= CONFIGS / 10,
+            "{file}: {left_out} of {CONFIGS} configurations near a gimbal lock"
+        );
     }
 }
 
