@@ -127,3 +127,19 @@ pub(super) fn grid_kind(e: &GridError) -> PlanErrorKind {
         _ => PlanErrorKind::Invalid,
     }
 }
+
+impl From<crate::io::job::JobError> for PlanError {
+    /// A job's own error (its checks, or its checks against the robot) as a plan error of
+    /// kind [`PlanErrorKind::Invalid`] at the same file, line and key, with the same message
+    /// (and no source repeating it).
+    fn from(e: crate::io::job::JobError) -> PlanError {
+        PlanError {
+            kind: PlanErrorKind::Invalid,
+            file: e.file,
+            line: e.line,
+            key: e.key,
+            message: e.message,
+            source: None,
+        }
+    }
+}

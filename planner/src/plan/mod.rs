@@ -221,6 +221,12 @@ fn plan_inner<'k, K: Kinematics + ?Sized>(
         return Err(PlanError::cancelled());
     }
     options.report(Stage::Planning, 0.0);
+    // A job built in code may have skipped the builder's checks and `Job::validate`, or had a
+    // public field changed since: both again, so a malformed job is an error, never a panic
+    // (microseconds against a plan's milliseconds).
+    job.check()
+        .and_then(|()| job.validate(robot))
+        .map_err(PlanError::from)?;
     let request = Request {
         job,
         robot,

@@ -103,7 +103,7 @@ impl Job {
 
     /// Everything about a job that needs no robot (SPEC.md §3); [`Job::validate`] checks the
     /// rest against the robot.
-    pub(super) fn check(&self) -> Result<(), JobError> {
+    pub(crate) fn check(&self) -> Result<(), JobError> {
         if let Some(tip) = &self.tip
             && tip.trim().is_empty()
         {
