@@ -37,6 +37,25 @@
 //! ```
 //!
 //! A scalar Cartesian limit is kept as a one-element vector.
+//!
+//! An optional `[dynamics]` table gives the mass data the dynamics need (planning never reads
+//! it): the gravity vector and one `[[dynamics.links]]` entry per joint, for the link the joint
+//! moves, in joint order:
+//!
+//! ```toml
+//! [dynamics]
+//! gravity = [0.0, 0.0, -9.81]    # m/s^2 in the base frame (default [0, 0, -9.81])
+//! [[dynamics.links]]
+//! mass = 2.0                     # kg
+//! com = [-0.15, 0.0, 0.037]      # m, centre of mass in DH frame i (default [0, 0, 0])
+//! inertia = [0.003, 0.0, 0.0, 0.02, 0.0, 0.02]  # ixx ixy ixz iyy iyz izz, kg m^2 about the
+//!                                # centre of mass, DH frame i axes
+//! gear_ratio = 1.0               # optional (default 1)
+//! rotor_inertia = 0.0            # optional, kg m^2 on the motor side (default 0)
+//! ```
+//!
+//! Here the values are checked for type and finiteness only; whether the mass is positive and
+//! the inertia positive definite is checked by the dynamics, which name the key.
 
 use std::ops::Range;
 use std::path::Path;
@@ -46,8 +65,8 @@ use toml::Spanned;
 use super::error::line_of;
 use super::toml_read::{Document, ReadError, ReadErrorKind, Table, Value};
 use super::{
-    CartesianLimits, ChainStep, DescriptionError, ErrorKind, Joint, JointKind, JointLimits,
-    LoadOptions, RobotDescription, TaskKind, Transform,
+    CartesianLimits, ChainStep, DescriptionError, Drive, ErrorKind, Inertial, Joint, JointKind,
+    JointLimits, LoadOptions, RobotDescription, TaskKind, Transform,
 };
 
 /// The robot file as read from the TOML tree: every value that may need an error message keeps
@@ -63,6 +82,24 @@ struct RawRobot {
     tool: Option<RawFrame>,
     cartesian: Option<RawCartesian>,
     joints: Option<Spanned<Vec<RawJoint>>>,
+    dynamics: Option<RawDynamics>,
+}
+
+#[derive(Debug)]
+struct RawDynamics {
+    gravity: Option<Spanned<Vec<f64>>>,
+    links: Option<Spanned<Vec<RawLink>>>,
+}
+
+#[derive(Debug)]
+struct RawLink {
+    /// The `[[dynamics.links]]` header's span.
+    span: Option<Range<usize>>,
+    mass: Spanned<f64>,
+    com: Option<Spanned<Vec<f64>>>,
+    inertia: Spanned<Vec<f64>>,
+    gear_ratio: Option<Spanned<f64>>,
+    rotor_inertia: Option<Spanned<f64>>,
 }
 
 #[derive(Debug)]
@@ -168,6 +205,41 @@ fn joint(t: &Table) -> Result<RawJoint, ReadError> {
     })
 }
 
+fn dynamics(table: &Table) -> Result<Option<RawDynamics>, ReadError> {
+    let Some(value) = table.get("dynamics") else {
+        return Ok(None);
+    };
+    let t = value.table()?;
+    t.deny_unknown(&["gravity", "links"])?;
+    let links = match t.get("links") {
+        None => None,
+        Some(v) => {
+            let tables = v.tables()?;
+            let links = tables
+                .iter()
+                .map(|l| {
+                    l.deny_unknown(&["mass", "com", "inertia", "gear_ratio", "rotor_inertia"])?;
+                    let mass = l.require("mass")?;
+                    let inertia = l.require("inertia")?;
+                    Ok(RawLink {
+                        span: l.span(),
+                        mass: Spanned::new(mass.span(), mass.f64()?),
+                        com: opt(l, "com", Value::f64s)?,
+                        inertia: Spanned::new(inertia.span(), inertia.f64s()?),
+                        gear_ratio: opt(l, "gear_ratio", Value::f64)?,
+                        rotor_inertia: opt(l, "rotor_inertia", Value::f64)?,
+                    })
+                })
+                .collect::<Result<_, ReadError>>()?;
+            Some(Spanned::new(v.span(), links))
+        }
+    };
+    Ok(Some(RawDynamics {
+        gravity: opt(&t, "gravity", Value::f64s)?,
+        links,
+    }))
+}
+
 /// Read the keys and types of a robot file (the values are checked by [`parse`]).
 fn read(doc: &Document) -> Result<RawRobot, ReadError> {
     let root = doc.root();
@@ -181,6 +253,7 @@ fn read(doc: &Document) -> Result<RawRobot, ReadError> {
         "tool",
         "limits",
         "joints",
+        "dynamics",
     ])?;
     let joints = match root.get("joints") {
         None => None,
@@ -200,6 +273,7 @@ fn read(doc: &Document) -> Result<RawRobot, ReadError> {
         tool: frame(&root, "tool")?,
         cartesian: cartesian(&root)?,
         joints,
+        dynamics: dynamics(&root)?,
     })
 }
 
@@ -498,6 +572,8 @@ pub fn parse(
     };
 
     let mut joints: Vec<Joint> = Vec::with_capacity(raw_joints.len());
+    // Per joint: DH frame i in the frame right after the joint's motion step.
+    let mut after_motion: Vec<Transform> = Vec::with_capacity(raw_joints.len());
     let mut chain = Vec::new();
     push_fixed(&mut chain, base);
     for (index, rj) in raw_joints.iter().enumerate() {
@@ -600,10 +676,9 @@ pub fn parse(
                     axis: Z,
                     offset: theta,
                 });
-                push_fixed(
-                    &mut chain,
-                    Transform::translation(a, 0.0, d).then(&Transform::rot_x(alpha)),
-                );
+                let after = Transform::translation(a, 0.0, d).then(&Transform::rot_x(alpha));
+                push_fixed(&mut chain, after);
+                after_motion.push(after);
             }
             (Convention::Standard, JointKind::Prismatic) => {
                 push_fixed(&mut chain, Transform::rot_z(theta));
@@ -612,10 +687,9 @@ pub fn parse(
                     axis: Z,
                     offset: d,
                 });
-                push_fixed(
-                    &mut chain,
-                    Transform::translation(a, 0.0, 0.0).then(&Transform::rot_x(alpha)),
-                );
+                let after = Transform::translation(a, 0.0, 0.0).then(&Transform::rot_x(alpha));
+                push_fixed(&mut chain, after);
+                after_motion.push(after);
             }
             (Convention::Modified, JointKind::Revolute) => {
                 push_fixed(
@@ -627,7 +701,9 @@ pub fn parse(
                     axis: Z,
                     offset: theta,
                 });
-                push_fixed(&mut chain, Transform::translation(0.0, 0.0, d));
+                let after = Transform::translation(0.0, 0.0, d);
+                push_fixed(&mut chain, after);
+                after_motion.push(after);
             }
             (Convention::Modified, JointKind::Prismatic) => {
                 push_fixed(
@@ -640,6 +716,7 @@ pub fn parse(
                     axis: Z,
                     offset: d,
                 });
+                after_motion.push(Transform::IDENTITY);
             }
         }
         joints.push(Joint { name, kind, limits });
@@ -704,6 +781,12 @@ pub fn parse(
             .map_or_else(|| "robot".to_string(), |s| s.to_string_lossy().into_owned()),
     };
 
+    let (inertials, drives, gravity) = match &raw.dynamics {
+        None => (Vec::new(), Vec::new(), None),
+        Some(dynamics) => ctx.dynamics(dynamics, &joints, &after_motion)?,
+    };
+    let links = joints.iter().map(|j| j.name.clone()).collect();
+
     Ok(RobotDescription {
         name,
         source: path.to_path_buf(),
@@ -713,8 +796,112 @@ pub fn parse(
         cartesian_limits,
         default_job: raw.default_job,
         home,
-        inertials: Vec::new(),
+        inertials,
+        links,
+        drives,
+        gravity,
     })
+}
+
+/// Standard gravity pointing down the base z axis, the default of `[dynamics].gravity`.
+pub const DEFAULT_GRAVITY: [f64; 3] = [0.0, 0.0, -9.80665];
+
+/// What [`Ctx::dynamics`] reads from a `[dynamics]` table.
+type DynamicsData = (Vec<Inertial>, Vec<Drive>, Option<[f64; 3]>);
+
+impl Ctx<'_> {
+    /// The `[dynamics]` table: one link per joint, values finite, the inertia six numbers.
+    fn dynamics(
+        &self,
+        raw: &RawDynamics,
+        joints: &[Joint],
+        after_motion: &[Transform],
+    ) -> Result<DynamicsData, DescriptionError> {
+        let gravity = match &raw.gravity {
+            None => DEFAULT_GRAVITY,
+            gravity => self.vec3(gravity, "`dynamics.gravity`")?,
+        };
+        let Some(links) = &raw.links else {
+            return Err(self.err(
+                None,
+                ErrorKind::Missing,
+                format!(
+                    "`dynamics` has no `links`: add one [[dynamics.links]] table per joint ({})",
+                    joints.len()
+                ),
+            ));
+        };
+        if links.get_ref().len() != joints.len() {
+            return Err(self.err(
+                Some(links.span()),
+                ErrorKind::Value,
+                format!(
+                    "`dynamics.links` has {} entries, but the robot has {} joints (one link per \
+                     joint, in joint order)",
+                    links.get_ref().len(),
+                    joints.len()
+                ),
+            ));
+        }
+        let mut inertials = Vec::with_capacity(joints.len());
+        let mut drives = Vec::with_capacity(joints.len());
+        for (i, (link, joint)) in links.get_ref().iter().zip(joints).enumerate() {
+            let key = format!("dynamics.links[{i}]");
+            let mass = self.finite(&link.mass, &format!("`{key}.mass`"))?;
+            let com = self.vec3(&link.com, &format!("`{key}.com`"))?;
+            let values = link.inertia.get_ref();
+            let inertia: [f64; 6] = match values.as_slice() {
+                [a, b, c, d, e, f] if values.iter().all(|v| v.is_finite()) => [*a, *b, *c, *d, *e, *f],
+                _ => {
+                    return Err(self.err(
+                        Some(link.inertia.span()),
+                        ErrorKind::Value,
+                        format!(
+                            "`{key}.inertia` must hold 6 finite numbers [ixx, ixy, ixz, iyy, iyz, \
+                             izz], got {values:?}"
+                        ),
+                    ));
+                }
+            };
+            let gear_ratio = match &link.gear_ratio {
+                Some(g) => self.positive(g, &format!("`{key}.gear_ratio`"))?,
+                None => 1.0,
+            };
+            let rotor_inertia = match &link.rotor_inertia {
+                Some(r) => {
+                    let v = self.finite(r, &format!("`{key}.rotor_inertia`"))?;
+                    if v < 0.0 {
+                        return Err(self.err(
+                            Some(r.span()),
+                            ErrorKind::Value,
+                            format!("`{key}.rotor_inertia` must not be negative, got {v}"),
+                        ));
+                    }
+                    v
+                }
+                None => 0.0,
+            };
+            let origin = Transform::translation(com[0], com[1], com[2]);
+            let line = link
+                .span
+                .as_ref()
+                .map_or(String::new(), |s| format!(" (line {})", line_of(self.text, s.start)));
+            inertials.push(Inertial {
+                link: joint.name.clone(),
+                origin,
+                mass,
+                inertia,
+                body: Some(i),
+                placement: after_motion[i].then(&origin),
+                key: format!("`{key}`{line}"),
+            });
+            drives.push(Drive {
+                gear_ratio,
+                rotor_inertia,
+            });
+        }
+        Ok((inertials, drives, Some(gravity)))
+    }
 }
 
 #[cfg(test)]

@@ -202,17 +202,47 @@ pub enum ChainStep {
     },
 }
 
-/// Mass properties of a link, kept from URDF for the closed-loop simulation.
+/// Mass properties of a link (URDF `<inertial>`, or a link of a DH file's `[dynamics]` table),
+/// kept for the dynamics; planning never reads them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Inertial {
     /// Link name.
     pub link: String,
-    /// Frame of the centre of mass relative to the link frame.
+    /// Frame of the centre of mass relative to the link frame (URDF link frame, or DH frame i).
     pub origin: Transform,
     /// Mass in kg.
     pub mass: f64,
-    /// Inertia tensor entries `[ixx, ixy, ixz, iyy, iyz, izz]` in kg·m².
+    /// Inertia tensor entries `[ixx, ixy, ixz, iyy, iyz, izz]` in kg·m², about the centre of
+    /// mass, in the axes of the `origin` frame.
     pub inertia: [f64; 6],
+    /// The actuated joint whose motion carries the link (`None`: the link is fixed to the base).
+    pub body: Option<usize>,
+    /// The centre-of-mass frame in the body frame: the frame reached right after the motion
+    /// step of joint `body` in [`RobotDescription::chain`] (the base frame for `body = None`).
+    pub placement: Transform,
+    /// Where the data is in the file, for error messages: `` link "forearm" <inertial> (line 43) ``
+    /// or `` `dynamics.links[1]` (line 30) ``.
+    pub key: String,
+}
+
+/// Drive data of one actuated joint (a DH file's `[dynamics]` link entry); torques and
+/// inertias are on the joint side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drive {
+    /// Gear ratio `G` (motor turns per joint turn), default 1.
+    pub gear_ratio: f64,
+    /// Rotor inertia `J_m` on the motor side, kg·m² (kg for a linear motor); the joint sees
+    /// `G² J_m`. Default 0.
+    pub rotor_inertia: f64,
+}
+
+impl Default for Drive {
+    fn default() -> Drive {
+        Drive {
+            gear_ratio: 1.0,
+            rotor_inertia: 0.0,
+        }
+    }
 }
 
 /// Default Cartesian (process) limits of a robot file, per task axis or scalar.
@@ -248,8 +278,16 @@ pub struct RobotDescription {
     /// Home configuration, one value per joint inside its position limits: where Cartesian
     /// jobs start inverse kinematics when they give no `start_joints`.
     pub home: Option<Vec<f64>>,
-    /// Link inertials (URDF), in chain order.
+    /// Link inertials, in chain order (URDF `<inertial>`, or the DH `[dynamics]` links).
     pub inertials: Vec<Inertial>,
+    /// Name of the link each actuated joint moves (URDF child link; DH: the joint's name), one
+    /// per joint.
+    pub links: Vec<String>,
+    /// Drive data, one per joint, when the file gives it (DH `[dynamics]`); empty otherwise.
+    pub drives: Vec<Drive>,
+    /// Gravitational acceleration in the base frame, m/s², when the file gives it (DH
+    /// `[dynamics].gravity`).
+    pub gravity: Option<[f64; 3]>,
 }
 
 /// Options when loading a robot file.

@@ -247,7 +247,15 @@ fn parse_joint<'a, 'i>(
     })
 }
 
-fn parse_inertial(ctx: &Ctx, link: &str, node: Node) -> Result<Inertial, DescriptionError> {
+/// The `<inertial>` of `link`, carried by actuated joint `body` at `link_frame` (the link frame
+/// in the body frame).
+fn parse_inertial(
+    ctx: &Ctx,
+    link: &str,
+    node: Node,
+    body: Option<usize>,
+    link_frame: &Transform,
+) -> Result<Inertial, DescriptionError> {
     let owner = format!("in link \"{link}\" ");
     let origin = ctx.origin(node, &owner)?;
     let mass_node = child(node, "mass").ok_or_else(|| {
@@ -285,6 +293,12 @@ fn parse_inertial(ctx: &Ctx, link: &str, node: Node) -> Result<Inertial, Descrip
         origin,
         mass,
         inertia,
+        body,
+        placement: link_frame.then(&origin),
+        key: format!(
+            "link \"{link}\" <inertial> (line {})",
+            line_of(ctx.text, node.range().start)
+        ),
     })
 }
 
@@ -504,18 +518,24 @@ pub fn parse(
     let mut out_joints = Vec::new();
     let mut chain = Vec::new();
     let mut inertials = Vec::new();
-    let mut push_inertial = |link: &str| -> Result<(), DescriptionError> {
-        if let Some(&i) = link_index.get(link)
-            && let Some(node) = child(links[i].1, "inertial")
-        {
-            inertials.push(parse_inertial(&ctx, link, node)?);
-        }
-        Ok(())
-    };
-    push_inertial(root)?;
+    let mut body_links = Vec::new();
+    // The actuated joint carrying the links reached so far, and their link frame in its frame.
+    let mut body: Option<usize> = None;
+    let mut link_frame = Transform::IDENTITY;
+    let mut push_inertial =
+        |link: &str, body: Option<usize>, frame: &Transform| -> Result<(), DescriptionError> {
+            if let Some(&i) = link_index.get(link)
+                && let Some(node) = child(links[i].1, "inertial")
+            {
+                inertials.push(parse_inertial(&ctx, link, node, body, frame)?);
+            }
+            Ok(())
+        };
+    push_inertial(root, body, &link_frame)?;
     for &j in &path_joints {
         let joint = &joints[j];
         push_fixed(&mut chain, joint.origin);
+        link_frame = link_frame.then(&joint.origin);
         let kind = match joint.kind {
             UrdfKind::Revolute | UrdfKind::Continuous => Some(JointKind::Revolute),
             UrdfKind::Prismatic => Some(JointKind::Prismatic),
@@ -541,13 +561,17 @@ pub fn parse(
                 axis: joint.axis,
                 offset: 0.0,
             });
+            // The child link frame is the frame right after the motion step.
+            body = Some(out_joints.len());
+            link_frame = Transform::IDENTITY;
+            body_links.push(joint.child.to_string());
             out_joints.push(Joint {
                 name: joint.name.to_string(),
                 kind,
                 limits: joint.limits,
             });
         }
-        push_inertial(joint.child)?;
+        push_inertial(joint.child, body, &link_frame)?;
     }
     if out_joints.is_empty() {
         let line = path_joints.last().map(|&j| joints[j].node.range().start);
@@ -573,6 +597,9 @@ pub fn parse(
         default_job: None,
         home: None,
         inertials,
+        links: body_links,
+        drives: Vec::new(),
+        gravity: None,
     })
 }
 

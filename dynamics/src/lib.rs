@@ -1,0 +1,21 @@
+//! Robot dynamics, closed-loop tracking simulation and the multi-criteria analysis of van Dijk
+//! (2006), Chapter 6 and Appendix G.
+//!
+//! The pieces, each usable alone:
+//! 1. [`model`]: a [`RigidBodyModel`] from a robot description with mass data (URDF
+//!    `<inertial>`, or a DH file's `[dynamics]` table); recursive Newton–Euler inverse dynamics,
+//!    the composite-rigid-body mass matrix, forward dynamics and energies.
+//! 2. [`sim`]: the closed loop of thesis Sec. 6.3 — independent joint PD control tuned for
+//!    critical damping and a rise time, Coulomb and viscous friction, torque saturation,
+//!    setpoints held at the trajectory's sample rate, fixed-step RK4 at the feedback rate, and
+//!    optional inverse-dynamics feedforward (Sec. 3.3.1): [`sim::simulate`] takes the model, a
+//!    sampled joint trajectory and [`sim::SimSettings`] and returns the [`sim::SimulatedRun`].
+//! 3. [`mca`]: the multi-criteria analysis of Appendix G — standardisation (G.1)–(G.2),
+//!    quantitative and qualitative dominance (G.3)–(G.7), overall dominance (G.8)–(G.11), ranks,
+//!    and the weight sets of Tables G.1–G.3.
+//!
+//! The crate depends on `trajgen-kinematics` only; the planner does not depend on it.
+
+pub mod model;
+
+pub use model::{DynamicsError, RigidBodyModel};
