@@ -17,5 +17,6 @@
 //! The crate depends on `trajgen-kinematics` only; the planner does not depend on it.
 
 pub mod model;
+pub mod sim;
 
 pub use model::{DynamicsError, RigidBodyModel};
