@@ -74,12 +74,20 @@ struct Body {
     axis: Vector3<f64>,
     /// Constant added to the joint variable.
     offset: f64,
+    /// `[axis]×`, for the Rodrigues rotation.
+    axis_cross: Matrix3<f64>,
+    /// `axis axisᵀ`.
+    axis_outer: Matrix3<f64>,
     /// Body mass, kg.
     mass: f64,
     /// Centre of mass in the body frame.
     com: Vector3<f64>,
     /// Rotational inertia about the centre of mass, body axes.
     inertia_com: Matrix3<f64>,
+    /// First moment `m c` about the body origin.
+    moment: Vector3<f64>,
+    /// Rotational inertia about the body origin, `I_c − m [c]×²`.
+    inertia_origin: Matrix3<f64>,
     /// Reflected rotor inertia `G² J_m` on the joint axis.
     armature: f64,
 }
@@ -125,11 +133,21 @@ fn matrix_of(t: &Transform) -> (Matrix3<f64>, Vector3<f64>) {
     )
 }
 
-/// Rotation by `angle` about the unit vector `k` (Rodrigues).
-fn axis_rotation(k: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+/// Rotation by `angle` about a unit vector `k` given as `[k]×` and `k kᵀ` (Rodrigues:
+/// `c I + s [k]× + (1 − c) k kᵀ`).
+fn axis_rotation(cross: &Matrix3<f64>, outer: &Matrix3<f64>, angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
-    let kx = skew(k);
-    Matrix3::identity() + kx * s + kx * kx * (1.0 - c)
+    Matrix3::from_diagonal_element(c) + cross * s + outer * (1.0 - c)
+}
+
+/// `−[a]×[b]× − [b]×[a]× = 2 (a·b) I − a bᵀ − b aᵀ`.
+fn cross_pair(a: &Vector3<f64>, b: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::from_diagonal_element(2.0 * a.dot(b)) - a * b.transpose() - b * a.transpose()
+}
+
+/// `−m [p]×² = m (|p|² I − p pᵀ)`: the inertia of a point mass `m` at `p` about the origin.
+fn point_inertia(m: f64, p: &Vector3<f64>) -> Matrix3<f64> {
+    (Matrix3::from_diagonal_element(p.norm_squared()) - p * p.transpose()) * m
 }
 
 /// The inertia tensor `[ixx, ixy, ixz, iyy, iyz, izz]` as a symmetric matrix.
@@ -192,9 +210,13 @@ impl RigidBodyModel {
                         fixed_translation,
                         axis,
                         offset: *offset,
+                        axis_cross: skew(&axis),
+                        axis_outer: axis * axis.transpose(),
                         mass: 0.0,
                         com: Vector3::zeros(),
                         inertia_com: Matrix3::zeros(),
+                        moment: Vector3::zeros(),
+                        inertia_origin: Matrix3::zeros(),
                         armature: desc.drives.get(*index).map_or(0.0, |d| {
                             d.gear_ratio * d.gear_ratio * d.rotor_inertia
                         }),
@@ -234,6 +256,8 @@ impl RigidBodyModel {
             body.mass = mass;
             body.com = com;
             body.inertia_com = inertia;
+            body.moment = com * mass;
+            body.inertia_origin = inertia + point_inertia(mass, &com);
         }
         let gravity = Vector3::from(
             desc.gravity
@@ -266,7 +290,15 @@ impl RigidBodyModel {
             let v = q[i] + b.offset;
             match b.kind {
                 JointKind::Revolute => {
-                    s.rotation[i] = b.fixed_rotation * axis_rotation(&b.axis, v);
+                    s.rotation[i] = if b.axis == Vector3::z() {
+                        // R_f Rz(v): only the first two columns mix.
+                        let (sn, c) = v.sin_cos();
+                        let f = &b.fixed_rotation;
+                        let (c0, c1) = (f.column(0), f.column(1));
+                        Matrix3::from_columns(&[c0 * c + c1 * sn, c1 * c - c0 * sn, f.column(2).into()])
+                    } else {
+                        b.fixed_rotation * axis_rotation(&b.axis_cross, &b.axis_outer, v)
+                    };
                     s.translation[i] = b.fixed_translation;
                 }
                 JointKind::Prismatic => {
@@ -295,8 +327,21 @@ impl RigidBodyModel {
         tau: &mut [f64],
         s: &mut Scratch,
     ) {
-        let n = self.dof();
         self.place(q, s);
+        self.inverse_dynamics_placed(qd, Some(qdd), gravity, tau, s);
+    }
+
+    /// [`RigidBodyModel::inverse_dynamics_with`] on the body placements already in `s`;
+    /// `qdd = None` for zero joint accelerations.
+    fn inverse_dynamics_placed(
+        &self,
+        qd: &[f64],
+        qdd: Option<&[f64]>,
+        gravity: bool,
+        tau: &mut [f64],
+        s: &mut Scratch,
+    ) {
+        let n = self.dof();
         s.omega.resize(n, Vector3::zeros());
         s.omega_dot.resize(n, Vector3::zeros());
         s.accel.resize(n, Vector3::zeros());
@@ -309,21 +354,22 @@ impl RigidBodyModel {
         };
         // Outward pass: motion of each body frame, in its own axes.
         for (i, b) in self.bodies.iter().enumerate() {
-            let rt = s.rotation[i].transpose();
+            let qdd_i = qdd.map_or(0.0, |a| a[i]);
+            let r = &s.rotation[i];
             let p = &s.translation[i];
-            let a = rt * (accel + omega_dot.cross(p) + omega.cross(&omega.cross(p)));
-            let w_in = rt * omega;
-            let wd_in = rt * omega_dot;
+            let a = r.tr_mul(&(accel + omega_dot.cross(p) + omega.cross(&omega.cross(p))));
+            let w_in = r.tr_mul(&omega);
+            let wd_in = r.tr_mul(&omega_dot);
             match b.kind {
                 JointKind::Revolute => {
                     omega = w_in + b.axis * qd[i];
-                    omega_dot = wd_in + b.axis * qdd[i] + w_in.cross(&(b.axis * qd[i]));
+                    omega_dot = wd_in + b.axis * qdd_i + w_in.cross(&(b.axis * qd[i]));
                     accel = a;
                 }
                 JointKind::Prismatic => {
                     omega = w_in;
                     omega_dot = wd_in;
-                    accel = a + omega.cross(&(b.axis * qd[i])) * 2.0 + b.axis * qdd[i];
+                    accel = a + omega.cross(&(b.axis * qd[i])) * 2.0 + b.axis * qdd_i;
                 }
             }
             s.omega[i] = omega;
@@ -350,7 +396,7 @@ impl RigidBodyModel {
             tau[i] = match b.kind {
                 JointKind::Revolute => b.axis.dot(&moment),
                 JointKind::Prismatic => b.axis.dot(&force),
-            } + b.armature * qdd[i];
+            } + b.armature * qdd.map_or(0.0, |a| a[i]);
         }
     }
 
@@ -365,24 +411,27 @@ impl RigidBodyModel {
 
     /// The mass matrix into `m` (row-major n×n), using `s` for scratch.
     pub fn mass_matrix_with(&self, q: &[f64], m: &mut [f64], s: &mut Scratch) {
-        let n = self.dof();
         self.place(q, s);
+        self.mass_matrix_placed(m, s);
+    }
+
+    /// [`RigidBodyModel::mass_matrix_with`] on the body placements already in `s`.
+    fn mass_matrix_placed(&self, m: &mut [f64], s: &mut Scratch) {
+        let n = self.dof();
         s.mass.clear();
         s.moment.clear();
         s.inertia.clear();
         for b in &self.bodies {
-            let c = skew(&b.com);
             s.mass.push(b.mass);
-            s.moment.push(b.com * b.mass);
-            s.inertia.push(b.inertia_com - c * c * b.mass);
+            s.moment.push(b.moment);
+            s.inertia.push(b.inertia_origin);
         }
         // Composite bodies, accumulated inwards: mass, first moment and inertia about the
         // body origin.
         for i in (1..n).rev() {
             let (r, p) = (s.rotation[i], s.translation[i]);
             let (mass, h) = (s.mass[i], r * s.moment[i]);
-            let (px, hx) = (skew(&p), skew(&h));
-            let j = r * s.inertia[i] * r.transpose() - px * hx - hx * px - px * px * mass;
+            let j = r * s.inertia[i] * r.transpose() + cross_pair(&p, &h) + point_inertia(mass, &p);
             s.mass[i - 1] += mass;
             s.moment[i - 1] += h + p * mass;
             s.inertia[i - 1] += j;
@@ -427,13 +476,13 @@ impl RigidBodyModel {
         s: &mut Scratch,
     ) -> Result<(), DynamicsError> {
         let n = self.dof();
-        let zero = [0.0; trajgen_kinematics::description::MAX_JOINTS];
         let mut bias = std::mem::take(&mut s.bias);
         bias.resize(n, 0.0);
-        self.inverse_dynamics_with(q, qd, &zero[..n], true, &mut bias, s);
+        self.place(q, s);
+        self.inverse_dynamics_placed(qd, None, true, &mut bias, s);
         let mut m = std::mem::take(&mut s.matrix);
         m.resize(n * n, 0.0);
-        self.mass_matrix_with(q, &mut m, s);
+        self.mass_matrix_placed(&mut m, s);
         for i in 0..n {
             qdd[i] = tau[i] - bias[i];
         }
@@ -494,22 +543,26 @@ impl RigidBodyModel {
 /// Solve `m x = b` in place (`b` becomes `x`) for symmetric positive definite `m` (row-major
 /// n×n, overwritten by its Cholesky factor). `Err(i)`: the pivot of row `i` is not positive.
 pub(crate) fn cholesky_solve(m: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), usize> {
+    let m = &mut m[..n * n];
+    let b = &mut b[..n];
+    // The factor's reciprocal diagonal, kept in the diagonal slots.
     for j in 0..n {
-        let mut d = m[j * n + j];
-        for k in 0..j {
-            d -= m[j * n + k] * m[j * n + k];
+        let row_j = &mut m[j * n..(j + 1) * n];
+        let mut d = row_j[j];
+        for &x in &row_j[..j] {
+            d -= x * x;
         }
         if !(d > 0.0 && d.is_finite()) {
             return Err(j);
         }
-        let d = d.sqrt();
-        m[j * n + j] = d;
+        let inv = 1.0 / d.sqrt();
+        row_j[j] = inv;
         for i in j + 1..n {
             let mut v = m[i * n + j];
             for k in 0..j {
                 v -= m[i * n + k] * m[j * n + k];
             }
-            m[i * n + j] = v / d;
+            m[i * n + j] = v * inv;
         }
     }
     for i in 0..n {
@@ -517,14 +570,14 @@ pub(crate) fn cholesky_solve(m: &mut [f64], n: usize, b: &mut [f64]) -> Result<(
         for k in 0..i {
             v -= m[i * n + k] * b[k];
         }
-        b[i] = v / m[i * n + i];
+        b[i] = v * m[i * n + i];
     }
     for i in (0..n).rev() {
         let mut v = b[i];
         for k in i + 1..n {
             v -= m[k * n + i] * b[k];
         }
-        b[i] = v / m[i * n + i];
+        b[i] = v * m[i * n + i];
     }
     Ok(())
 }
