@@ -17,6 +17,7 @@
 //! The crate depends on `trajgen-kinematics` only; the planner does not depend on it.
 
 pub mod model;
+pub mod criteria;
 pub mod mca;
 pub mod sim;
 
