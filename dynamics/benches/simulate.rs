@@ -39,12 +39,10 @@ fn reference(duration: f64, rate: f64) -> JointTrajectory {
         let w = std::f64::consts::PI / duration;
         let (s, c) = (w * time).sin_cos();
         t.times.push(time);
-        t.position.extend([turn * p, -0.6 - 0.3 * s * s, 1.2 - 0.4 * s * s]);
-        t.velocity.extend([
-            turn * v / duration,
-            -0.6 * w * s * c,
-            -0.8 * w * s * c,
-        ]);
+        t.position
+            .extend([turn * p, -0.6 - 0.3 * s * s, 1.2 - 0.4 * s * s]);
+        t.velocity
+            .extend([turn * v / duration, -0.6 * w * s * c, -0.8 * w * s * c]);
         let d2 = 2.0 * w * w * (c * c - s * s);
         t.acceleration
             .extend([turn * a / (duration * duration), -0.3 * d2, -0.4 * d2]);

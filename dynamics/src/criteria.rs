@@ -41,7 +41,11 @@ pub fn evaluate(run: &SimulatedRun, band: f64) -> RunCriteria {
     let n = run.dof;
     let len = run.len();
     let t0 = run.times.first().copied().unwrap_or(0.0);
-    let in_motion = run.times.iter().take_while(|&&t| t <= run.motion_end).count();
+    let in_motion = run
+        .times
+        .iter()
+        .take_while(|&&t| t <= run.motion_end)
+        .count();
     let mut rms_error = vec![0.0; n];
     let mut max_error = vec![0.0f64; n];
     let mut peak_torque = vec![0.0f64; n];
@@ -156,8 +160,9 @@ pub fn smoothness(trajectory: &JointTrajectory) -> Smoothness {
     for k in 1..trajectory.times.len() {
         let dt = trajectory.times[k] - trajectory.times[k - 1];
         for j in 0..n {
-            let step =
-                (trajectory.acceleration[k * n + j] - trajectory.acceleration[(k - 1) * n + j]).abs();
+            let step = (trajectory.acceleration[k * n + j]
+                - trajectory.acceleration[(k - 1) * n + j])
+                .abs();
             max_acceleration_step[j] = max_acceleration_step[j].max(step);
             peak_jerk[j] = peak_jerk[j].max(step / dt);
         }

@@ -16,9 +16,9 @@
 //!
 //! The crate depends on `trajgen-kinematics` only; the planner does not depend on it.
 
-pub mod model;
 pub mod criteria;
 pub mod mca;
+pub mod model;
 pub mod sim;
 
 pub use model::{DynamicsError, RigidBodyModel};

@@ -346,7 +346,10 @@ pub fn analyse(weights: &WeightSet, alternatives: &[Alternative]) -> Result<Outc
                 .iter()
                 .enumerate()
                 .map(|(k, w)| {
-                    let (x, y) = (alternatives[i].qualitative[k], alternatives[j].qualitative[k]);
+                    let (x, y) = (
+                        alternatives[i].qualitative[k],
+                        alternatives[j].qualitative[k],
+                    );
                     w.weight * f64::from(x.cmp(&y) as i8)
                 })
                 .sum();

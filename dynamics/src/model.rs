@@ -119,6 +119,24 @@ pub struct Scratch {
     matrix: Vec<f64>,
 }
 
+impl Scratch {
+    /// Size every buffer for `n` joints (a no-op when already sized).
+    fn ensure(&mut self, n: usize) {
+        if self.rotation.len() != n {
+            self.rotation.resize(n, Matrix3::identity());
+            self.translation.resize(n, Vector3::zeros());
+            self.omega.resize(n, Vector3::zeros());
+            self.omega_dot.resize(n, Vector3::zeros());
+            self.accel.resize(n, Vector3::zeros());
+            self.mass.resize(n, 0.0);
+            self.moment.resize(n, Vector3::zeros());
+            self.inertia.resize(n, Matrix3::zeros());
+            self.bias.resize(n, 0.0);
+            self.matrix.resize(n * n, 0.0);
+        }
+    }
+}
+
 fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
@@ -178,11 +196,7 @@ impl RigidBodyModel {
                 )));
             }
             let i = &inertial.inertia;
-            let minors = [
-                i[0],
-                i[0] * i[3] - i[1] * i[1],
-                tensor(i).determinant(),
-            ];
+            let minors = [i[0], i[0] * i[3] - i[1] * i[1], tensor(i).determinant()];
             if !minors.iter().all(|m| m.is_finite() && *m > 0.0) {
                 return Err(bad(format!(
                     "the inertia tensor [ixx, ixy, ixz, iyy, iyz, izz] = {i:?} is not positive \
@@ -217,9 +231,10 @@ impl RigidBodyModel {
                         inertia_com: Matrix3::zeros(),
                         moment: Vector3::zeros(),
                         inertia_origin: Matrix3::zeros(),
-                        armature: desc.drives.get(*index).map_or(0.0, |d| {
-                            d.gear_ratio * d.gear_ratio * d.rotor_inertia
-                        }),
+                        armature: desc
+                            .drives
+                            .get(*index)
+                            .map_or(0.0, |d| d.gear_ratio * d.gear_ratio * d.rotor_inertia),
                     });
                 }
             }
@@ -284,8 +299,7 @@ impl RigidBodyModel {
     /// Fill `s.rotation[i]` (body i in body i−1) and `s.translation[i]` for configuration `q`.
     fn place(&self, q: &[f64], s: &mut Scratch) {
         let n = self.dof();
-        s.rotation.resize(n, Matrix3::identity());
-        s.translation.resize(n, Vector3::zeros());
+        s.ensure(n);
         for (i, b) in self.bodies.iter().enumerate() {
             let v = q[i] + b.offset;
             match b.kind {
@@ -295,7 +309,11 @@ impl RigidBodyModel {
                         let (sn, c) = v.sin_cos();
                         let f = &b.fixed_rotation;
                         let (c0, c1) = (f.column(0), f.column(1));
-                        Matrix3::from_columns(&[c0 * c + c1 * sn, c1 * c - c0 * sn, f.column(2).into()])
+                        Matrix3::from_columns(&[
+                            c0 * c + c1 * sn,
+                            c1 * c - c0 * sn,
+                            f.column(2).into(),
+                        ])
                     } else {
                         b.fixed_rotation * axis_rotation(&b.axis_cross, &b.axis_outer, v)
                     };
@@ -342,9 +360,6 @@ impl RigidBodyModel {
         s: &mut Scratch,
     ) {
         let n = self.dof();
-        s.omega.resize(n, Vector3::zeros());
-        s.omega_dot.resize(n, Vector3::zeros());
-        s.accel.resize(n, Vector3::zeros());
         let mut omega = Vector3::zeros();
         let mut omega_dot = Vector3::zeros();
         let mut accel = if gravity {
@@ -418,13 +433,10 @@ impl RigidBodyModel {
     /// [`RigidBodyModel::mass_matrix_with`] on the body placements already in `s`.
     fn mass_matrix_placed(&self, m: &mut [f64], s: &mut Scratch) {
         let n = self.dof();
-        s.mass.clear();
-        s.moment.clear();
-        s.inertia.clear();
-        for b in &self.bodies {
-            s.mass.push(b.mass);
-            s.moment.push(b.moment);
-            s.inertia.push(b.inertia_origin);
+        for (i, b) in self.bodies.iter().enumerate() {
+            s.mass[i] = b.mass;
+            s.moment[i] = b.moment;
+            s.inertia[i] = b.inertia_origin;
         }
         // Composite bodies, accumulated inwards: mass, first moment and inertia about the
         // body origin.
@@ -476,12 +488,11 @@ impl RigidBodyModel {
         s: &mut Scratch,
     ) -> Result<(), DynamicsError> {
         let n = self.dof();
+        s.ensure(n);
         let mut bias = std::mem::take(&mut s.bias);
-        bias.resize(n, 0.0);
         self.place(q, s);
         self.inverse_dynamics_placed(qd, None, true, &mut bias, s);
         let mut m = std::mem::take(&mut s.matrix);
-        m.resize(n * n, 0.0);
         self.mass_matrix_placed(&mut m, s);
         for i in 0..n {
             qdd[i] = tau[i] - bias[i];

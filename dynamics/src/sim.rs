@@ -428,14 +428,15 @@ pub fn rk4_step(
         w.k_q[k].resize(n, 0.0);
         w.k_qd[k].resize(n, 0.0);
     }
+    // Stage nodes of the classical Runge–Kutta method: 0, h/2, h/2, h.
     const STAGE: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
-    for stage in 0..4 {
+    for (stage, node) in STAGE.iter().enumerate() {
         for i in 0..n {
             if stage == 0 {
                 w.stage_q[i] = q[i];
                 w.stage_qd[i] = qd[i];
             } else {
-                let c = STAGE[stage] * h;
+                let c = node * h;
                 w.stage_q[i] = q[i] + c * w.k_q[stage - 1][i];
                 w.stage_qd[i] = qd[i] + c * w.k_qd[stage - 1][i];
             }

@@ -26,15 +26,23 @@ fn run(errors: &[f64]) -> SimulatedRun {
 #[test]
 fn tracking_settling_and_torque_figures() {
     // 11 ticks in the motion (0.0 ..= 1.0 s) alternating +-0.5, then decaying errors.
-    let mut errors: Vec<f64> = (0..11).map(|k| if k % 2 == 0 { 0.5 } else { -0.5 }).collect();
-    errors.extend([0.3, 0.1, 0.04, 0.02, -0.01, 0.005, 0.004, 0.003, 0.002, 0.001]);
+    let mut errors: Vec<f64> = (0..11)
+        .map(|k| if k % 2 == 0 { 0.5 } else { -0.5 })
+        .collect();
+    errors.extend([
+        0.3, 0.1, 0.04, 0.02, -0.01, 0.005, 0.004, 0.003, 0.002, 0.001,
+    ]);
     let c = evaluate(&run(&errors), 0.05);
     assert_eq!(c.motion_time, 1.0);
     assert!((c.rms_error[0] - 0.5).abs() < 1e-12, "{:?}", c.rms_error);
     assert!((c.max_error[0] - 0.5).abs() < 1e-12);
     assert!((c.settling_error[0] - 0.001).abs() < 1e-12);
     // Last outside the 0.05 band: 0.1 at t = 1.2 s; settled from 1.3 s, 0.3 s after the end.
-    assert!((c.settling_time.unwrap_or(f64::NAN) - 0.3).abs() < 1e-12, "{:?}", c.settling_time);
+    assert!(
+        (c.settling_time.unwrap_or(f64::NAN) - 0.3).abs() < 1e-12,
+        "{:?}",
+        c.settling_time
+    );
     assert_eq!(c.peak_torque, vec![7.0]);
     assert!((c.saturated_share[0] - 2.0 / 21.0).abs() < 1e-12);
     // Never settling within the run.
@@ -77,7 +85,13 @@ fn acceleration_jumps_stay_as_the_sampling_refines() {
         let times: Vec<f64> = (0..k).map(|i| i as f64 / rate).collect();
         let acceleration = times
             .iter()
-            .map(|&t| if jump { if t < 0.5 { 1.0 } else { -1.0 } } else { (std::f64::consts::PI * t).cos() })
+            .map(|&t| {
+                if jump {
+                    if t < 0.5 { 1.0 } else { -1.0 }
+                } else {
+                    (std::f64::consts::PI * t).cos()
+                }
+            })
             .collect();
         JointTrajectory {
             dof: 1,

@@ -23,7 +23,10 @@ fn appendix_g_example_reproduces_exactly() {
     ];
     let out = analyse(&weights, &alternatives).unwrap_or_else(|e| panic!("{e}"));
     // Table G.5.
-    assert_eq!(out.standardised, vec![vec![1.0, 0.0], vec![0.0, 1.0], vec![0.0, 1.0]]);
+    assert_eq!(
+        out.standardised,
+        vec![vec![1.0, 0.0], vec![0.0, 1.0], vec![0.0, 1.0]]
+    );
     assert_eq!(out.quantitative[0][1], -12.0); // (G.4)
     assert_eq!(out.qualitative[0][1], 2.0); // (G.7)
     assert_eq!(out.overall[0][1], -7.5); // (G.11): 28 (-12/24) + 13 (2/4)
@@ -75,13 +78,16 @@ fn table_6_7_from_tables_6_5_and_6_6() {
     assert_eq!(round(out.quantitative[0][1]), 6.4947);
     assert_eq!(round(out.quantitative[0][2]), -21.5053);
     assert_eq!(round(out.quantitative[1][2]), -28.0);
-    assert_eq!([round(m[0][1]), round(m[0][2]), round(m[1][2])], [1.2216, -4.0284, -5.25]);
+    assert_eq!(
+        [round(m[0][1]), round(m[0][2]), round(m[1][2])],
+        [1.2216, -4.0284, -5.25]
+    );
     // The thesis: -2.0388, -6, -3.9612. Its sign of m(LSwB, quintic) is the opposite.
     assert!(m[0][1] > 0.0);
     assert_eq!(out.ranks, vec![2, 3, 1]);
-    for i in 0..3 {
-        for j in 0..3 {
-            assert_eq!(m[i][j], -m[j][i], "antisymmetric");
+    for (i, row) in m.iter().enumerate() {
+        for (j, mij) in row.iter().enumerate() {
+            assert_eq!(*mij, -m[j][i], "antisymmetric");
         }
     }
 }
@@ -96,7 +102,12 @@ fn standardisation_handles_ties_and_direction() {
 fn builtin_sets_follow_tables_g1_to_g3() {
     let w = |name: &str| {
         let s = WeightSet::builtin(name).unwrap_or_else(|e| panic!("{e}"));
-        let q: Vec<f64> = s.quantitative.iter().chain(&s.qualitative).map(|c| c.weight).collect();
+        let q: Vec<f64> = s
+            .quantitative
+            .iter()
+            .chain(&s.qualitative)
+            .map(|c| c.weight)
+            .collect();
         q
     };
     assert_eq!(w("pick-and-place"), [10.0, 1.0, 7.0, 3.0, 5.0, 5.0]);
@@ -104,7 +115,10 @@ fn builtin_sets_follow_tables_g1_to_g3() {
     assert_eq!(w("line"), [1.0; 6]);
     assert_eq!(
         WeightSet::builtin("fast").err().map(|e| e.to_string()),
-        Some("unknown weight set \"fast\" (built in: pick-and-place, path, line; or a TOML file)".into())
+        Some(
+            "unknown weight set \"fast\" (built in: pick-and-place, path, line; or a TOML file)"
+                .into()
+        )
     );
 }
 
@@ -118,9 +132,17 @@ fn weight_files_are_read_in_order_with_clear_errors() {
     assert_eq!(names, ["settling", "motion_time"]);
     assert_eq!(s.quantitative[1].weight, 1.5);
     assert_eq!(s.qualitative_total(), 4.0);
-    let err = |t: &str| WeightSet::from_toml(t, path).err().map(|e| e.to_string()).unwrap_or_default();
+    let err = |t: &str| {
+        WeightSet::from_toml(t, path)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default()
+    };
     let negative = err("[quantitative]\nmotion_time = -1\n");
-    assert!(negative.starts_with("w.toml:2: `quantitative.motion_time`:"), "{negative}");
+    assert!(
+        negative.starts_with("w.toml:2: `quantitative.motion_time`:"),
+        "{negative}"
+    );
     assert!(err("[quantitative]\nmotion_time = \"high\"\n").starts_with("w.toml:2:"));
     assert!(err("colour = 1\n").contains("unknown field `colour`"));
     assert!(err("name = \"x\"\n").contains("no criteria"));

@@ -26,7 +26,11 @@ fn dh_dynamics_table_equals_the_same_robot_in_urdf() {
     let dh_model = RigidBodyModel::new(&dh).unwrap_or_else(|e| panic!("{e}"));
     // DH constants of Table 6.3: (a, d, alpha); the inertial of link i sits at
     // Tz(d_i) Tx(a_i) Rx(alpha_i) * com_i in URDF link frame i, its axes turned by alpha_i.
-    let dh_rows = [(0.05, 0.3585, -std::f64::consts::FRAC_PI_2), (0.3, -0.037, 0.0), (0.25, 0.0, 0.0)];
+    let dh_rows = [
+        (0.05, 0.3585, -std::f64::consts::FRAC_PI_2),
+        (0.3, -0.037, 0.0),
+        (0.25, 0.0, 0.0),
+    ];
     let mut links = String::new();
     for (i, ((a, d, alpha), inertial)) in dh_rows.iter().zip(&dh.inertials).enumerate() {
         let c = inertial.origin.translation;
@@ -37,7 +41,17 @@ fn dh_dynamics_table_equals_the_same_robot_in_urdf() {
             "<link name=\"link{}\"><inertial><origin xyz=\"{} {} {}\" rpy=\"{alpha} 0 0\"/>\
              <mass value=\"{}\"/><inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" \
              izz=\"{}\"/></inertial></link>\n",
-            i + 1, xyz[0], xyz[1], xyz[2], inertial.mass, t[0], t[1], t[2], t[3], t[4], t[5]
+            i + 1,
+            xyz[0],
+            xyz[1],
+            xyz[2],
+            inertial.mass,
+            t[0],
+            t[1],
+            t[2],
+            t[3],
+            t[4],
+            t[5]
         );
     }
     let urdf = format!(
@@ -58,7 +72,10 @@ fn dh_dynamics_table_equals_the_same_robot_in_urdf() {
         ([0.3, -0.7, 1.1], [0.5, -1.0, 0.7], [2.0, 1.0, -3.0]),
         ([-2.0, 0.4, -0.3], [-0.2, 0.3, 1.5], [-1.0, 4.0, 0.5]),
     ] {
-        let (a, b) = (dh_model.inverse_dynamics(&q, &qd, &qdd), urdf_model.inverse_dynamics(&q, &qd, &qdd));
+        let (a, b) = (
+            dh_model.inverse_dynamics(&q, &qd, &qdd),
+            urdf_model.inverse_dynamics(&q, &qd, &qdd),
+        );
         for (x, y) in a.iter().zip(&b) {
             assert!((x - y).abs() < 1e-12, "torques {a:?} vs {b:?}");
         }
@@ -68,7 +85,8 @@ fn dh_dynamics_table_equals_the_same_robot_in_urdf() {
         }
     }
     // The drives add G^2 J_m = 100^2 * 5e-6 to each diagonal entry.
-    let with_rotor = RigidBodyModel::new(&load(&text, "scorbot.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let with_rotor =
+        RigidBodyModel::new(&load(&text, "scorbot.toml")).unwrap_or_else(|e| panic!("{e}"));
     let q = [0.1, -0.5, 1.0];
     let (m, m0) = (with_rotor.mass_matrix(&q), dh_model.mass_matrix(&q));
     for i in 0..3 {
@@ -84,14 +102,18 @@ fn scorbot_gravity_torque_is_plausible() {
     let tau = model.inverse_dynamics(&[0.0; 3], &[0.0; 3], &[0.0; 3]);
     let g = 9.81;
     assert!((tau[0]).abs() < 1e-12);
-    assert!((tau[1].abs() - (1.2 * g * 0.15 + 0.8 * g * 0.45)).abs() < 1e-9, "{tau:?}");
+    assert!(
+        (tau[1].abs() - (1.2 * g * 0.15 + 0.8 * g * 0.45)).abs() < 1e-9,
+        "{tau:?}"
+    );
     assert!((tau[2].abs() - 0.8 * g * 0.15).abs() < 1e-9, "{tau:?}");
 }
 
 const PLANAR: &str = "name = \"p\"\n[[joints]]\ntype = \"revolute\"\na = 0.3\n[[joints]]\ntype = \"revolute\"\na = 0.2\n";
 
 fn error(text: &str) -> String {
-    match RobotDescription::from_str_with_format(text, Path::new("p.toml"), &LoadOptions::default()) {
+    match RobotDescription::from_str_with_format(text, Path::new("p.toml"), &LoadOptions::default())
+    {
         Err(e) => e.to_string(),
         Ok(desc) => match RigidBodyModel::new(&desc) {
             Err(e) => e.to_string(),
@@ -111,31 +133,65 @@ fn bad_or_missing_mass_data_is_refused_naming_the_key_or_link() {
     assert_eq!(error(&with_links(&LINK.repeat(2))), "");
     // No mass data at all: planning loads the file, the dynamics name the link.
     let missing = error(PLANAR);
-    assert!(missing.starts_with("p.toml: link \"q1\" (moved by joint \"q1\") has no inertial data"), "{missing}");
-    let negative = error(&with_links(&format!("{LINK}{}", LINK.replace("mass = 1.0", "mass = -1.0"))));
-    assert!(negative.starts_with("p.toml: `dynamics.links[1]` (line 12): the mass must be a positive"), "{negative}");
-    let nan = error(&with_links(&LINK.replace("mass = 1.0", "mass = nan").repeat(2)));
-    assert!(nan.contains("`dynamics.links[0].mass` must be a finite number"), "{nan}");
+    assert!(
+        missing.starts_with("p.toml: link \"q1\" (moved by joint \"q1\") has no inertial data"),
+        "{missing}"
+    );
+    let negative = error(&with_links(&format!(
+        "{LINK}{}",
+        LINK.replace("mass = 1.0", "mass = -1.0")
+    )));
+    assert!(
+        negative.starts_with("p.toml: `dynamics.links[1]` (line 12): the mass must be a positive"),
+        "{negative}"
+    );
+    let nan = error(&with_links(
+        &LINK.replace("mass = 1.0", "mass = nan").repeat(2),
+    ));
+    assert!(
+        nan.contains("`dynamics.links[0].mass` must be a finite number"),
+        "{nan}"
+    );
     let not_pd = error(&with_links(&format!(
         "{LINK}{}",
-        LINK.replace("[0.01, 0.0, 0.0, 0.01, 0.0, 0.01]", "[0.01, 0.02, 0.0, 0.01, 0.0, 0.01]")
+        LINK.replace(
+            "[0.01, 0.0, 0.0, 0.01, 0.0, 0.01]",
+            "[0.01, 0.02, 0.0, 0.01, 0.0, 0.01]"
+        )
     )));
-    assert!(not_pd.contains("`dynamics.links[1]`") && not_pd.contains("not positive definite"), "{not_pd}");
+    assert!(
+        not_pd.contains("`dynamics.links[1]`") && not_pd.contains("not positive definite"),
+        "{not_pd}"
+    );
     let count = error(&with_links(LINK));
-    assert!(count.contains("`dynamics.links` has 1 entries, but the robot has 2 joints"), "{count}");
+    assert!(
+        count.contains("`dynamics.links` has 1 entries, but the robot has 2 joints"),
+        "{count}"
+    );
     let unknown = error(&with_links(&format!("{LINK}{LINK}colour = 1\n")));
     assert!(unknown.contains("unknown field `colour`"), "{unknown}");
     let short = error(&with_links(&LINK.replace(", 0.01]", "]").repeat(2)));
-    assert!(short.contains("`dynamics.links[0].inertia` must hold 6 finite numbers"), "{short}");
+    assert!(
+        short.contains("`dynamics.links[0].inertia` must hold 6 finite numbers"),
+        "{short}"
+    );
     // URDF: a moving link without <inertial> is named.
     let urdf = "<robot name=\"u\"><link name=\"b\"/><link name=\"arm\"/>\
         <joint name=\"j\" type=\"revolute\"><parent link=\"b\"/><child link=\"arm\"/><axis xyz=\"0 0 1\"/></joint></robot>";
     let desc = load(urdf, "u.urdf");
-    assert!(matches!(RigidBodyModel::new(&desc), Err(DynamicsError::NoInertial { ref link, .. }) if link == "arm"));
+    assert!(
+        matches!(RigidBodyModel::new(&desc), Err(DynamicsError::NoInertial { ref link, .. }) if link == "arm")
+    );
     let bad_urdf = urdf.replace(
         "<link name=\"arm\"/>",
         "<link name=\"arm\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"-1\"/></inertial></link>",
     );
-    let bad = RigidBodyModel::new(&load(&bad_urdf, "u.urdf")).err().map(|e| e.to_string()).unwrap_or_default();
-    assert!(bad.starts_with("u.urdf: link \"arm\" <inertial> (line 1): the inertia tensor"), "{bad}");
+    let bad = RigidBodyModel::new(&load(&bad_urdf, "u.urdf"))
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(
+        bad.starts_with("u.urdf: link \"arm\" <inertial> (line 1): the inertia tensor"),
+        "{bad}"
+    );
 }

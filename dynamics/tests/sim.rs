@@ -11,7 +11,9 @@ use trajgen_dynamics::sim::{
 use trajgen_kinematics::description::{LoadOptions, RobotDescription};
 
 fn model(file: &str) -> RigidBodyModel {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots").join(file);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../robots")
+        .join(file);
     let desc = RobotDescription::from_file(&path, &LoadOptions::default())
         .unwrap_or_else(|e| panic!("{e}"));
     RigidBodyModel::new(&desc).unwrap_or_else(|e| panic!("{e}"))
@@ -72,7 +74,8 @@ fn ideal_feedforward_follows_the_reference_to_integration_accuracy() {
         feedforward: false,
         ..ideal()
     };
-    let lag = max_error(&simulate(&scorbot, &reference, &pd_only).unwrap_or_else(|e| panic!("{e}")));
+    let lag =
+        max_error(&simulate(&scorbot, &reference, &pd_only).unwrap_or_else(|e| panic!("{e}")));
     // Halving the step (and the setpoint interval) shrinks the error: it is discretisation.
     let fine = SimSettings {
         feedback_rate: 16000.0,
@@ -85,7 +88,10 @@ fn ideal_feedforward_follows_the_reference_to_integration_accuracy() {
     eprintln!("max error: feedforward {with_ff:e} rad (16 kHz {finer:e}), PD only {lag:e} rad");
     assert!(with_ff < 1e-5, "feedforward error {with_ff:e} rad");
     assert!(lag > 1e-2, "PD-only error {lag:e} rad");
-    assert!(finer < 0.6 * with_ff, "16 kHz {finer:e} vs 8 kHz {with_ff:e}");
+    assert!(
+        finer < 0.6 * with_ff,
+        "16 kHz {finer:e} vs 8 kHz {with_ff:e}"
+    );
 }
 
 /// Total energy of the unforced, frictionless Scorbot over 10 s.
@@ -93,7 +99,8 @@ fn energy_drift(rate: f64) -> f64 {
     let scorbot = model("scorbot.toml");
     let settings = ideal();
     let (mut q, mut qd) = (vec![0.3, -0.2, 0.9], vec![1.0, -0.5, 0.8]);
-    let energy = |q: &[f64], qd: &[f64]| scorbot.kinetic_energy(q, qd) + scorbot.potential_energy(q);
+    let energy =
+        |q: &[f64], qd: &[f64]| scorbot.kinetic_energy(q, qd) + scorbot.potential_energy(q);
     let e0 = energy(&q, &qd);
     let mut w = Integrator::default();
     let h = 1.0 / rate;
@@ -154,8 +161,14 @@ fn pd_tuning_gives_the_rise_time_asked() {
                 "axis {j}: measured {measured} s for {rise_time} s"
             );
             // Critical damping: no overshoot beyond the discretisation.
-            let peak = (0..run.len()).map(|k| run.position[k * 2 + j]).fold(0.0, f64::max);
-            assert!(peak < step * (1.0 + 1e-4), "overshoot {}", peak / step - 1.0);
+            let peak = (0..run.len())
+                .map(|k| run.position[k * 2 + j])
+                .fold(0.0, f64::max);
+            assert!(
+                peak < step * (1.0 + 1e-4),
+                "overshoot {}",
+                peak / step - 1.0
+            );
         }
     }
     assert!((critical_rise_factor() - 3.357_908).abs() < 1e-6);
@@ -181,7 +194,8 @@ fn a_diverging_loop_is_an_error_not_numbers() {
 #[test]
 fn eval_table_is_read_with_defaults_and_clear_errors() {
     let path = Path::new("job.toml");
-    let s = SimSettings::from_job_text("robot = \"r.toml\"\n", path).unwrap_or_else(|e| panic!("{e}"));
+    let s =
+        SimSettings::from_job_text("robot = \"r.toml\"\n", path).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s, SimSettings::default());
     let s = SimSettings::from_job_text(
         "robot = \"r.toml\"\n[eval]\nrise_time = 0.1\ntorque_limit = false\nfeedforward = true\n",
@@ -202,8 +216,14 @@ fn eval_table_is_read_with_defaults_and_clear_errors() {
         "job.toml:2: `eval.rise_time`: must be a positive number, got -0.2"
     );
     let unknown = err("[eval]\nrise = 0.2\n");
-    assert!(unknown.starts_with("job.toml:2: `eval.rise`: unknown field `rise`"), "{unknown}");
+    assert!(
+        unknown.starts_with("job.toml:2: `eval.rise`: unknown field `rise`"),
+        "{unknown}"
+    );
     let wrong = err("[eval]\nfeedback_rate = \"fast\"\n");
-    assert!(wrong.starts_with("job.toml:2: `eval.feedback_rate`:"), "{wrong}");
+    assert!(
+        wrong.starts_with("job.toml:2: `eval.feedback_rate`:"),
+        "{wrong}"
+    );
     assert!(err("[eval]\ntorque_limit = true\n").contains("torque_limit"));
 }

@@ -851,7 +851,9 @@ impl Ctx<'_> {
             let com = self.vec3(&link.com, &format!("`{key}.com`"))?;
             let values = link.inertia.get_ref();
             let inertia: [f64; 6] = match values.as_slice() {
-                [a, b, c, d, e, f] if values.iter().all(|v| v.is_finite()) => [*a, *b, *c, *d, *e, *f],
+                [a, b, c, d, e, f] if values.iter().all(|v| v.is_finite()) => {
+                    [*a, *b, *c, *d, *e, *f]
+                }
                 _ => {
                     return Err(self.err(
                         Some(link.inertia.span()),
@@ -882,10 +884,9 @@ impl Ctx<'_> {
                 None => 0.0,
             };
             let origin = Transform::translation(com[0], com[1], com[2]);
-            let line = link
-                .span
-                .as_ref()
-                .map_or(String::new(), |s| format!(" (line {})", line_of(self.text, s.start)));
+            let line = link.span.as_ref().map_or(String::new(), |s| {
+                format!(" (line {})", line_of(self.text, s.start))
+            });
             inertials.push(Inertial {
                 link: joint.name.clone(),
                 origin,
@@ -1526,6 +1527,40 @@ jerk = 10
             ErrorKind::Value,
             Some(5),
             "used by an earlier joint",
+        );
+    }
+
+    #[test]
+    fn dynamics_table_leaves_the_kinematics_alone() {
+        let plain = "name = \"r\"\n[[joints]]\ntype = \"revolute\"\na = 0.3\nalpha = 1.0\n\
+                     [[joints]]\ntype = \"prismatic\"\na = 0.1\n";
+        let with = format!(
+            "{plain}[dynamics]\ngravity = [0.0, -9.81, 0.0]\n[[dynamics.links]]\nmass = 2.0\n\
+             com = [-0.15, 0.0, 0.0]\ninertia = [0.01, 0.0, 0.0, 0.02, 0.0, 0.02]\n\
+             gear_ratio = 50.0\nrotor_inertia = 1e-5\n[[dynamics.links]]\nmass = 1.0\n\
+             inertia = [0.01, 0.0, 0.0, 0.01, 0.0, 0.01]\n"
+        );
+        let (a, b) = (ok(plain), ok(&with));
+        assert_eq!((&a.joints, &a.chain, a.task), (&b.joints, &b.chain, b.task));
+        assert!(a.inertials.is_empty() && a.drives.is_empty() && a.gravity.is_none());
+        assert_eq!(b.gravity, Some([0.0, -9.81, 0.0]));
+        assert_eq!(b.drives[0].gear_ratio, 50.0);
+        assert_eq!(b.drives[1].rotor_inertia, 0.0);
+        // Link 1's centre of mass, in the frame after joint 1's motion: Tx(a) Rx(alpha) * com.
+        assert_eq!(b.inertials[0].body, Some(0));
+        assert!((b.inertials[0].placement.translation[0] - 0.15).abs() < 1e-15);
+        assert_eq!(b.links, vec!["q1".to_string(), "q2".to_string()]);
+        check_err(
+            &format!("{plain}[dynamics]\nmass = 1.0\n"),
+            ErrorKind::Unknown,
+            Some(10),
+            "unknown field `mass`",
+        );
+        check_err(
+            &format!("{plain}[dynamics]\ngravity = [0.0, 9.81]\n"),
+            ErrorKind::Value,
+            Some(10),
+            "`dynamics.gravity` must hold 3 numbers",
         );
     }
 }
