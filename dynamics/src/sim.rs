@@ -15,7 +15,8 @@
 //! 4. Integrate the robot `M(q) q̈ + C q̇ + g(q) = τ − τ_f(q̇)`, with Coulomb and viscous
 //!    friction `τ_f = F_c sign(q̇) + F_v q̇` (defaults 2 N·m and 0.2 N·m·s), by one classical
 //!    fourth-order Runge–Kutta step per tick ([`rk4_step`]).
-//! 5. Keep going for a settling time after the last setpoint (the end point held), record every
+//! 5. Keep going for a settling time after the last setpoint (its position held, with zero
+//!    velocity and acceleration setpoints), record every
 //!    tick, and stop with [`SimError::Diverged`] as soon as the state is not finite or a tracking
 //!    error exceeds the divergence bound — a diverging run is never returned as numbers.
 
@@ -516,6 +517,7 @@ pub fn simulate_from(
     let mut ff_scratch = Scratch::default();
     let mut k = 0;
     let count = trajectory.times.len();
+    let rest = vec![0.0; n];
     for tick in 0..=ticks {
         let t = t0 + tick as f64 * h;
         // The setpoint in force: the last sample at or before t (zero-order hold).
@@ -523,11 +525,16 @@ pub fn simulate_from(
             k += 1;
         }
         let r = k * n..(k + 1) * n;
-        let (q_r, qd_r, qdd_r) = (
-            &trajectory.position[r.clone()],
-            &trajectory.velocity[r.clone()],
-            &trajectory.acceleration[r],
-        );
+        let (q_r, qd_r, qdd_r) = if t > motion_end + 1e-9 * h {
+            // Settling: the end point held at rest.
+            (&trajectory.position[r], &rest[..], &rest[..])
+        } else {
+            (
+                &trajectory.position[r.clone()],
+                &trajectory.velocity[r.clone()],
+                &trajectory.acceleration[r],
+            )
+        };
         for j in 0..n {
             let e = q_r[j] - q[j];
             if !(q[j].is_finite() && qd[j].is_finite()) || e.abs() > settings.divergence_error {

@@ -84,13 +84,13 @@ fn dh_dynamics_table_equals_the_same_robot_in_urdf() {
             assert!((x - y).abs() < 1e-12, "mass matrices {a:?} vs {b:?}");
         }
     }
-    // The drives add G^2 J_m = 100^2 * 5e-6 to each diagonal entry.
+    // The drives add G^2 J_m = 100^2 * 2e-5 to each diagonal entry.
     let with_rotor =
         RigidBodyModel::new(&load(&text, "scorbot.toml")).unwrap_or_else(|e| panic!("{e}"));
     let q = [0.1, -0.5, 1.0];
     let (m, m0) = (with_rotor.mass_matrix(&q), dh_model.mass_matrix(&q));
     for i in 0..3 {
-        assert!((m[i * 3 + i] - m0[i * 3 + i] - 0.05).abs() < 1e-12);
+        assert!((m[i * 3 + i] - m0[i * 3 + i] - 0.2).abs() < 1e-12);
     }
 }
 

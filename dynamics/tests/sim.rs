@@ -227,3 +227,34 @@ fn eval_table_is_read_with_defaults_and_clear_errors() {
     );
     assert!(err("[eval]\ntorque_limit = true\n").contains("torque_limit"));
 }
+
+#[test]
+fn thesis_defaults_saturate_and_lag_but_settle() {
+    // The Scorbot on sinusoids with the thesis's loop: friction, 10 N m saturation, PD only.
+    let scorbot = model("scorbot.toml");
+    let reference = sinusoids(&[0.0, -0.6, 1.2], 2000.0, 2.0);
+    let run =
+        simulate(&scorbot, &reference, &SimSettings::default()).unwrap_or_else(|e| panic!("{e}"));
+    let c = trajgen_dynamics::criteria::evaluate(&run, 0.01);
+    eprintln!("{c:?}");
+    for j in 0..3 {
+        assert!(c.peak_torque[j] <= 10.0, "joint {j}: {:?}", c.peak_torque);
+        // A feedback-only loop lags: errors of a degree or more, not zero.
+        assert!(
+            c.rms_error[j] > 1e-3 && c.rms_error[j] < 0.2,
+            "{:?}",
+            c.rms_error
+        );
+    }
+    // The shoulder hits the saturation, and the applied torque stops there.
+    assert!(run.saturated_ticks[1] > 0, "{:?}", run.saturated_ticks);
+    assert_eq!(c.peak_torque[1], 10.0);
+    // The end point held at rest for a second: friction and gravity leave errors of degrees.
+    assert!(
+        c.settling_error.iter().all(|e| e.abs() < 0.05),
+        "{:?}",
+        c.settling_error
+    );
+    // 2 s of motion plus 1 s settling at 8 kHz.
+    assert_eq!(run.len(), 24001);
+}
