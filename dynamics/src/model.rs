@@ -554,6 +554,18 @@ impl RigidBodyModel {
 /// Solve `m x = b` in place (`b` becomes `x`) for symmetric positive definite `m` (row-major
 /// n×n, overwritten by its Cholesky factor). `Err(i)`: the pivot of row `i` is not positive.
 pub(crate) fn cholesky_solve(m: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), usize> {
+    // Small chains (every robot of this project) take a fixed-size copy: constant loop bounds
+    // let the compiler unroll the loops and drop the index checks.
+    match n {
+        1 => return cholesky_solve_fixed::<1>(m, b),
+        2 => return cholesky_solve_fixed::<2>(m, b),
+        3 => return cholesky_solve_fixed::<3>(m, b),
+        4 => return cholesky_solve_fixed::<4>(m, b),
+        5 => return cholesky_solve_fixed::<5>(m, b),
+        6 => return cholesky_solve_fixed::<6>(m, b),
+        7 => return cholesky_solve_fixed::<7>(m, b),
+        _ => {}
+    }
     let m = &mut m[..n * n];
     let b = &mut b[..n];
     // The factor's reciprocal diagonal, kept in the diagonal slots.
@@ -590,5 +602,50 @@ pub(crate) fn cholesky_solve(m: &mut [f64], n: usize, b: &mut [f64]) -> Result<(
         }
         b[i] = v * m[i * n + i];
     }
+    Ok(())
+}
+
+/// [`cholesky_solve`] for `N` joints on a fixed-size copy (`m` is left as it was).
+fn cholesky_solve_fixed<const N: usize>(m: &[f64], b: &mut [f64]) -> Result<(), usize> {
+    let mut l = [[0.0; N]; N];
+    for (i, row) in l.iter_mut().enumerate() {
+        row.copy_from_slice(&m[i * N..(i + 1) * N]);
+    }
+    let mut x = [0.0; N];
+    x.copy_from_slice(&b[..N]);
+    // l's diagonal holds the reciprocal of the factor's diagonal.
+    for j in 0..N {
+        let mut d = l[j][j];
+        for k in 0..j {
+            d -= l[j][k] * l[j][k];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return Err(j);
+        }
+        let inv = 1.0 / d.sqrt();
+        l[j][j] = inv;
+        for i in j + 1..N {
+            let mut v = l[i][j];
+            for k in 0..j {
+                v -= l[i][k] * l[j][k];
+            }
+            l[i][j] = v * inv;
+        }
+    }
+    for i in 0..N {
+        let mut v = x[i];
+        for k in 0..i {
+            v -= l[i][k] * x[k];
+        }
+        x[i] = v * l[i][i];
+    }
+    for i in (0..N).rev() {
+        let mut v = x[i];
+        for k in i + 1..N {
+            v -= l[k][i] * x[k];
+        }
+        x[i] = v * l[i][i];
+    }
+    b[..N].copy_from_slice(&x);
     Ok(())
 }

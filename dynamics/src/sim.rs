@@ -422,12 +422,14 @@ pub fn rk4_step(
     w: &mut Integrator,
 ) -> Result<(), DynamicsError> {
     let n = model.dof();
-    w.stage_q.resize(n, 0.0);
-    w.stage_qd.resize(n, 0.0);
-    w.net.resize(n, 0.0);
-    for k in 0..4 {
-        w.k_q[k].resize(n, 0.0);
-        w.k_qd[k].resize(n, 0.0);
+    if w.net.len() != n {
+        w.stage_q.resize(n, 0.0);
+        w.stage_qd.resize(n, 0.0);
+        w.net.resize(n, 0.0);
+        for k in 0..4 {
+            w.k_q[k].resize(n, 0.0);
+            w.k_qd[k].resize(n, 0.0);
+        }
     }
     // Stage nodes of the classical Runge–Kutta method: 0, h/2, h/2, h.
     const STAGE: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
