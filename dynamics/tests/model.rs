@@ -195,3 +195,40 @@ fn bad_or_missing_mass_data_is_refused_naming_the_key_or_link() {
         "{bad}"
     );
 }
+
+/// Forward dynamics inverts inverse dynamics: FD(q, q̇, ID(q, q̇, q̈)) = q̈, on the UR5 (the
+/// fixed-size solve) and on a ten-joint chain (the general one).
+#[test]
+fn forward_dynamics_inverts_inverse_dynamics() {
+    let ur5 = std::fs::read_to_string(robots().join("ur5.urdf")).unwrap_or_default();
+    let mut snake = String::from("name = \"snake\"\n");
+    for i in 0..10 {
+        let kind = if i % 4 == 3 { "prismatic" } else { "revolute" };
+        snake += &format!(
+            "[[joints]]\ntype = \"{kind}\"\na = 0.1\nalpha = {}\n",
+            0.3 + 0.2 * i as f64
+        );
+    }
+    snake += "[dynamics]\n";
+    for i in 0..10 {
+        snake += &format!(
+            "[[dynamics.links]]\nmass = {}\ncom = [-0.05, 0.01, 0.02]\n\
+             inertia = [0.002, 0.0001, 0.0, 0.003, 0.0002, 0.0025]\n",
+            1.0 + 0.1 * i as f64
+        );
+    }
+    for (text, name) in [(ur5.as_str(), "ur5.urdf"), (snake.as_str(), "snake.toml")] {
+        let model = RigidBodyModel::new(&load(text, name)).unwrap_or_else(|e| panic!("{e}"));
+        let n = model.dof();
+        let q: Vec<f64> = (0..n).map(|i| 0.3 * i as f64 - 0.7).collect();
+        let qd: Vec<f64> = (0..n).map(|i| 0.5 - 0.1 * i as f64).collect();
+        let qdd: Vec<f64> = (0..n).map(|i| (i as f64).sin() * 3.0).collect();
+        let tau = model.inverse_dynamics(&q, &qd, &qdd);
+        let back = model
+            .forward_dynamics(&q, &qd, &tau)
+            .unwrap_or_else(|e| panic!("{e}"));
+        for (a, b) in back.iter().zip(&qdd) {
+            assert!((a - b).abs() < 1e-9, "{name}: {back:?} vs {qdd:?}");
+        }
+    }
+}
