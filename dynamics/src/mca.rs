@@ -236,6 +236,41 @@ pub fn pluses(text: &str) -> Result<u8, McaError> {
     }
 }
 
+/// The joint acceleration smoothness score (five-point scale, Sec. 6.2) from the profile's
+/// order of continuity: the highest derivative of the position that is continuous (1: the
+/// velocity is, the acceleration jumps; 2: the acceleration is continuous; ...). Thesis Sec.
+/// 6.3.1 and Table 6.6: "the higher the order of the profile, the higher the score", LSwB and
+/// the industrial algorithm (second-order continuous) `+++`, the quintic (up to fourth-order
+/// continuous) `++++`. Orders in between take the higher score, and five `+` are left for
+/// profiles continuous beyond the fourth derivative (the thesis gives none).
+pub fn smoothness_score(continuous_derivatives: u32) -> u8 {
+    match continuous_derivatives {
+        0 => 1,
+        1 => 2,
+        2 => 3,
+        3 | 4 => 4,
+        _ => 5,
+    }
+}
+
+/// The constraint handling score (five-point scale, Sec. 6.2) from which limits the planner
+/// enforces: one `+` for none, three for the limits of one domain (joint space or Cartesian
+/// space), five for both (all constraints of Sec. 3.2); one less when the path between the given
+/// points is not guaranteed in advance (Sec. 6.3.1: the industrial algorithm, which handles one
+/// domain's limits, scores `++` because it cannot guarantee that no collisions occur).
+pub fn constraint_score(domains_enforced: u32, path_guaranteed: bool) -> u8 {
+    let base: u8 = match domains_enforced {
+        0 => 1,
+        1 => 3,
+        _ => 5,
+    };
+    if path_guaranteed || base == 1 {
+        base
+    } else {
+        base - 1
+    }
+}
+
 /// The result of an analysis (matrices indexed `[i][j]`, alternative `i` against `j`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {

@@ -153,3 +153,35 @@ fn weight_files_are_read_in_order_with_clear_errors() {
     assert!(matches!(nan, Err(McaError::Data(ref m)) if m.contains("motion_time = NaN")));
     assert!(pluses("++x").is_err() && pluses("").is_err() && pluses("++++++").is_err());
 }
+
+/// Table 6.6's smoothness and constraint scores from the facts Sec. 6.3.1 gives: LSwB and the
+/// industrial algorithm second-order continuous, the quintic fourth-order; all three handle the
+/// limits of one domain; only the industrial algorithm cannot guarantee its path in advance.
+#[test]
+fn qualitative_scores_from_measured_facts_match_table_6_6() {
+    use trajgen_dynamics::mca::{constraint_score, smoothness_score};
+    assert_eq!(
+        [
+            smoothness_score(2),
+            smoothness_score(4),
+            smoothness_score(2)
+        ],
+        [
+            pluses("+++").unwrap_or(0),
+            pluses("++++").unwrap_or(0),
+            pluses("+++").unwrap_or(0)
+        ]
+    );
+    assert_eq!(
+        [
+            constraint_score(1, true),
+            constraint_score(1, true),
+            constraint_score(1, false)
+        ],
+        [3, 3, 2]
+    );
+    assert_eq!(constraint_score(2, true), 5);
+    assert_eq!(constraint_score(0, false), 1);
+    let scale: Vec<u8> = (0..8).map(smoothness_score).collect();
+    assert!(scale.windows(2).all(|w| w[0] <= w[1]) && scale[0] == 1 && scale[7] == 5);
+}
