@@ -53,7 +53,10 @@ pub enum DynamicsError {
         message: String,
     },
     /// The mass matrix is not positive definite at a configuration (a massless chain).
-    #[error("the mass matrix is not positive definite at q = {q:?} (joint {joint} has no inertia)")]
+    #[error(
+        "the mass matrix is not positive definite at q = {q:?} (its pivot of joint {} vanished: \
+         that joint moves no inertia)", joint + 1
+    )]
     SingularMassMatrix {
         /// The configuration.
         q: Vec<f64>,
@@ -615,21 +618,16 @@ fn cholesky_solve_fixed<const N: usize>(m: &[f64], b: &mut [f64]) -> Result<(), 
     x.copy_from_slice(&b[..N]);
     // l's diagonal holds the reciprocal of the factor's diagonal.
     for j in 0..N {
-        let mut d = l[j][j];
-        for k in 0..j {
-            d -= l[j][k] * l[j][k];
-        }
+        let row_j = l[j];
+        let d = row_j[j] - row_j[..j].iter().map(|x| x * x).sum::<f64>();
         if !(d > 0.0 && d.is_finite()) {
             return Err(j);
         }
         let inv = 1.0 / d.sqrt();
         l[j][j] = inv;
-        for i in j + 1..N {
-            let mut v = l[i][j];
-            for k in 0..j {
-                v -= l[i][k] * l[j][k];
-            }
-            l[i][j] = v * inv;
+        for row_i in &mut l[j + 1..] {
+            let dot: f64 = row_i[..j].iter().zip(&row_j[..j]).map(|(a, b)| a * b).sum();
+            row_i[j] = (row_i[j] - dot) * inv;
         }
     }
     for i in 0..N {
