@@ -49,6 +49,10 @@ fn rnea_and_crba_match_pinocchio_to_1e_9() {
                 }
             }
         }
+        eprintln!(
+            "{urdf}: largest difference to Pinocchio: torque {:e}, mass matrix {:e}",
+            worst.0, worst.1
+        );
         assert!(
             worst.0 < 1e-9 && worst.1 < 1e-9,
             "{urdf}: largest torque difference {:e}, mass matrix {:e}",
