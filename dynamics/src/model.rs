@@ -112,9 +112,10 @@ pub struct RigidBodyModel {
 pub struct Scratch {
     rotation: Vec<Matrix3<f64>>,
     translation: Vec<Vector3<f64>>,
-    omega: Vec<Vector3<f64>>,
-    omega_dot: Vec<Vector3<f64>>,
-    accel: Vec<Vector3<f64>>,
+    /// Net force on each body (Newton), body axes.
+    net_force: Vec<Vector3<f64>>,
+    /// Net moment on each body about its origin (Euler), body axes.
+    net_moment: Vec<Vector3<f64>>,
     mass: Vec<f64>,
     moment: Vec<Vector3<f64>>,
     inertia: Vec<Matrix3<f64>>,
@@ -128,9 +129,8 @@ impl Scratch {
         if self.rotation.len() != n {
             self.rotation.resize(n, Matrix3::identity());
             self.translation.resize(n, Vector3::zeros());
-            self.omega.resize(n, Vector3::zeros());
-            self.omega_dot.resize(n, Vector3::zeros());
-            self.accel.resize(n, Vector3::zeros());
+            self.net_force.resize(n, Vector3::zeros());
+            self.net_moment.resize(n, Vector3::zeros());
             self.mass.resize(n, 0.0);
             self.moment.resize(n, Vector3::zeros());
             self.inertia.resize(n, Matrix3::zeros());
@@ -370,7 +370,8 @@ impl RigidBodyModel {
         } else {
             Vector3::zeros()
         };
-        // Outward pass: motion of each body frame, in its own axes.
+        // Outward pass: motion of each body frame, in its own axes, and the net force and moment
+        // that motion takes.
         for (i, b) in self.bodies.iter().enumerate() {
             let qdd_i = qdd.map_or(0.0, |a| a[i]);
             let r = &s.rotation[i];
@@ -390,27 +391,28 @@ impl RigidBodyModel {
                     accel = a + omega.cross(&(b.axis * qd[i])) * 2.0 + b.axis * qdd_i;
                 }
             }
-            s.omega[i] = omega;
-            s.omega_dot[i] = omega_dot;
-            s.accel[i] = accel;
+            // Newton and Euler at the centre of mass: net force and moment on body i.
+            let f_com =
+                (accel + omega_dot.cross(&b.com) + omega.cross(&omega.cross(&b.com))) * b.mass;
+            s.net_force[i] = f_com;
+            s.net_moment[i] = b.inertia_com * omega_dot
+                + omega.cross(&(b.inertia_com * omega))
+                + b.com.cross(&f_com);
         }
         // Inward pass: force and moment each body exerts through its joint.
         let mut force = Vector3::zeros();
         let mut moment = Vector3::zeros();
         for i in (0..n).rev() {
             let b = &self.bodies[i];
-            let (w, wd) = (&s.omega[i], &s.omega_dot[i]);
-            let f_com = (s.accel[i] + wd.cross(&b.com) + w.cross(&w.cross(&b.com))) * b.mass;
-            let n_com = b.inertia_com * wd + w.cross(&(b.inertia_com * w));
-            let (f_out, n_out) = if i + 1 < n {
+            if i + 1 < n {
                 let r = &s.rotation[i + 1];
                 let f = r * force;
-                (f, r * moment + s.translation[i + 1].cross(&f))
+                moment = s.net_moment[i] + r * moment + s.translation[i + 1].cross(&f);
+                force = s.net_force[i] + f;
             } else {
-                (Vector3::zeros(), Vector3::zeros())
-            };
-            force = f_com + f_out;
-            moment = n_com + n_out + b.com.cross(&f_com);
+                force = s.net_force[i];
+                moment = s.net_moment[i];
+            }
             tau[i] = match b.kind {
                 JointKind::Revolute => b.axis.dot(&moment),
                 JointKind::Prismatic => b.axis.dot(&force),
