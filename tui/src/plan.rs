@@ -70,6 +70,9 @@ struct PcmSummary<'a> {
     /// The optimiser's iterations and their motion times (method `optimal` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     optimal: Option<&'a trajgen::pcm::OptimalSummary>,
+    /// The thesis method's search: generations, evaluations, … (method `thesis` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    thesis: Option<&'a trajgen::pcm::ThesisSummary>,
     /// The time factor the check between knots slowed the motion by.
     slowed: f64,
     timings_ms: trajgen::pcm::PcmTimings,
@@ -249,6 +252,7 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
                 p.bounds.jerk,
             ]),
             optimal: p.optimal.as_ref(),
+            thesis: p.thesis.as_ref(),
             slowed: p.slowed,
             timings_ms: p.timings,
         }),
@@ -269,9 +273,16 @@ pub fn run(args: &PlanArgs, out: &mut impl Write) -> Result<(), Failure> {
             }
         );
         if let Some(p) = &result.pcm {
-            let how = match &p.optimal {
-                Some(o) => format!("{} convex programs", o.iterations),
-                None => format!(
+            let how = match (&p.optimal, &p.thesis) {
+                (Some(o), _) => format!("{} convex programs", o.iterations),
+                (None, Some(t)) => format!(
+                    "{} spline points, {} generations, {} Nelder-Mead iterations, {} evaluations",
+                    t.knots.len(),
+                    t.generations,
+                    t.nelder_mead_iterations,
+                    t.evaluations
+                ),
+                (None, None) => format!(
                     "ṡ ≤ {:.6}, |s̈| ≤ {:.6}, |s⃛| ≤ {:.6}",
                     p.bounds.velocity, p.bounds.acceleration, p.bounds.jerk
                 ),

@@ -31,11 +31,13 @@ pub mod optimal;
 pub mod reachability;
 pub mod rows;
 pub mod solver;
+pub mod thesis;
 
 pub use constant_bounds::{BoundsError, ConstantBounds, constant_bounds};
 pub use constraint::{Constraint, Constraints, Knot};
 pub use optimal::{OPTIMAL, Optimal, OptimalError, OptimalSettings, optimal};
 pub use reachability::{AccelerationLimited, ReachError, acceleration_limited};
+pub use thesis::{THESIS, Thesis, ThesisError, ThesisSettings, ThesisSummary, thesis};
 pub use rows::{ConeRow, JerkConeRow, JerkRow, KnotRows, LinearRow, RowSource};
 
 /// Knot intervals along the path when the job gives no `[pcm] knots`.
@@ -55,8 +57,13 @@ pub struct PcmTimings {
     pub acceleration_limited: f64,
     /// The jerk-limited motion, its joint trajectory, and any slowing after a check (step 5).
     pub motion: f64,
-    /// Of `motion`, the optimiser of method `"optimal"`.
+    /// Of `motion`, the optimiser of method `"optimal"`, or the whole search of method
+    /// `"thesis"` (switching points, genetic algorithm, Nelder–Mead).
     pub optimiser: f64,
+    /// Of `optimiser`, the genetic algorithm of method `"thesis"`.
+    pub genetic: f64,
+    /// Of `optimiser`, the Nelder–Mead method of method `"thesis"`.
+    pub nelder_mead: f64,
     /// Evaluating the trajectory on the verification rows.
     pub sampling: f64,
     /// Checking them.
@@ -77,7 +84,8 @@ pub struct OptimalSummary {
 /// What the path-constrained planner found, beside the motion itself.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PcmReport {
-    /// The jerk-limited method that made the motion ([`OPTIMAL`] or [`CONSTANT_BOUNDS`]).
+    /// The jerk-limited method that made the motion ([`OPTIMAL`], [`THESIS`] or
+    /// [`CONSTANT_BOUNDS`]).
     pub method: &'static str,
     /// Knot intervals `N`.
     pub knots: usize,
@@ -95,6 +103,8 @@ pub struct PcmReport {
     pub bounds: ConstantBounds,
     /// The optimiser's figures when [`OPTIMAL`] made the motion.
     pub optimal: Option<OptimalSummary>,
+    /// The search's figures when [`THESIS`] made the motion.
+    pub thesis: Option<ThesisSummary>,
     /// The time factor the check between knots slowed the motion by (1: not slowed).
     pub slowed: f64,
     /// Wall time per stage.

@@ -463,8 +463,9 @@ fn plan_pcm<'k, K: Kinematics + ?Sized>(
     let mut timings = Timings::default();
     let mut verified = verify_slowing(job, robot, &limits, options, &mut planned, &mut timings)?;
     planning_ms = ms(started) - timings.verifying_ms;
-    if planned.report.method == crate::pcm::OPTIMAL
-        && (!verified.report.feasible || planned.report.slowed > 1.0 + 1e-3)
+    if (planned.report.method == crate::pcm::OPTIMAL
+        && (!verified.report.feasible || planned.report.slowed > 1.0 + 1e-3))
+        || (planned.report.method == crate::pcm::THESIS && !verified.report.feasible)
     {
         // The optimiser's motion failed the check for another reason than a limit between
         // knots (which slowing mends), or slowed much to keep the limits between its knots

@@ -18,6 +18,13 @@ pub enum Stage {
     /// The jerk-limited optimiser of a `pcm` job (`[pcm] method = "optimal"`): one report per
     /// convex program, with the motion time it reached in [`Progress::best`].
     Optimising,
+    /// The genetic algorithm of a `pcm` job's method `"thesis"`: one report per generation
+    /// (the fraction: generations over the most), with the best motion time so far in
+    /// [`Progress::best`] (`None` while no candidate holds every limit).
+    Genetic,
+    /// The Nelder–Mead method of method `"thesis"`: one report per iteration (the fraction:
+    /// evaluations over the most), with the best motion time so far.
+    NelderMead,
     /// Evaluating the trajectory at the sample times and checking it.
     Verifying,
 }
@@ -30,7 +37,7 @@ pub struct Progress {
     /// Fraction of the stage done.
     pub fraction: f64,
     /// The best motion time found so far, s, in a stage that searches for one
-    /// ([`Stage::Optimising`]); `None` elsewhere.
+    /// ([`Stage::Optimising`], [`Stage::Genetic`], [`Stage::NelderMead`]); `None` elsewhere.
     pub best: Option<f64>,
 }
 

@@ -16,7 +16,8 @@ use crate::pcm::solver::AutoSolver;
 use crate::pcm::{
     AccelerationLimited, BoundsError, CONSTANT_BOUNDS, ConstantBounds, Constraints, DEFAULT_KNOTS,
     KnotRows, OPTIMAL, OptimalSettings, OptimalSummary, PcmReport, PcmTimings, ReachError,
-    RowSource, acceleration_limited, constant_bounds, optimal,
+    RowSource, THESIS, Thesis, ThesisError, ThesisSettings, acceleration_limited, constant_bounds,
+    optimal, thesis,
 };
 use crate::trajectory::{
     IkTrajectory, KnotLaw, MotionError, PathAlong, PathTime, ProfileLaw, TimeLaw,
@@ -357,24 +358,11 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
     let start = grid.joint(0).q.clone();
     let mut notes = notes;
     let mut summary = None;
+    let mut thesis_summary = None;
     let mut law = None;
     if job.pcm.method == PcmMethod::Optimal {
         let started = Instant::now();
-        // At most OPTIMAL_INTERVALS intervals, and none shorter than four sample periods
-        // (the estimate's duration over the intervals): every `stride`-th knot of the fine
-        // grid. The law's jerk changes at its knots; with four samples to every interval the
-        // samples resolve it, and the verification checks the job's grid alone, as
-        // `trajtui check` checks the CSV.
-        let resolved = (estimate.duration * job.sample_rate / 4.0).floor();
-        let most = if resolved.is_finite() && resolved >= 8.0 {
-            (resolved as usize).min(OPTIMAL_INTERVALS)
-        } else {
-            8
-        };
-        let stride = (fine.len() - 1).div_ceil(most).max(1);
-        let picked: Vec<usize> = (0..fine.len())
-            .filter(|k| k % stride == 0 || *k == fine.len() - 1)
-            .collect();
+        let picked = optimiser_knots(estimate.duration, job.sample_rate, fine.len());
         let opt_rows: Vec<KnotRows> = picked.iter().map(|&k| fine[k].clone()).collect();
         let seed: Vec<f64> = picked.iter().map(|&k| refined_estimate.x[k]).collect();
         let settings = OptimalSettings::default();
@@ -412,6 +400,27 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
         }
         timings.optimiser = ms(started);
     }
+    if job.pcm.method == PcmMethod::Thesis {
+        let started = Instant::now();
+        match thesis_motion(job, &fine, &refined_estimate, estimate.duration, options) {
+            Ok(t) => {
+                timings.genetic = t.summary.genetic_ms;
+                timings.nelder_mead = t.summary.nelder_mead_ms;
+                thesis_summary = Some(t.summary);
+                law = Some(PcmLaw::Knots(t.law));
+            }
+            Err(crate::pcm::ThesisError::Cancelled) => {
+                return Err(PlanError::new(
+                    PlanErrorKind::Cancelled,
+                    "planning was cancelled",
+                ));
+            }
+            Err(e) => notes.push(format!(
+                "the thesis method found no motion ({e}): the motion is the constant-bounds one"
+            )),
+        }
+        timings.optimiser = ms(started);
+    }
     // The optimiser's motion mapped to the joints; where that fails (a path ending at a
     // singular pose), the constant bounds decide, with their own refusal.
     let mut optimised = None;
@@ -420,6 +429,7 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
             Ok(trajectory) => optimised = Some(trajectory),
             Err(e) => {
                 summary = None;
+                thesis_summary = None;
                 notes.push(format!(
                     "the optimiser's motion cannot be followed ({e}): the motion is the \
                      constant-bounds one"
@@ -434,6 +444,7 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
         }
     };
     let method = match trajectory.motion().law() {
+        PcmLaw::Knots(_) if thesis_summary.is_some() => THESIS,
         PcmLaw::Knots(_) => OPTIMAL,
         PcmLaw::Profile(_) => CONSTANT_BOUNDS,
     };
@@ -447,6 +458,7 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
             refined_duration: refined,
             bounds,
             optimal: summary,
+            thesis: thesis_summary,
             slowed: 1.0,
             timings,
         },
@@ -456,6 +468,70 @@ pub(crate) fn pcm_motion<'k, K: Kinematics + ?Sized>(
         start,
         fixed,
     })
+}
+
+/// The knots (indices into the fine grid of `knots` knots) an optimiser works on: at most
+/// [`OPTIMAL_INTERVALS`] intervals, and none shorter than four sample periods (the estimate's
+/// `duration` over the intervals), every `stride`-th knot of the fine grid. The law's jerk
+/// changes at its knots; with four samples to every interval the samples resolve it, and the
+/// verification checks the job's grid alone, as `trajtui check` checks the CSV.
+fn optimiser_knots(duration: f64, sample_rate: f64, knots: usize) -> Vec<usize> {
+    let resolved = (duration * sample_rate / 4.0).floor();
+    let most = if resolved.is_finite() && resolved >= 8.0 {
+        (resolved as usize).min(OPTIMAL_INTERVALS)
+    } else {
+        8
+    };
+    let stride = (knots - 1).div_ceil(most).max(1);
+    (0..knots)
+        .filter(|k| k % stride == 0 || *k == knots - 1)
+        .collect()
+}
+
+/// Most knot intervals method `"thesis"` works on (every second, third… knot of the fine
+/// grid beyond): each candidate is a motion on them, thousands of candidates a plan.
+pub const THESIS_INTERVALS: usize = 200;
+
+/// Method `"thesis"` ([`crate::pcm::thesis`](mod@crate::pcm::thesis)) on the knots of
+/// [`optimiser_knots`] (at most [`THESIS_INTERVALS`]), with the limit curve of the
+/// acceleration-limited estimate on the fine grid, seeded by the job's `seed`; progress as
+/// [`Stage::Genetic`] and [`Stage::NelderMead`] with the best motion time so far.
+fn thesis_motion(
+    job: &Job,
+    fine: &[KnotRows],
+    refined: &AccelerationLimited,
+    duration: f64,
+    options: &PlanOptions,
+) -> Result<Thesis, ThesisError> {
+    let mut picked = optimiser_knots(duration, job.sample_rate, fine.len());
+    if picked.len() > THESIS_INTERVALS + 1 {
+        let stride = (picked.len() - 1).div_ceil(THESIS_INTERVALS);
+        let last = picked[picked.len() - 1];
+        picked = picked
+            .iter()
+            .copied()
+            .enumerate()
+            .filter(|&(i, k)| i % stride == 0 || k == last)
+            .map(|(_, k)| k)
+            .collect();
+    }
+    let rows: Vec<KnotRows> = picked.iter().map(|&k| fine[k].clone()).collect();
+    let curve: Vec<f64> = picked.iter().map(|&k| refined.max_velocity[k]).collect();
+    let o = &job.pcm.thesis;
+    let mut settings = ThesisSettings::new(job.seed);
+    settings.genetic.population = o.population;
+    settings.genetic.crossover = o.crossover;
+    settings.genetic.mutation = o.mutation;
+    settings.genetic.generations = o.generations;
+    settings.genetic.stall = o.stall;
+    let progress = |phase: crate::pcm::thesis::Phase, fraction: f64, best: Option<f64>| {
+        let stage = match phase {
+            crate::pcm::thesis::Phase::Genetic => Stage::Genetic,
+            crate::pcm::thesis::Phase::NelderMead => Stage::NelderMead,
+        };
+        options.report_best(stage, fraction, best);
+    };
+    thesis(&rows, &curve, &settings, &|| options.cancelled(), &progress)
 }
 
 /// The joint trajectory of `path` travelled under the constant `bounds`; refused where they are
@@ -552,6 +628,7 @@ impl<'k, K: Kinematics + ?Sized> PcmPlanned<'k, K> {
             report: PcmReport {
                 method: CONSTANT_BOUNDS,
                 optimal: None,
+                thesis: None,
                 slowed: 1.0,
                 ..report.clone()
             },

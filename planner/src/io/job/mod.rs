@@ -396,13 +396,18 @@ pub enum PcmMethod {
     /// `s⃛` that hold at every knot ([`crate::pcm::constant_bounds`](mod@crate::pcm::constant_bounds)):
     /// optimal on a line, slower on curves.
     ConstantBounds,
+    /// `"thesis"`: the thesis's method (Sec. 5.4), a cubic spline of `ṡ(s)` through the
+    /// switching points found by a genetic algorithm and the Nelder–Mead method
+    /// ([`crate::pcm::thesis`](mod@crate::pcm::thesis)); its settings are [`ThesisOptions`].
+    Thesis,
 }
 
 impl PcmMethod {
     /// Every method with its name in a job file.
-    pub const ALL: [(&'static str, PcmMethod); 2] = [
+    pub const ALL: [(&'static str, PcmMethod); 3] = [
         ("optimal", PcmMethod::Optimal),
         ("constant-bounds", PcmMethod::ConstantBounds),
+        ("thesis", PcmMethod::Thesis),
     ];
 
     /// The name in a job file.
@@ -410,12 +415,50 @@ impl PcmMethod {
         match self {
             PcmMethod::Optimal => "optimal",
             PcmMethod::ConstantBounds => "constant-bounds",
+            PcmMethod::Thesis => "thesis",
         }
     }
 }
 
+/// The `[pcm]` keys of method `"thesis"`: its genetic algorithm (thesis Sec. 5.4; the
+/// defaults are the thesis's).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThesisOptions {
+    /// `population`: candidates per generation, at least 4 (default 100).
+    pub population: usize,
+    /// `crossover`: the share of children made by crossover, in `[0, 1]` (default 0.2).
+    pub crossover: f64,
+    /// `mutation`: the probability that a mutated child's gene changes, in `[0, 1]`
+    /// (default 0.25).
+    pub mutation: f64,
+    /// `generations`: most generations, at least 1 (default 40).
+    pub generations: usize,
+    /// `stall`: stop after this many generations without improvement, at least 1 (default 10).
+    pub stall: usize,
+}
+
+impl Default for ThesisOptions {
+    fn default() -> ThesisOptions {
+        ThesisOptions {
+            population: 100,
+            crossover: 0.2,
+            mutation: 0.25,
+            generations: 40,
+            stall: 10,
+        }
+    }
+}
+
+impl ThesisOptions {
+    /// The keys, in `[pcm]`.
+    pub const KEYS: [&'static str; 5] = ["population", "crossover", "mutation", "generations", "stall"];
+
+    /// Most `population` and `generations` accepted.
+    pub const MOST: usize = 100_000;
+}
+
 /// `[pcm]`: options of the path-constrained planner (`planner = "pcm"` only).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PcmOptions {
     /// `knots`: the number of knot intervals along the path, at least
     /// [`MIN_PCM_KNOTS`] and at most [`MAX_PCM_KNOTS`] (default
@@ -423,6 +466,8 @@ pub struct PcmOptions {
     pub knots: Option<usize>,
     /// `method` (default [`PcmMethod::Optimal`]).
     pub method: PcmMethod,
+    /// The keys of method `"thesis"` (refused with another method).
+    pub thesis: ThesisOptions,
 }
 
 /// Fewest knot intervals `[pcm] knots` accepts.

@@ -16,6 +16,7 @@ use super::error::{JobError, JobErrorKind, line_of};
 use super::{
     CartesianLimits, Event, EventAt, Job, JointLimitOverrides, PathEvent, PathGeometry,
     PathOrientation, PathShape, PathSpec, PcmMethod, PcmOptions, PlannerKind, Space, Target,
+    ThesisOptions,
     Transition, Waypoint,
 };
 use crate::path::{DEFAULT_NORMAL, DEFAULT_START_ANGLE, DEFAULT_TURNS};
@@ -180,6 +181,68 @@ impl Reader<'_> {
     ) -> Result<T, JobError> {
         let name = self.string(value)?;
         self.choice(&name, value.path(), &value.span(), what, table)
+    }
+
+    /// The `[pcm]` keys of method `"thesis"` in `t`: each checked, and refused under another
+    /// `method`.
+    fn thesis_options(&mut self, t: &Table, method: PcmMethod) -> Result<ThesisOptions, JobError> {
+        let mut options = ThesisOptions::default();
+        for key in ThesisOptions::KEYS {
+            let Some(v) = t.get(key) else { continue };
+            if method != PcmMethod::Thesis {
+                return Err(self.err(
+                    Some(&v.span()),
+                    v.path(),
+                    JobErrorKind::Unknown,
+                    format!(
+                        "{key} is a setting of the genetic algorithm of method = \"thesis\"; \
+                         this job's method is \"{}\" (give method = \"thesis\" or remove {key})",
+                        method.as_str()
+                    ),
+                ));
+            }
+            match key {
+                "crossover" | "mutation" => {
+                    let x = self.number(&v)?;
+                    if !(0.0..=1.0).contains(&x) {
+                        return Err(self.err(
+                            Some(&v.span()),
+                            v.path(),
+                            JobErrorKind::Value,
+                            format!("{key} must be a share in [0, 1], got {x}"),
+                        ));
+                    }
+                    if key == "crossover" {
+                        options.crossover = x;
+                    } else {
+                        options.mutation = x;
+                    }
+                }
+                _ => {
+                    self.note(&v);
+                    let count = v.u64().map_err(|e| self.fail(e))?;
+                    let count = usize::try_from(count).unwrap_or(usize::MAX);
+                    let least = if key == "population" { 4 } else { 1 };
+                    if !(least..=ThesisOptions::MOST).contains(&count) {
+                        return Err(self.err(
+                            Some(&v.span()),
+                            v.path(),
+                            JobErrorKind::Value,
+                            format!(
+                                "{key} must be a whole number in {least}..={}, got {count}",
+                                ThesisOptions::MOST
+                            ),
+                        ));
+                    }
+                    match key {
+                        "population" => options.population = count,
+                        "generations" => options.generations = count,
+                        _ => options.stall = count,
+                    }
+                }
+            }
+        }
+        Ok(options)
     }
 
     fn cartesian(&mut self, value: &Value) -> Result<CartesianLimits, JobError> {
@@ -680,11 +743,14 @@ impl Reader<'_> {
             }
             Some(p) => {
                 let t = self.table(&p)?;
-                self.deny_unknown(&t, &["knots", "method"])?;
+                let mut keys = vec!["knots", "method"];
+                keys.extend(ThesisOptions::KEYS);
+                self.deny_unknown(&t, &keys)?;
                 let mut options = PcmOptions::default();
                 if let Some(m) = t.get("method") {
                     options.method = self.named(&m, "pcm method", &PcmMethod::ALL)?;
                 }
+                options.thesis = self.thesis_options(&t, options.method)?;
                 if let Some(k) = t.get("knots") {
                     self.note(&k);
                     let knots = k.u64().map_err(|e| self.fail(e))?;
