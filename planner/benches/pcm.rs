@@ -10,7 +10,12 @@
 //! * `pcm_grid/N`: building that grid (continuation IK and the exact derivatives at every knot);
 //! * `pcm_reach_cone/{ellipse,clarabel}`: the same passes for the helix with the limits on the
 //!   magnitude (`norm = true`: a second-order cone at every knot) on 200 intervals, with the
-//!   closed-form one-cone solver and with Clarabel.
+//!   closed-form one-cone solver and with Clarabel;
+//! * `pcm_thesis_margin/{rebuild,update}`: the margin program of method `"thesis"` at one
+//!   knot of that helix (Clarabel, 4 variables, the knot's rows), built and solved for every
+//!   candidate against built once and updated in place (`update_A`, `update_q`) and solved;
+//! * `pcm_thesis/scorbot-helix`: the bundled helix job planned end to end with
+//!   `method = "thesis"` (grid, bound, GA + Nelder–Mead, sampling, check).
 
 use std::path::Path;
 
@@ -18,6 +23,7 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use trajgen::ik::{IkSettings, JointGrid};
 use trajgen::io::job::Job;
 use trajgen::pcm::solver::{ClarabelSolver, EllipseSolver, Seidel};
+use trajgen::pcm::thesis::margin::KnotMargin;
 use trajgen::pcm::{Constraints, acceleration_limited};
 use trajgen::{Kinematics, RuntimeRobot};
 
@@ -131,5 +137,53 @@ fn reach(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, reach);
+fn thesis(c: &mut Criterion) {
+    let (job, robot) = helix();
+    let g = grid(&job, &robot, 200);
+    let rows = Constraints::from_limits(&job.limits(&robot), robot.task().dim()).rows(&g);
+    let knot = &rows[70];
+    let mut group = c.benchmark_group("pcm_thesis_margin");
+    // A candidate outside the knot's set (over the velocity and jerk limits), varied a little
+    // per call as the search's candidates are.
+    let mut i = 0u32;
+    let mut candidate = move || {
+        i = i.wrapping_add(1);
+        let w = 1.0 + 1e-3 * f64::from(i % 7);
+        (0.09 * w, 0.1 * w, [5.0 * w, -3.0 * w])
+    };
+    group.bench_function("rebuild", |b| {
+        b.iter(|| {
+            let (x, u, j) = candidate();
+            KnotMargin::new(knot, 0.057).and_then(|mut m| m.margin(x, u, j))
+        });
+    });
+    let mut margin = match KnotMargin::new(knot, 0.057) {
+        Some(m) => m,
+        None => panic!("no margin program"),
+    };
+    group.bench_function("update", |b| {
+        b.iter(|| {
+            let (x, u, j) = candidate();
+            margin.margin(x, u, j)
+        });
+    });
+    group.finish();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let (mut job, robot) = match Job::load(&root.join("../robots/jobs/scorbot-helix.toml")) {
+        Ok(j) => j,
+        Err(e) => panic!("{e}"),
+    };
+    job.pcm.method = trajgen::io::job::PcmMethod::Thesis;
+    let mut group = c.benchmark_group("pcm_thesis");
+    group.sample_size(10);
+    group.bench_function("scorbot-helix", |b| {
+        b.iter(|| {
+            trajgen::plan::plan(&job, &robot, &trajgen::plan::PlanOptions::default())
+                .map(|p| p.duration)
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(benches, reach, thesis);
 criterion_main!(benches);

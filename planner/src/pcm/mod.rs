@@ -20,7 +20,10 @@
 //!    duration of a jerk-limited motion that the checker accepts (see [`reachability`]).
 //! 5. **A jerk-limited motion** ([`constant_bounds`](mod@constant_bounds)): the 1-D time-optimal profile of `s`
 //!    under constant bounds on `ṡ`, `|s̈|`, `|s⃛|` that hold every knot's rows with the coupling
-//!    terms bounded; the planner checks it between the knots and slows it where needed.
+//!    terms bounded; the planner checks it between the knots and slows it where needed. The
+//!    job's `[pcm] method` may instead take [`optimal`](mod@optimal) (sequential convex
+//!    programming, the default) or [`thesis`](mod@thesis) (the thesis's GA + Nelder–Mead over a
+//!    spline of `ṡ(s)`).
 //!
 //! The planner ([`crate::plan`](mod@crate::plan)) maps the motion `s(t)` to the joints by continuation inverse
 //! kinematics and checks it independently like every other motion.
@@ -37,8 +40,8 @@ pub use constant_bounds::{BoundsError, ConstantBounds, constant_bounds};
 pub use constraint::{Constraint, Constraints, Knot};
 pub use optimal::{OPTIMAL, Optimal, OptimalError, OptimalSettings, optimal};
 pub use reachability::{AccelerationLimited, ReachError, acceleration_limited};
-pub use thesis::{THESIS, Thesis, ThesisError, ThesisSettings, ThesisSummary, thesis};
 pub use rows::{ConeRow, JerkConeRow, JerkRow, KnotRows, LinearRow, RowSource};
+pub use thesis::{THESIS, Thesis, ThesisError, ThesisSettings, ThesisSummary, thesis};
 
 /// Knot intervals along the path when the job gives no `[pcm] knots`.
 pub const DEFAULT_KNOTS: usize = 200;

@@ -23,7 +23,7 @@ pub enum Stage {
     /// [`Progress::best`] (`None` while no candidate holds every limit).
     Genetic,
     /// The Nelder–Mead method of method `"thesis"`: one report per iteration (the fraction:
-    /// evaluations over the most), with the best motion time so far.
+    /// evaluations over the most of all its runs), with the best motion time so far.
     NelderMead,
     /// Evaluating the trajectory at the sample times and checking it.
     Verifying,

@@ -451,7 +451,13 @@ impl Default for ThesisOptions {
 
 impl ThesisOptions {
     /// The keys, in `[pcm]`.
-    pub const KEYS: [&'static str; 5] = ["population", "crossover", "mutation", "generations", "stall"];
+    pub const KEYS: [&'static str; 5] = [
+        "population",
+        "crossover",
+        "mutation",
+        "generations",
+        "stall",
+    ];
 
     /// Most `population` and `generations` accepted.
     pub const MOST: usize = 100_000;

@@ -16,8 +16,7 @@ use super::error::{JobError, JobErrorKind, line_of};
 use super::{
     CartesianLimits, Event, EventAt, Job, JointLimitOverrides, PathEvent, PathGeometry,
     PathOrientation, PathShape, PathSpec, PcmMethod, PcmOptions, PlannerKind, Space, Target,
-    ThesisOptions,
-    Transition, Waypoint,
+    ThesisOptions, Transition, Waypoint,
 };
 use crate::path::{DEFAULT_NORMAL, DEFAULT_START_ANGLE, DEFAULT_TURNS};
 

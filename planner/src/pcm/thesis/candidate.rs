@@ -42,7 +42,10 @@ pub fn grid_motion(s: &[f64], spline: &DirectionalSpline) -> Result<GridMotion, 
         v[k] = value;
         hat_u[k] = value * slope;
     }
-    let top = v.iter().fold(0.0f64, |a, &b| a.max(b * b)).max(f64::MIN_POSITIVE);
+    let top = v
+        .iter()
+        .fold(0.0f64, |a, &b| a.max(b * b))
+        .max(f64::MIN_POSITIVE);
     let mut x = vec![0.0; n];
     let mut u = vec![0.0; n];
     // The start: x₁ the spline's, u₁ the jerk-limited start's.
@@ -67,11 +70,14 @@ pub fn grid_motion(s: &[f64], spline: &DirectionalSpline) -> Result<GridMotion, 
     u[m - 1] = -2.0 / 3.0 * x[m - 1] / sigma;
     // The speed must stay positive at the knots and between them (x is quadratic in s): the
     // spline's own and the integrated one.
-    let v_top = v.iter().fold(0.0f64, |a, &b| a.max(b)).max(f64::MIN_POSITIVE);
+    let v_top = v
+        .iter()
+        .fold(0.0f64, |a, &b| a.max(b))
+        .max(f64::MIN_POSITIVE);
     let mut below: f64 = v.iter().map(|&value| (-value).max(0.0) / v_top).sum();
-    for k in 1..m {
-        below += (-x[k]).max(0.0) / top;
-        if x[k] <= 0.0 {
+    for &xk in &x[1..m] {
+        below += (-xk).max(0.0) / top;
+        if xk <= 0.0 {
             below += 1e-9;
         }
     }
@@ -158,15 +164,20 @@ mod tests {
     #[test]
     fn the_grid_motion_is_a_knot_law_close_to_the_spline() -> Result<(), String> {
         let s: Vec<f64> = (0..=100).map(|k| f64::from(k) / 100.0).collect();
-        let spline = DirectionalSpline::new(&[0.0, 0.3, 0.7, 1.0], &[0.0, 1.0, 1.2, 0.0], 6.0, -6.0)
-            .ok_or("spline")?;
+        let spline =
+            DirectionalSpline::new(&[0.0, 0.3, 0.7, 1.0], &[0.0, 1.0, 1.2, 0.0], 6.0, -6.0)
+                .ok_or("spline")?;
         let motion = grid_motion(&s, &spline).map_err(|e| format!("below {e}"))?;
         let law = KnotLaw::new(&s, &motion.x, &motion.u).map_err(|e| e.to_string())?;
         assert!(law.duration().is_finite() && law.duration() > 0.0);
         // Away from the rest ends the speed is the spline's, to the trapezoid's error.
-        for k in 10..=90 {
-            let v = spline.eval(s[k]).0;
-            assert!((motion.x[k].sqrt() - v).abs() < 2e-3, "knot {k}: {} {v}", motion.x[k].sqrt());
+        for (k, &at) in s.iter().enumerate().take(91).skip(10) {
+            let v = spline.eval(at).0;
+            assert!(
+                (motion.x[k].sqrt() - v).abs() < 2e-3,
+                "knot {k}: {} {v}",
+                motion.x[k].sqrt()
+            );
         }
         // The start's jerk at both its knots, positive.
         assert!(motion.right[0] > 0.0 && motion.right[0] == motion.left[1]);

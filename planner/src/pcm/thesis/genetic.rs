@@ -106,7 +106,11 @@ pub fn genetic(
         let shrink = 1.0 - (generations - 1) as f64 / settings.generations.max(1) as f64;
         let sigma = MUTATION_STEP * shrink;
         let ranked = order(&scores);
-        let mut next: Vec<Vec<f64>> = ranked.iter().take(ELITES).map(|&i| population[i].clone()).collect();
+        let mut next: Vec<Vec<f64>> = ranked
+            .iter()
+            .take(ELITES)
+            .map(|&i| population[i].clone())
+            .collect();
         let crossover_children =
             ((size - ELITES) as f64 * settings.crossover.clamp(0.0, 1.0)).round() as usize;
         for c in 0..size - ELITES {
@@ -171,7 +175,12 @@ mod tests {
     #[test]
     fn it_finds_the_minimum_of_a_bowl_and_repeats_itself_for_a_seed() {
         let target = [0.3, 0.8, 0.5];
-        let mut f = |c: &[f64]| c.iter().zip(&target).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
+        let mut f = |c: &[f64]| {
+            c.iter()
+                .zip(&target)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+        };
         let run = |seed| genetic(3, &[], &settings(seed), &mut f.clone(), &mut |_, _| true);
         let a = run(7);
         assert!(a.fitness < 1e-3, "{}", a.fitness);
@@ -187,7 +196,10 @@ mod tests {
     fn it_stops_when_told_and_after_a_stall() {
         let mut flat = |_: &[f64]| 1.0;
         let r = genetic(2, &[], &settings(1), &mut flat, &mut |_, _| true);
-        assert_eq!(r.generations, 10, "a flat fitness stalls from the first generation");
+        assert_eq!(
+            r.generations, 10,
+            "a flat fitness stalls from the first generation"
+        );
         let r = genetic(2, &[], &settings(1), &mut flat, &mut |g, _| g < 3);
         assert!(r.stopped && r.generations == 3);
     }

@@ -63,15 +63,19 @@ fn settings() -> DefaultSettings<f64> {
         presolve_enable: false,
         input_sparse_dropzeros: false,
         max_iter: 100,
-        tol_gap_abs: 1e-9,
-        tol_gap_rel: 1e-9,
-        tol_feas: 1e-9,
+        // A margin ranks candidates: 1e-7 is far finer than the search needs.
+        tol_gap_abs: 1e-7,
+        tol_gap_rel: 1e-7,
+        tol_feas: 1e-7,
         ..DefaultSettings::default()
     }
 }
 
 /// The rows of the program at `knot` and the cones they fill.
-fn templates(knot: &KnotRows, scale: [f64; 4]) -> (Vec<RowTemplate>, Vec<f64>, Vec<SupportedConeT<f64>>) {
+fn templates(
+    knot: &KnotRows,
+    scale: [f64; 4],
+) -> (Vec<RowTemplate>, Vec<f64>, Vec<SupportedConeT<f64>>) {
     let [x_s, u_s, j_s, _] = scale;
     let (mut rows, mut b) = (Vec::new(), Vec::new());
     let mut push = |rows: &mut Vec<RowTemplate>, t: RowTemplate, bound: f64| {
@@ -79,9 +83,17 @@ fn templates(knot: &KnotRows, scale: [f64; 4]) -> (Vec<RowTemplate>, Vec<f64>, V
         b.push(bound);
     };
     // Nonnegative cone: b − A z ≥ 0.
-    push(&mut rows, RowTemplate::new([-x_s, 0.0, 0.0, 0.0], [0.0; 4]), 0.0);
+    push(
+        &mut rows,
+        RowTemplate::new([-x_s, 0.0, 0.0, 0.0], [0.0; 4]),
+        0.0,
+    );
     if knot.x_max.is_finite() {
-        push(&mut rows, RowTemplate::new([x_s, 0.0, 0.0, 0.0], [0.0; 4]), knot.x_max);
+        push(
+            &mut rows,
+            RowTemplate::new([x_s, 0.0, 0.0, 0.0], [0.0; 4]),
+            knot.x_max,
+        );
     }
     for r in &knot.linear {
         let c = [r.b * x_s, r.a * u_s, 0.0, 0.0];
@@ -135,7 +147,11 @@ impl KnotMargin {
     /// The margin program of `knot`, whose maximum velocity curve is `max_x` (the scale of
     /// its variables). `None` when Clarabel refuses the program's data.
     pub fn new(knot: &KnotRows, max_x: f64) -> Option<KnotMargin> {
-        let x = if max_x.is_finite() && max_x > 0.0 { max_x } else { 1.0 };
+        let x = if max_x.is_finite() && max_x > 0.0 {
+            max_x
+        } else {
+            1.0
+        };
         let scale = [x, x, x.powf(1.5), x.powf(1.5)];
         let (rows, b, cones) = templates(knot, scale);
         // Every entry that can be nonzero is stored, so the pattern holds for every v̂.

@@ -23,7 +23,8 @@
 //!    lies (a random first population on these paths is almost all infeasible).
 //! 4. **Global search** ([`genetic`]): population 100, crossover 20 %, mutation 25 %, at most
 //!    40 generations, stop after 10 without improvement (thesis Sec. 5.4), seeded by the job.
-//! 5. **Local search** ([`nelder_mead`]) from the genetic algorithm's best.
+//! 5. **Local search** ([`nelder_mead`]) from the genetic algorithm's best, restarted from
+//!    its own best while a run still gains (at most [`RESTARTS`] times).
 //! 6. **Motion**: the best candidate's [`KnotLaw`].
 //!
 //! Where this departs from the thesis (see `docs/pcm.md`): the motion time is that of the
@@ -70,6 +71,9 @@ pub const STOPS: f64 = 1e12;
 /// with 4 6.62 s, 6 5.84 s, 8 5.64 s, 12 5.81 s (the search no longer finds its optimum).
 pub const MIN_POINTS: usize = 8;
 
+/// Most restarts of the Nelder–Mead method from its own best.
+pub const RESTARTS: usize = 3;
+
 /// A row's share over its limit from which it counts as exceeded (rounding).
 pub const EXCESS: f64 = 1e-9;
 
@@ -78,14 +82,14 @@ pub const EXCESS: f64 = 1e-9;
 pub struct ThesisSettings {
     /// The genetic algorithm's (the job's `[pcm]` keys and `seed`).
     pub genetic: GeneticSettings,
-    /// The Nelder–Mead method's.
+    /// The Nelder–Mead method's (its `max_evaluations` per variable).
     pub nelder_mead: NelderMeadSettings,
 }
 
 impl ThesisSettings {
     /// The thesis's settings (population 100, crossover 0.2, mutation 0.25, 40 generations,
     /// stall 10) with `seed`; Nelder–Mead as MATLAB's `fminsearch` (`TolFun = TolX = 1e-4`,
-    /// at most 200 evaluations per variable, here a cap of 2000).
+    /// at most 200 evaluations per variable: `max_evaluations` is per variable).
     pub fn new(seed: u64) -> ThesisSettings {
         ThesisSettings {
             genetic: GeneticSettings {
@@ -97,7 +101,7 @@ impl ThesisSettings {
                 seed,
             },
             nelder_mead: NelderMeadSettings {
-                max_evaluations: 2000,
+                max_evaluations: 200,
                 tolerance: 1e-4,
                 step_tolerance: 1e-4,
             },
@@ -162,7 +166,9 @@ pub struct Thesis {
 #[non_exhaustive]
 pub enum ThesisError {
     /// Fewer than 8 knots, or a limit curve of another length.
-    #[error("the thesis method needs at least 8 knots and the limit curve at each ({knots}, {curve})")]
+    #[error(
+        "the thesis method needs at least 8 knots and the limit curve at each ({knots}, {curve})"
+    )]
     Shape {
         /// Knots.
         knots: usize,
@@ -352,7 +358,11 @@ pub fn thesis(
     let margins = knots_checked
         .iter()
         .map(|&k| {
-            let scale = if k == 0 || k == m { max_x[1].max(max_x[m - 1]) } else { max_x[k] };
+            let scale = if k == 0 || k == m {
+                max_x[1].max(max_x[m - 1])
+            } else {
+                max_x[k]
+            };
             (k, KnotMargin::new(&rows[k], scale))
         })
         .collect();
@@ -399,7 +409,9 @@ pub fn thesis(
 
     // Step 5.
     let started = Instant::now();
-    let most = settings.nelder_mead.max_evaluations as f64;
+    let mut nelder_mead_settings = settings.nelder_mead;
+    nelder_mead_settings.max_evaluations *= genes;
+    let most = (nelder_mead_settings.max_evaluations * (RESTARTS + 1)) as f64;
     let nm = {
         let evaluations = std::cell::Cell::new(0usize);
         let mut fitness = |g: &[f64]| {
@@ -416,7 +428,26 @@ pub fn thesis(
             );
             !cancelled()
         };
-        nelder_mead(&ga.best, &settings.nelder_mead, &mut fitness, &mut step)
+        // Restarted from its own best while a run still gains (a collapsed simplex stalls
+        // short of the minimum: `fminsearch`'s usual remedy), at most RESTARTS times.
+        let mut run = nelder_mead(&ga.best, &nelder_mead_settings, &mut fitness, &mut step);
+        for _ in 0..RESTARTS {
+            if run.stopped {
+                break;
+            }
+            let again = nelder_mead(&run.best, &nelder_mead_settings, &mut fitness, &mut step);
+            let gained = run.fitness - again.fitness > nelder_mead_settings.tolerance;
+            let (iterations, evaluations) = (run.iterations, run.evaluations);
+            if again.fitness <= run.fitness {
+                run = again;
+            }
+            run.iterations += iterations;
+            run.evaluations += evaluations;
+            if !gained {
+                break;
+            }
+        }
+        run
     };
     let nelder_mead_ms = started.elapsed().as_secs_f64() * 1e3;
     if nm.stopped {

@@ -142,7 +142,11 @@ mod tests {
             step_tolerance: 1e-8,
         };
         let r = nelder_mead(&[-1.2, 1.0], &settings, &mut f, &mut |_, _| true);
-        assert!((r.best[0] - 1.0).abs() < 1e-4 && (r.best[1] - 1.0).abs() < 1e-4, "{:?}", r.best);
+        assert!(
+            (r.best[0] - 1.0).abs() < 1e-4 && (r.best[1] - 1.0).abs() < 1e-4,
+            "{:?}",
+            r.best
+        );
         let r = nelder_mead(&[-1.2, 1.0], &settings, &mut f, &mut |i, _| i < 5);
         assert!(r.stopped && r.iterations == 5);
     }

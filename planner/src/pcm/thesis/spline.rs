@@ -23,7 +23,11 @@ impl DirectionalSpline {
     /// increase.
     pub fn new(s: &[f64], y: &[f64], start: f64, end: f64) -> Option<DirectionalSpline> {
         let n = s.len();
-        if n < 2 || y.len() != n || s.windows(2).any(|w| !(w[1] > w[0])) {
+        if n < 2
+            || y.len() != n
+            || s.windows(2)
+                .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        {
             return None;
         }
         let mut m = vec![0.0; n];
@@ -92,29 +96,36 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_cubic_is_reproduced_exactly_with_its_end_slopes() {
+    fn a_cubic_is_reproduced_exactly_with_its_end_slopes() -> Result<(), String> {
         // y = 1 + 2s − 3s² + s³ is its own clamped spline on any points.
-        let f = |s: f64| (1.0 + 2.0 * s - 3.0 * s * s + s * s * s, 2.0 - 6.0 * s + 3.0 * s * s);
+        let f = |s: f64| {
+            (
+                1.0 + 2.0 * s - 3.0 * s * s + s * s * s,
+                2.0 - 6.0 * s + 3.0 * s * s,
+            )
+        };
         let s = [0.0, 0.2, 0.45, 0.7, 1.0];
         let y: Vec<f64> = s.iter().map(|&v| f(v).0).collect();
-        let spline = DirectionalSpline::new(&s, &y, f(0.0).1, f(1.0).1).expect("spline");
+        let spline = DirectionalSpline::new(&s, &y, f(0.0).1, f(1.0).1).ok_or("spline")?;
         for i in 0..=50 {
             let v = i as f64 / 50.0;
             let ((a, da), (b, db)) = (spline.eval(v), f(v));
             assert!((a - b).abs() < 1e-12 && (da - db).abs() < 1e-11, "at {v}");
         }
+        Ok(())
     }
 
     #[test]
-    fn the_end_slopes_are_the_given_ones_and_the_points_are_met() {
+    fn the_end_slopes_are_the_given_ones_and_the_points_are_met() -> Result<(), String> {
         let s = [0.0, 0.3, 0.6, 1.0];
         let y = [0.0, 2.0, 1.5, 0.0];
-        let spline = DirectionalSpline::new(&s, &y, 7.0, -4.0).expect("spline");
+        let spline = DirectionalSpline::new(&s, &y, 7.0, -4.0).ok_or("spline")?;
         assert!((spline.eval(0.0).1 - 7.0).abs() < 1e-12);
         assert!((spline.eval(1.0).1 + 4.0).abs() < 1e-12);
         for (a, b) in s.iter().zip(&y) {
             assert!((spline.eval(*a).0 - b).abs() < 1e-12);
         }
         assert!(DirectionalSpline::new(&[0.0, 0.0], &[1.0, 1.0], 0.0, 0.0).is_none());
+        Ok(())
     }
 }

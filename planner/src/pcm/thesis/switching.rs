@@ -80,7 +80,12 @@ pub fn slope_difference(rows: &[KnotRows], max_x: &[f64], fastest: bool) -> Vec<
 /// smallest acceleration changes sign (thesis (5.57)): where a trajectory along the limit
 /// curve can no longer follow it and must switch. None within `end_gap` knots of a rest end,
 /// and of two closer than `gap` knots the first kept.
-pub fn switching_points(rows: &[KnotRows], max_x: &[f64], gap: usize, end_gap: usize) -> Vec<usize> {
+pub fn switching_points(
+    rows: &[KnotRows],
+    max_x: &[f64],
+    gap: usize,
+    end_gap: usize,
+) -> Vec<usize> {
     let n = rows.len();
     let up = slope_difference(rows, max_x, true);
     let down = slope_difference(rows, max_x, false);
@@ -110,15 +115,13 @@ pub fn fill_widest_gaps(points: &mut Vec<usize>, last: usize, least: usize) {
         let mut bounds = vec![0];
         bounds.extend(points.iter().copied());
         bounds.push(last);
-        let Some((i, width)) = bounds
-            .windows(2)
-            .map(|w| w[1] - w[0])
-            .enumerate()
-            .fold(None, |best: Option<(usize, usize)>, (i, w)| match best {
+        let Some((i, width)) = bounds.windows(2).map(|w| w[1] - w[0]).enumerate().fold(
+            None,
+            |best: Option<(usize, usize)>, (i, w)| match best {
                 Some((_, bw)) if bw >= w => best,
                 _ => Some((i, w)),
-            })
-        else {
+            },
+        ) else {
             return;
         };
         if width < 2 {
