@@ -254,4 +254,24 @@ mod tests {
         assert!(d > 0.2 && d <= 2.25 / 8.0 + 1e-6, "{d}");
         Ok(())
     }
+
+    #[test]
+    fn the_speed_of_each_candidate_enters_its_jerk_rows() -> Result<(), String> {
+        // |s⃛ + y_sss ṡ³| ≤ 10 with y_sss = 1: at x = 4 (ṡ = 2) and s⃛₋ = 5 the row is 13, over
+        // by 3; in z (X = 4) its coefficients on x and s⃛₋ are 2·4 and 4^{3/2}: the distance
+        // to its plane is 3/√128 (at ṡ = 1, the program's first data, it would be inside).
+        let mut k = KnotRows::new(0.5);
+        k.x_max = 4.0;
+        k.jerk.push(JerkRow {
+            s: 1.0,
+            ss3: 0.0,
+            sss: 1.0,
+            limit: 10.0,
+            source: RowSource::Joint(0),
+        });
+        let mut m = KnotMargin::new(&k, 4.0).ok_or("no solver")?;
+        let d = m.margin(4.0, 0.0, [5.0, 0.0]).ok_or("not solved")?;
+        assert!((d - 3.0 / 128f64.sqrt()).abs() < 1e-5, "{d}");
+        Ok(())
+    }
 }
