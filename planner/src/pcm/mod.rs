@@ -20,7 +20,10 @@
 //!    duration of a jerk-limited motion that the checker accepts (see [`reachability`]).
 //! 5. **A jerk-limited motion** ([`constant_bounds`](mod@constant_bounds)): the 1-D time-optimal profile of `s`
 //!    under constant bounds on `ṡ`, `|s̈|`, `|s⃛|` that hold every knot's rows with the coupling
-//!    terms bounded; the planner checks it between the knots and slows it where needed.
+//!    terms bounded; the planner checks it between the knots and slows it where needed. The
+//!    job's `[pcm] method` may instead take [`optimal`](mod@optimal) (sequential convex
+//!    programming, the default) or [`thesis`](mod@thesis) (the thesis's GA + Nelder–Mead over a
+//!    spline of `ṡ(s)`).
 //!
 //! The planner ([`crate::plan`](mod@crate::plan)) maps the motion `s(t)` to the joints by continuation inverse
 //! kinematics and checks it independently like every other motion.
@@ -31,12 +34,14 @@ pub mod optimal;
 pub mod reachability;
 pub mod rows;
 pub mod solver;
+pub mod thesis;
 
 pub use constant_bounds::{BoundsError, ConstantBounds, constant_bounds};
 pub use constraint::{Constraint, Constraints, Knot};
 pub use optimal::{OPTIMAL, Optimal, OptimalError, OptimalSettings, optimal};
 pub use reachability::{AccelerationLimited, ReachError, acceleration_limited};
 pub use rows::{ConeRow, JerkConeRow, JerkRow, KnotRows, LinearRow, RowSource};
+pub use thesis::{THESIS, Thesis, ThesisError, ThesisSettings, ThesisSummary, thesis};
 
 /// Knot intervals along the path when the job gives no `[pcm] knots`.
 pub const DEFAULT_KNOTS: usize = 200;
@@ -55,8 +60,13 @@ pub struct PcmTimings {
     pub acceleration_limited: f64,
     /// The jerk-limited motion, its joint trajectory, and any slowing after a check (step 5).
     pub motion: f64,
-    /// Of `motion`, the optimiser of method `"optimal"`.
+    /// Of `motion`, the optimiser of method `"optimal"`, or the whole search of method
+    /// `"thesis"` (switching points, genetic algorithm, Nelder–Mead).
     pub optimiser: f64,
+    /// Of `optimiser`, the genetic algorithm of method `"thesis"`.
+    pub genetic: f64,
+    /// Of `optimiser`, the Nelder–Mead method of method `"thesis"`.
+    pub nelder_mead: f64,
     /// Evaluating the trajectory on the verification rows.
     pub sampling: f64,
     /// Checking them.
@@ -77,7 +87,8 @@ pub struct OptimalSummary {
 /// What the path-constrained planner found, beside the motion itself.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PcmReport {
-    /// The jerk-limited method that made the motion ([`OPTIMAL`] or [`CONSTANT_BOUNDS`]).
+    /// The jerk-limited method that made the motion ([`OPTIMAL`], [`THESIS`] or
+    /// [`CONSTANT_BOUNDS`]).
     pub method: &'static str,
     /// Knot intervals `N`.
     pub knots: usize,
@@ -95,6 +106,8 @@ pub struct PcmReport {
     pub bounds: ConstantBounds,
     /// The optimiser's figures when [`OPTIMAL`] made the motion.
     pub optimal: Option<OptimalSummary>,
+    /// The search's figures when [`THESIS`] made the motion.
+    pub thesis: Option<ThesisSummary>,
     /// The time factor the check between knots slowed the motion by (1: not slowed).
     pub slowed: f64,
     /// Wall time per stage.
