@@ -681,3 +681,114 @@ fn a_long_table_scrolls_with_its_selection() {
         );
     }
 }
+
+fn ctrl_key(s: &mut Session, robot: &RuntimeRobot, c: char) {
+    input::handle_key(s, KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL), robot);
+}
+
+/// Issue 18, item 6: `Enter` opens the value selected, so typing replaces it (no Backspaces);
+/// `←` `→` `Home` `End` move a cursor inside it and typing inserts there; the cell and the edit
+/// line show the whole buffer with the cursor inside.
+#[test]
+fn typing_replaces_a_value_and_the_cursor_edits_inside_it() {
+    let dir = scorbot_copy("cursor");
+    let (mut s, robot) = session(&dir);
+    // Waypoint 1's blend (0.1): typed over.
+    press(
+        &mut s,
+        &robot,
+        &[
+            KeyCode::Down,
+            KeyCode::Right,
+            KeyCode::Right,
+            KeyCode::Right,
+            KeyCode::Right,
+            KeyCode::Enter,
+        ],
+    );
+    assert_eq!(s.edit.as_ref().map(|e| e.buffer.as_str()), Some("0.1"));
+    typed(&mut s, &robot, "0.05");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert_eq!(s.document.job().waypoints[1].blend, 0.05, "{:?}", s.message);
+    // Into the value: Home, two to the right (after "0."), a 2: 0.205.
+    press(
+        &mut s,
+        &robot,
+        &[KeyCode::Enter, KeyCode::Home, KeyCode::Right, KeyCode::Right],
+    );
+    typed(&mut s, &robot, "2");
+    let shown = render(&s, &robot, 100, 30);
+    assert!(shown.contains("0.2▏05"), "{shown}");
+    assert!(
+        shown.contains("edit waypoints[1].blend: 0.2▏05"),
+        "the edit line shows the whole value:\n{shown}"
+    );
+    snapshot!("editing_with_the_cursor_inside", shown, dir);
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert_eq!(s.document.job().waypoints[1].blend, 0.205, "{:?}", s.message);
+    // Backspace deletes before the cursor, Delete under it: End, ← ← (before "05"), Backspace
+    // (the 2), Delete (the 0): 0.5.
+    press(
+        &mut s,
+        &robot,
+        &[
+            KeyCode::Enter,
+            KeyCode::End,
+            KeyCode::Left,
+            KeyCode::Left,
+            KeyCode::Backspace,
+            KeyCode::Delete,
+            KeyCode::Enter,
+        ],
+    );
+    assert_eq!(s.document.job().waypoints[1].blend, 0.5, "{:?}", s.message);
+}
+
+/// Issue 18, item 6: a list is taken as the job file writes it, `[0.1, -0.2, 0.3]`, or without
+/// brackets; `Ctrl-W` deletes the word before the cursor, `Ctrl-U` everything before it.
+#[test]
+fn lists_are_taken_with_brackets_and_ctrl_w_ctrl_u_delete_as_in_a_shell() {
+    let dir = scorbot_copy("list");
+    let (mut s, robot) = session(&dir);
+    press(&mut s, &robot, &[KeyCode::Tab, KeyCode::Tab]);
+    assert_eq!(s.panel, Panel::Planner);
+    press(&mut s, &robot, &[KeyCode::Down; 4]);
+    assert_eq!(
+        s.selected(&robot).map(|f| f.label),
+        Some("start joints".to_string())
+    );
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    typed(&mut s, &robot, "[0.1, -0.2, 0.3]");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert!(s.edit.is_none(), "{:?}", s.message);
+    assert_eq!(s.document.job().start_joints, Some(vec![0.1, -0.2, 0.3]));
+    // Ctrl-W at the end: "0.1, -0.2, " is left; 0.4 typed after it.
+    press(&mut s, &robot, &[KeyCode::Enter, KeyCode::End]);
+    ctrl_key(&mut s, &robot, 'w');
+    assert_eq!(
+        s.edit.as_ref().map(|e| e.buffer.as_str()),
+        Some("0.1, -0.2, ")
+    );
+    typed(&mut s, &robot, "0.4");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert_eq!(s.document.job().start_joints, Some(vec![0.1, -0.2, 0.4]));
+    // Ctrl-U before the last number: only "0.4" is left, the cursor at its start.
+    press(&mut s, &robot, &[KeyCode::Enter, KeyCode::End]);
+    press(&mut s, &robot, &[KeyCode::Left; 3]);
+    ctrl_key(&mut s, &robot, 'u');
+    assert_eq!(s.edit.as_ref().map(|e| (e.buffer.as_str(), e.cursor)), Some(("0.4", 0)));
+    typed(&mut s, &robot, "0, 0.2, ");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert_eq!(s.document.job().start_joints, Some(vec![0.0, 0.2, 0.4]));
+    // A bracket left open is refused, naming the key.
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    typed(&mut s, &robot, "[0.1, 0.2, 0.3");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert!(
+        s.message
+            .as_ref()
+            .is_some_and(|m| m.error && m.text.contains("start_joints") && m.text.contains("\"]\"")),
+        "{:?}",
+        s.message
+    );
+}

@@ -19,8 +19,9 @@
 //!   `[limits.joint]`, the whole of a Cartesian limit with `axis: None`, `[pcm] knots`, an
 //!   optional `[path]` key such as `normal`), so its default applies again.
 //! * Lists of numbers (a Cartesian limit with `axis: None`, a `[path]` point or vector with
-//!   `index: None`): numbers separated by commas, `0.4, -0.1, 0.3`; all the points of a
-//!   `waypoints` path at once separated by `;`.
+//!   `index: None`): numbers separated by commas, `0.4, -0.1, 0.3`, with or without the
+//!   brackets the job file writes (`[0.4, -0.1, 0.3]`); all the points of a `waypoints` path
+//!   at once separated by `;` or as the job file writes them, `[[0, 0, 0], [0.1, 0, 0]]`.
 //! * **Events** ([`Cell::Events`], and `[path]` `events` as [`Cell::PathKey`]): a list
 //!   separated by commas, each `name` (fires on arrival at the waypoint) or `name@fraction`
 //!   (at that fraction of the segment leaving the waypoint; for path events, `name@at` with
@@ -1748,6 +1749,12 @@ fn set_points(
     };
     match index {
         None => {
+            // `a; b` or the job file's `[[x, y, z], [x, y, z]]`: one point per `[…]`.
+            let text = text.trim();
+            let text = match text.strip_prefix("[[").and_then(|t| t.strip_suffix("]]")) {
+                Some(inner) => inner.replace(']', ";").replace('[', ""),
+                None => text.to_string(),
+            };
             let points = text
                 .split(';')
                 .filter(|p| !p.trim().is_empty())

@@ -10,6 +10,9 @@
 //! | `Tab` / `Shift-Tab` | next / previous panel (waypoints, path, limits, planner) |
 //! | arrows, `h` `j` `k` `l` | move the selection |
 //! | `Enter` | edit the cell (a choice cell: the next choice); `Enter` again applies |
+//! | typing, while editing | replaces the value while it is selected (as `Enter` opens it) |
+//! | `←` `→` `Home` `End`, `Ctrl-A` `Ctrl-E` | move the cursor in the value being edited |
+//! | `Backspace` `Delete`, `Ctrl-U` `Ctrl-W` | delete a character, all before the cursor, a word |
 //! | `Esc` | cancel an edit, close an overlay |
 //! | `a` `d` `c` | add a waypoint after the selected one, delete it, duplicate it |
 //! | `K` `J` | move the selected waypoint up / down |
@@ -320,10 +323,7 @@ fn start_edit(session: &mut Session, robot: &RuntimeRobot) {
         return;
     }
     let buffer = if value == fields::NONE { "" } else { value };
-    session.edit = Some(Edit {
-        cell: field.cell,
-        buffer: buffer.to_string(),
-    });
+    session.edit = Some(Edit::open(field.cell, buffer));
 }
 
 fn edit_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
@@ -342,10 +342,17 @@ fn edit_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
                 session.edit = None;
             }
         }
-        KeyCode::Backspace => {
-            edit.buffer.pop();
-        }
-        KeyCode::Char(c) if !key.modifiers.contains(KeyModifiers::CONTROL) => edit.buffer.push(c),
+        _ if ctrl(&key, 'u') => edit.discard_line(),
+        _ if ctrl(&key, 'w') => edit.discard_word(),
+        _ if ctrl(&key, 'a') => edit.home(),
+        _ if ctrl(&key, 'e') => edit.end(),
+        KeyCode::Left => edit.left(),
+        KeyCode::Right => edit.right(),
+        KeyCode::Home => edit.home(),
+        KeyCode::End => edit.end(),
+        KeyCode::Backspace => edit.backspace(),
+        KeyCode::Delete => edit.delete(),
+        KeyCode::Char(c) if !key.modifiers.contains(KeyModifiers::CONTROL) => edit.insert(c),
         _ => {}
     }
 }

@@ -11,11 +11,11 @@ use ratatui::widgets::{Block, Clear, Paragraph, Row, Table, TableState, Tabs, Wr
 use trajgen::RuntimeRobot;
 
 use super::plot;
-use super::session::{Overlay, Panel, Plot, Screen, Session};
+use super::session::{Edit, Overlay, Panel, Plot, Screen, Session};
 use crate::eval::Evaluation;
 
 /// The key help, one `(keys, what)` per line.
-pub const KEYS: [(&str, &str); 19] = [
+pub const KEYS: [(&str, &str); 21] = [
     ("Tab / Shift-Tab", "next / previous panel"),
     ("arrows, h j k l", "move the selection"),
     (
@@ -25,6 +25,14 @@ pub const KEYS: [(&str, &str); 19] = [
     (
         "Enter",
         "edit the cell (a choice: the next one); Enter applies",
+    ),
+    (
+        "  typing",
+        "replaces the selected value; ← → Home End move in it",
+    ),
+    (
+        "  Ctrl-U Ctrl-W",
+        "delete before the cursor, the word before it",
     ),
     ("Esc", "cancel an edit, close this help"),
     ("a  d  c", "add / delete / duplicate a waypoint"),
@@ -96,11 +104,69 @@ pub fn draw(frame: &mut Frame, session: &Session, robot: &RuntimeRobot, evaluati
     }
     frame.render_widget(message_line(session), message);
     frame.render_widget(status(session), status_area);
-    frame.render_widget(
-        Line::from("?: keys  Tab: panel  Enter: edit  u: undo  s: save  1-8: plot  q: quit").dim(),
-        keys,
-    );
+    match &session.edit {
+        Some(edit) => frame.render_widget(edit_line(session, edit, keys.width), keys),
+        None => frame.render_widget(
+            Line::from("?: keys  Tab: panel  Enter: edit  u: undo  s: save  1-8: plot  q: quit")
+                .dim(),
+            keys,
+        ),
+    }
     draw_overlay(frame, session);
+}
+
+/// Characters of a value being edited shown in its cell: the ones around the cursor (the
+/// whole value is on the edit line).
+const EDIT_CELL: usize = 8;
+
+/// The edit line (in place of the key line while a cell is edited): the cell's key and its
+/// whole value with the cursor, scrolled so the cursor is in sight, then the keys.
+fn edit_line(session: &Session, edit: &Edit, width: u16) -> Line<'static> {
+    let key = session.document.cell_key(&edit.cell);
+    let prefix = format!("edit {key}: ");
+    let keys = if edit.selected {
+        "  (typing replaces it; ← → Home End move in it; Enter applies, Esc cancels)"
+    } else {
+        "  (Ctrl-U Ctrl-W delete; Enter applies, Esc cancels)"
+    };
+    let room = usize::from(width).saturating_sub(prefix.chars().count() + 1);
+    let (before, after) = edit.split();
+    let (before, after) = window(before, after, room);
+    let value = if edit.selected {
+        Style::new().add_modifier(Modifier::REVERSED)
+    } else {
+        Style::new()
+    };
+    Line::from(vec![
+        Span::styled(prefix, Style::new().add_modifier(Modifier::BOLD)),
+        Span::styled(before, value),
+        Span::styled("▏", Style::new().fg(Color::Yellow)),
+        Span::styled(after, value),
+        Span::raw(keys).dim(),
+    ])
+}
+
+/// The text before and after a cursor cut to `room` characters with the cursor in sight
+/// (`…` where text is left out): all of it when it fits, else the end of `before` and what
+/// of `after` fits.
+fn window(before: &str, after: &str, room: usize) -> (String, String) {
+    let (b, a) = (before.chars().count(), after.chars().count());
+    if b + a <= room {
+        return (before.to_string(), after.to_string());
+    }
+    // After the cursor: up to a third of the room; before it, the rest.
+    let shown_after = a.min(room / 3);
+    let shown_before = b.min(room.saturating_sub(shown_after));
+    let mut head: String = before.chars().skip(b - shown_before).collect();
+    if shown_before < b && !head.is_empty() {
+        head.replace_range(..head.chars().next().map_or(0, char::len_utf8), "…");
+    }
+    let mut tail: String = after.chars().take(shown_after).collect();
+    if shown_after < a && !tail.is_empty() {
+        tail.pop();
+        tail.push('…');
+    }
+    (head, tail)
 }
 
 fn title_line(session: &Session) -> Line<'static> {
@@ -268,7 +334,11 @@ fn draw_panel(frame: &mut Frame, area: Rect, session: &Session, robot: &RuntimeR
                     None => (field.value.clone(), false),
                 };
                 let text = match (&session.edit, editing) {
-                    (Some(edit), true) => format!("{}▏", edit.buffer),
+                    (Some(edit), true) => {
+                        let (before, after) = edit.split();
+                        let (before, after) = window(before, after, EDIT_CELL);
+                        format!("{before}▏{after}")
+                    }
                     _ => match &field.note {
                         Some(note) => format!("{value} ({note})"),
                         None => value,

@@ -117,13 +117,150 @@ pub enum Overlay {
     },
 }
 
-/// A cell being edited.
+/// A cell being edited, as a shell's command line: the text, a cursor in it, and whether the
+/// whole text is still selected (as `Enter` opens it: typing replaces the value, a cursor key
+/// or `Backspace` edits it instead).
+///
+/// The buffer is exactly what is shown (the cell and the edit line show the same text): no
+/// hidden digits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Edit {
     /// The cell.
     pub cell: Cell,
     /// The text typed so far (starts as the cell's value).
     pub buffer: String,
+    /// The cursor, in characters from the start (0 ..= the buffer's length).
+    pub cursor: usize,
+    /// The whole value is selected: the next character typed replaces it.
+    pub selected: bool,
+}
+
+impl Edit {
+    /// An edit of `cell` opened on `value`, the cursor at its end, the value selected.
+    pub fn open(cell: Cell, value: &str) -> Edit {
+        Edit {
+            cell,
+            buffer: value.to_string(),
+            cursor: value.chars().count(),
+            selected: !value.is_empty(),
+        }
+    }
+
+    /// The byte offset of character `at` of the buffer.
+    fn byte(&self, at: usize) -> usize {
+        self.buffer
+            .char_indices()
+            .nth(at)
+            .map_or(self.buffer.len(), |(i, _)| i)
+    }
+
+    fn len(&self) -> usize {
+        self.buffer.chars().count()
+    }
+
+    /// Type `c` at the cursor (replacing the value while it is selected).
+    pub fn insert(&mut self, c: char) {
+        if self.selected {
+            self.buffer.clear();
+            self.cursor = 0;
+            self.selected = false;
+        }
+        let at = self.byte(self.cursor);
+        self.buffer.insert(at, c);
+        self.cursor += 1;
+    }
+
+    /// `←`: one character left (a selection ends, the cursor at its start).
+    pub fn left(&mut self) {
+        if std::mem::take(&mut self.selected) {
+            self.cursor = 0;
+        } else {
+            self.cursor = self.cursor.saturating_sub(1);
+        }
+    }
+
+    /// `→`: one character right (a selection ends, the cursor at its end).
+    pub fn right(&mut self) {
+        if std::mem::take(&mut self.selected) {
+            self.cursor = self.len();
+        } else {
+            self.cursor = (self.cursor + 1).min(self.len());
+        }
+    }
+
+    /// `Home`, `Ctrl-A`: to the start.
+    pub fn home(&mut self) {
+        self.selected = false;
+        self.cursor = 0;
+    }
+
+    /// `End`, `Ctrl-E`: to the end.
+    pub fn end(&mut self) {
+        self.selected = false;
+        self.cursor = self.len();
+    }
+
+    /// Remove the characters `from..to` (character indices), the cursor at `from`.
+    fn remove(&mut self, from: usize, to: usize) {
+        let (a, b) = (self.byte(from), self.byte(to));
+        self.buffer.replace_range(a..b, "");
+        self.cursor = from;
+    }
+
+    /// A selected value is removed by `Backspace`, `Delete`, `Ctrl-U` and `Ctrl-W`: `true`
+    /// when it was.
+    fn remove_selection(&mut self) -> bool {
+        if std::mem::take(&mut self.selected) {
+            self.buffer.clear();
+            self.cursor = 0;
+            return true;
+        }
+        false
+    }
+
+    /// `Backspace`: the character before the cursor.
+    pub fn backspace(&mut self) {
+        if !self.remove_selection() && self.cursor > 0 {
+            self.remove(self.cursor - 1, self.cursor);
+        }
+    }
+
+    /// `Delete`: the character under the cursor.
+    pub fn delete(&mut self) {
+        if !self.remove_selection() && self.cursor < self.len() {
+            self.remove(self.cursor, self.cursor + 1);
+        }
+    }
+
+    /// `Ctrl-U`: everything before the cursor (as a shell's line discard).
+    pub fn discard_line(&mut self) {
+        if !self.remove_selection() {
+            self.remove(0, self.cursor);
+        }
+    }
+
+    /// `Ctrl-W`: the word before the cursor and the blanks after it; words end at white space,
+    /// `,` and `;` (the separators of lists), so `0.3, 0.4, 0.5` loses `0.5`.
+    pub fn discard_word(&mut self) {
+        if self.remove_selection() {
+            return;
+        }
+        let chars: Vec<char> = self.buffer.chars().collect();
+        let separator = |c: char| c.is_whitespace() || c == ',' || c == ';';
+        let mut from = self.cursor;
+        while from > 0 && separator(chars[from - 1]) {
+            from -= 1;
+        }
+        while from > 0 && !separator(chars[from - 1]) {
+            from -= 1;
+        }
+        self.remove(from, self.cursor);
+    }
+
+    /// The text before and after the cursor.
+    pub fn split(&self) -> (&str, &str) {
+        self.buffer.split_at(self.byte(self.cursor))
+    }
 }
 
 /// A message under the panels: what happened last.

@@ -170,8 +170,16 @@ pub fn parse_events(text: &str, key: &str) -> Result<Vec<(String, Option<f64>)>,
     Ok(out)
 }
 
-/// Numbers separated by commas (or spaces): `key` names the cell in errors.
+/// Numbers separated by commas (or spaces), with or without the brackets of the job file's
+/// arrays (`0.3, 0.4, 0.5` or `[0.3, 0.4, 0.5]`): `key` names the cell in errors.
 pub fn parse_numbers(text: &str, key: &str) -> Result<Vec<f64>, String> {
+    let text = text.trim();
+    let text = match text.strip_prefix('[') {
+        Some(inner) => inner
+            .strip_suffix(']')
+            .ok_or_else(|| format!("{key}: \"[\" without its \"]\" in \"{text}\""))?,
+        None => text,
+    };
     text.split(|c: char| c == ',' || c.is_whitespace())
         .filter(|s| !s.is_empty())
         .map(|s| super::number(s, key))
