@@ -683,7 +683,11 @@ fn a_long_table_scrolls_with_its_selection() {
 }
 
 fn ctrl_key(s: &mut Session, robot: &RuntimeRobot, c: char) {
-    input::handle_key(s, KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL), robot);
+    input::handle_key(
+        s,
+        KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL),
+        robot,
+    );
 }
 
 /// Issue 18, item 6: `Enter` opens the value selected, so typing replaces it (no Backspaces);
@@ -714,7 +718,12 @@ fn typing_replaces_a_value_and_the_cursor_edits_inside_it() {
     press(
         &mut s,
         &robot,
-        &[KeyCode::Enter, KeyCode::Home, KeyCode::Right, KeyCode::Right],
+        &[
+            KeyCode::Enter,
+            KeyCode::Home,
+            KeyCode::Right,
+            KeyCode::Right,
+        ],
     );
     typed(&mut s, &robot, "2");
     let shown = render(&s, &robot, 100, 30);
@@ -725,7 +734,12 @@ fn typing_replaces_a_value_and_the_cursor_edits_inside_it() {
     );
     snapshot!("editing_with_the_cursor_inside", shown, dir);
     press(&mut s, &robot, &[KeyCode::Enter]);
-    assert_eq!(s.document.job().waypoints[1].blend, 0.205, "{:?}", s.message);
+    assert_eq!(
+        s.document.job().waypoints[1].blend,
+        0.205,
+        "{:?}",
+        s.message
+    );
     // Backspace deletes before the cursor, Delete under it: End, ← ← (before "05"), Backspace
     // (the 2), Delete (the 0): 0.5.
     press(
@@ -776,7 +790,10 @@ fn lists_are_taken_with_brackets_and_ctrl_w_ctrl_u_delete_as_in_a_shell() {
     press(&mut s, &robot, &[KeyCode::Enter, KeyCode::End]);
     press(&mut s, &robot, &[KeyCode::Left; 3]);
     ctrl_key(&mut s, &robot, 'u');
-    assert_eq!(s.edit.as_ref().map(|e| (e.buffer.as_str(), e.cursor)), Some(("0.4", 0)));
+    assert_eq!(
+        s.edit.as_ref().map(|e| (e.buffer.as_str(), e.cursor)),
+        Some(("0.4", 0))
+    );
     typed(&mut s, &robot, "0, 0.2, ");
     press(&mut s, &robot, &[KeyCode::Enter]);
     assert_eq!(s.document.job().start_joints, Some(vec![0.0, 0.2, 0.4]));
@@ -785,10 +802,65 @@ fn lists_are_taken_with_brackets_and_ctrl_w_ctrl_u_delete_as_in_a_shell() {
     typed(&mut s, &robot, "[0.1, 0.2, 0.3");
     press(&mut s, &robot, &[KeyCode::Enter]);
     assert!(
-        s.message
-            .as_ref()
-            .is_some_and(|m| m.error && m.text.contains("start_joints") && m.text.contains("\"]\"")),
+        s.message.as_ref().is_some_and(|m| m.error
+            && m.text.contains("start_joints")
+            && m.text.contains("\"]\"")),
         "{:?}",
         s.message
+    );
+}
+
+/// Issue 18, item 7: the UR5's joints by their names, shortened apart and never cut to the
+/// same seven letters: in the waypoint header, the margins and the plot's legend; under
+/// `NO_COLOR` the legend names each joint's mark; the top and side views give their axes' spans
+/// in m.
+#[test]
+fn the_ur5_joints_are_named_apart_and_told_apart_without_colour() {
+    let (mut s, robot) = open_bundled("jobs/ur5-joint-ptp.toml");
+    deliver(&mut s, &robot);
+    s.clock_ms = Some(1.0);
+    s.monochrome = false;
+    let screen = render(&s, &robot, 100, 30);
+    assert!(!screen.contains("shoulde"), "{screen}");
+    let header = screen
+        .lines()
+        .find(|l| l.contains("targ"))
+        .unwrap_or_default();
+    for name in ["sho_pan", "sh_lift", "elbow"] {
+        assert!(header.contains(name), "{name} not in the header:\n{screen}");
+    }
+    // The margins (right of the panel, after "││") and the legend (inside the plot).
+    let right: Vec<&str> = screen
+        .lines()
+        .filter_map(|l| l.split("││").nth(1))
+        .collect();
+    for name in [
+        "sho_pan", "sh_lift", "elbow", "wrist_1", "wrist_2", "wrist_3",
+    ] {
+        let margin = right.iter().any(|r| r.starts_with(name));
+        let legend = right.iter().any(|r| r.contains(&format!("│{name}")));
+        assert!(
+            margin && legend,
+            "{name}: margin {margin}, legend {legend}\n{screen}"
+        );
+    }
+    s.monochrome = true;
+    let plain = render(&s, &robot, 100, 30);
+    for mark in [
+        "⠒ sho_pan",
+        "• sh_lift",
+        "▄ elbow",
+        "█ wrist_1",
+        "▀ wrist_2",
+        "▚ wrist_3",
+    ] {
+        assert!(plain.contains(mark), "{mark}:\n{plain}");
+    }
+    press(&mut s, &robot, &[KeyCode::Char('8')]);
+    let side = render(&s, &robot, 100, 30);
+    assert!(
+        side.lines()
+            .any(|l| l.contains("└x -0.525 … -0.119 m, z 0.299 … 0.552 m─")),
+        "{side}"
     );
 }

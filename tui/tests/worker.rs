@@ -477,8 +477,61 @@ fn the_cursor_finds_the_nearest_sample_and_describes_it() {
         text[0].starts_with(&format!("t {:.4} s", t[50])),
         "{text:?}"
     );
-    assert_eq!(text.len(), 2 + view.joint_names.len() + 2, "{text:?}");
+    // The time, the titles, their units, one row per joint, the tool point and its speed.
+    assert_eq!(text.len(), 3 + view.joint_names.len() + 2, "{text:?}");
+    assert!(
+        text[2].ends_with("m/s³")
+            && text[3..3 + view.joint_names.len()]
+                .iter()
+                .all(|l| !l.ends_with(" m")),
+        "each unit under its column, none after a row: {text:?}"
+    );
     assert!(text.iter().any(|l| l.starts_with("speed ")));
     assert_eq!(PlanView::default().state_text(1.0), ["no samples"]);
     assert_eq!(PlanView::default().index_at(1.0), 0);
+}
+
+/// Issue 18, item 7: the margins name the joints as the robot does (shortened apart, as the
+/// legend and the waypoint header do), and a ratio of 0 (an axis that does not move) binds
+/// nothing.
+#[test]
+fn margins_use_the_robots_joint_names_and_a_zero_ratio_binds_nothing() {
+    use trajgen::check::{AxisReport, Peak};
+    use trajtui::app::worker::Margin;
+    let (job, robot) = load("robots/jobs/ur5-joint-ptp.toml");
+    let p = match plan(&job, &robot, &PlanOptions::default()) {
+        Ok(p) => p,
+        Err(e) => panic!("{e}"),
+    };
+    let view = PlanView::from_plan(&p, &job, &robot, 400);
+    let names: Vec<&str> = view.margins.iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(
+        &names[..6],
+        [
+            "sho_pan", "sh_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"
+        ]
+    );
+    assert_eq!(view.joint_names, names[..6]);
+    let peak = |ratio: f64| Peak {
+        column: "qd1".into(),
+        index: 0,
+        time: 0.0,
+        value: 0.0,
+        limit: 1.0,
+        ratio,
+    };
+    let still = AxisReport {
+        name: "q1".into(),
+        velocity: Some(peak(0.0)),
+        acceleration: Some(peak(0.0)),
+        jerk: None,
+    };
+    let m = Margin::from_axis(&still, 1e-6);
+    assert_eq!(m.binding, None, "{m:?}");
+    assert_eq!(m.worst_time, None);
+    let moving = AxisReport {
+        acceleration: Some(peak(0.5)),
+        ..still
+    };
+    assert_eq!(Margin::from_axis(&moving, 1e-6).binding, Some(1));
 }

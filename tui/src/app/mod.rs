@@ -1,6 +1,7 @@
 //! The interactive session: state ([`session`], [`state`] for the jog view), updates from key
 //! events ([`input`], [`update`]), and the view ([`screen`], [`view`], [`plot`]), driven by
-//! terminal events; plans run on a [`worker`] thread.
+//! terminal events; plans run on a [`worker`] thread; [`names`] shortens joint names for
+//! columns.
 //!
 //! `trajtui ROBOT_OR_JOB` opens a job file, a robot file's `default_job`, or a small job
 //! generated for the robot. When standard output is not a terminal (CI, pipes) the session
@@ -10,6 +11,7 @@
 pub mod document;
 pub mod history;
 pub mod input;
+pub mod names;
 pub mod plot;
 pub mod screen;
 pub mod session;

@@ -34,6 +34,23 @@ pub const PALETTE: [Color; 6] = [
     Color::Red,
 ];
 
+/// Under `NO_COLOR`, the series are told apart by their marks instead: in joint order (repeated
+/// beyond six joints), each with the glyph the legend shows before the joint's name.
+pub const MONOCHROME: [(Marker, &str); 6] = [
+    (Marker::Braille, "⠒"),
+    (Marker::Dot, "•"),
+    (Marker::Bar, "▄"),
+    (Marker::Block, "█"),
+    (Marker::HalfBlock, "▀"),
+    (Marker::Quadrant, "▚"),
+];
+
+/// Whether the terminal is asked for no colours (`NO_COLOR` set and not empty, see
+/// no-color.org): the series get [`MONOCHROME`] marks.
+pub fn no_color() -> bool {
+    std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty())
+}
+
 /// Colour of a violated limit (always shown with [`VIOLATION`] too).
 const ALARM: Color = Color::Red;
 
@@ -188,12 +205,15 @@ type Curve<'a> = (String, Color, &'a [(f64, f64)]);
 /// default colour, once); the y range covers the series and the ± limits (for positions the
 /// series only: a range limit far away would flatten the motion). [`Quantity::PathSpeed`]
 /// plots over `s` instead of time, the cursor at the motion's `s` at that time; a view without
-/// such curves (not a `pcm` plan) gives an empty chart saying so.
+/// such curves (not a `pcm` plan) gives an empty chart saying so. `monochrome` (under
+/// `NO_COLOR`, [`no_color`]): each series is drawn with its [`MONOCHROME`] mark, named in the
+/// legend with it.
 pub fn profile_chart<'a>(
     view: &'a PlanView,
     quantity: Quantity,
     cursor: Option<f64>,
     limit_lines: &'a mut Vec<Vec<(f64, f64)>>,
+    monochrome: bool,
 ) -> Chart<'a> {
     limit_lines.clear();
     let mut title = quantity.title().to_string();
@@ -326,10 +346,17 @@ pub fn profile_chart<'a>(
     let lines: &'a Vec<Vec<(f64, f64)>> = limit_lines;
     let mut datasets: Vec<Dataset<'a>> = curves
         .into_iter()
-        .map(|(name, color, data)| {
+        .enumerate()
+        .map(|(i, (name, color, data))| {
+            let (marker, name) = if monochrome {
+                let (marker, glyph) = MONOCHROME[i % MONOCHROME.len()];
+                (marker, format!("{glyph} {name}"))
+            } else {
+                (Marker::Braille, name)
+            };
             Dataset::default()
                 .name(name)
-                .marker(Marker::Braille)
+                .marker(marker)
                 .graph_type(GraphType::Line)
                 .style(Style::default().fg(color))
                 .data(data)
@@ -348,8 +375,9 @@ pub fn profile_chart<'a>(
     }));
     Chart::new(datasets)
         .block(Block::bordered().title(title))
-        // The legend names the joints' colours; hidden where it would cover much of the plot.
-        .hidden_legend_constraints((Constraint::Ratio(1, 3), Constraint::Ratio(1, 2)))
+        // The legend names the joints' colours (a 6-axis arm's six rows too); hidden only where
+        // it would cover most of the plot.
+        .hidden_legend_constraints((Constraint::Ratio(1, 3), Constraint::Ratio(2, 3)))
         .x_axis(
             Axis::default()
                 .title(x_title)
@@ -404,7 +432,7 @@ fn equal_bounds(
 /// The tool path of `view` in the plane x–y (`top`) or x–z, to be rendered into `area` (its
 /// size sets the equal scaling; the block's borders are taken into account): the path as a
 /// line, the waypoints as small squares, each blend sphere as its circle in the plane, and the
-/// tool at the `cursor` time as `●`.
+/// tool at the `cursor` time as `●`; the span of each axis in m under the view.
 pub fn path_canvas(
     view: &PlanView,
     top: bool,
@@ -423,9 +451,19 @@ pub fn path_canvas(
             (x, y, view.blends.get(i).copied().unwrap_or(0.0).max(0.0))
         })
         .collect();
-    let block = Block::bordered().title(if top { "top x–y m" } else { "side x–z m" });
-    let inner = block.inner(area);
+    let inner = Block::bordered().inner(area);
     let [xb, yb] = equal_bounds(&path, &spheres, inner.width, inner.height);
+    // The axes: what each spans, in m, under the view (the scales are equal).
+    let vertical = if top { "y" } else { "z" };
+    let block = Block::bordered()
+        .title(if top { "top x–y m" } else { "side x–z m" })
+        .title_bottom(format!(
+            "x {} … {} m, {vertical} {} … {} m",
+            label(xb[0]),
+            label(xb[1]),
+            label(yb[0]),
+            label(yb[1])
+        ));
     // One Braille dot in world units, for the waypoint squares.
     let dot = (xb[1] - xb[0]) / (2.0 * f64::from(inner.width.max(1)));
     let tool = cursor
@@ -734,6 +772,7 @@ pub fn render_dashboard(
     area: Rect,
     buf: &mut Buffer,
 ) {
+    let monochrome = no_color();
     let rows = u16::try_from(view.margins.len().max(1) + 3).unwrap_or(u16::MAX);
     let [main, table, status] = Layout::vertical([
         Constraint::Fill(1),
@@ -765,7 +804,7 @@ pub fn render_dashboard(
         .zip([c0, c1, c2, c3])
         .zip(scratch.iter_mut())
     {
-        profile_chart(view, *q, cursor, lines).render(a, buf);
+        profile_chart(view, *q, cursor, lines, monochrome).render(a, buf);
     }
     path_canvas(view, true, cursor, path).render(path, buf);
 }
@@ -838,7 +877,7 @@ mod tests {
         for q in Quantity::ALL {
             for c in [None, cursor, Some(-1.0), Some(f64::NAN), Some(1e9)] {
                 let mut lines = Vec::new();
-                profile_chart(view, q, c, &mut lines).render(area, &mut buf);
+                profile_chart(view, q, c, &mut lines, false).render(area, &mut buf);
             }
         }
         for top in [true, false] {
@@ -1015,7 +1054,7 @@ mod tests {
     fn charts_carry_the_limits_and_the_cursor() {
         let v = view("robots/jobs/scorbot-joint-ptp.toml");
         let mut lines = Vec::new();
-        let _ = profile_chart(&v, Quantity::Velocity, Some(0.5), &mut lines);
+        let _ = profile_chart(&v, Quantity::Velocity, Some(0.5), &mut lines, false);
         // Distinct ± velocity limits, then the cursor.
         let mut limits: Vec<f64> = v.joint_limits.iter().filter_map(|l| l[0]).collect();
         limits.sort_by(f64::total_cmp);
@@ -1032,10 +1071,10 @@ mod tests {
             assert!(limits.iter().any(|l| (l.abs() - y.abs()).abs() < 1e-12));
         }
         // Without a path there are no path speed curves, and the chart says so.
-        let _ = profile_chart(&v, Quantity::PathSpeed, Some(0.5), &mut lines);
+        let _ = profile_chart(&v, Quantity::PathSpeed, Some(0.5), &mut lines, false);
         assert!(lines.is_empty());
         let helix = view("robots/jobs/scorbot-helix.toml");
-        let _ = profile_chart(&helix, Quantity::PathSpeed, Some(1.0), &mut lines);
+        let _ = profile_chart(&helix, Quantity::PathSpeed, Some(1.0), &mut lines, false);
         assert_eq!(lines.len(), 1);
         let s = lines[0][0].0;
         assert!(s > 0.0 && s < 1.0);

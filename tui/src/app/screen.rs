@@ -305,6 +305,20 @@ fn draw_panel(frame: &mut Frame, area: Rect, session: &Session, robot: &RuntimeR
         _ => vec!["".into(), "value".into()],
     };
     let columns = header.len().max(1);
+    // The waypoint table's columns in sight: "#" and, from the first one scrolled to, as many
+    // as fit with the selected one among them (the table scrolls sideways with its
+    // selection, as it does down).
+    let shown: Vec<usize> = match session.panel {
+        Panel::Waypoints => {
+            let widths: Vec<u16> = header
+                .iter()
+                .enumerate()
+                .map(|(i, h)| column_width(i, h))
+                .collect();
+            visible_columns(&widths, session.col + 1, table.width.saturating_sub(2))
+        }
+        _ => (0..columns).collect(),
+    };
     let body: Vec<Row> = rows
         .iter()
         .enumerate()
@@ -359,25 +373,42 @@ fn draw_panel(frame: &mut Frame, area: Rect, session: &Session, robot: &RuntimeR
                 }
                 cells.push(ratatui::widgets::Cell::from(text).style(style));
             }
-            Row::new(cells)
+            Row::new(
+                cells
+                    .into_iter()
+                    .enumerate()
+                    .filter(|(i, _)| shown.contains(i))
+                    .map(|(_, c)| c),
+            )
         })
         .collect();
+    let mut title = session.panel.title().to_string();
     let widths: Vec<Constraint> = match session.panel {
-        // "#", the target kind (position / cylindrical / joints, shown by its first letters),
-        // the numbers, then blend, transition and events.
-        Panel::Waypoints => header
-            .iter()
-            .enumerate()
-            .map(|(i, h)| match (i, h.as_str()) {
-                (0, _) => Constraint::Length(2),
-                (1, _) => Constraint::Length(4),
-                (_, "transition") => Constraint::Length(7),
-                (_, "events") => Constraint::Fill(1),
-                _ => Constraint::Min(6),
-            })
-            .collect(),
+        Panel::Waypoints => {
+            let last = shown.last().copied().unwrap_or(0);
+            let left_out = shown.get(1).is_some_and(|&first| first > 1);
+            let right_out = last + 1 < columns;
+            if left_out || right_out {
+                title = format!(
+                    "{title} {}columns {}–{} of {}{}",
+                    if left_out { "◂ " } else { "" },
+                    shown.get(1).copied().unwrap_or(1),
+                    last,
+                    columns - 1,
+                    if right_out { " ▸" } else { "" }
+                );
+            }
+            shown
+                .iter()
+                .map(|&i| match header[i].as_str() {
+                    "events" => Constraint::Fill(1),
+                    h => Constraint::Length(column_width(i, h)),
+                })
+                .collect()
+        }
         _ => vec![Constraint::Percentage(55), Constraint::Percentage(45)],
     };
+    let header: Vec<String> = shown.iter().map(|&i| header[i].clone()).collect();
     let header_row = Row::new(header).style(Style::new().add_modifier(Modifier::BOLD));
     // The table scrolls with its selection (a state made for this frame: the view keeps
     // nothing, the selected row is always in sight).
@@ -386,10 +417,46 @@ fn draw_panel(frame: &mut Frame, area: Rect, session: &Session, robot: &RuntimeR
         Table::new(body, widths)
             .header(header_row)
             .column_spacing(1)
-            .block(Block::bordered().title(session.panel.title())),
+            .block(Block::bordered().title(title)),
         table,
         &mut scroll,
     );
+}
+
+/// The width of column `i` of the waypoint table titled `title`: `#` 2, the target kind 4
+/// (shown by its first letters), transition 7, events at least 8 (it takes what is left), the
+/// numbers 7 (a joint's name, shortened to 7, and `-1.5708`).
+fn column_width(i: usize, title: &str) -> u16 {
+    match (i, title) {
+        (0, _) => 2,
+        (1, _) => 4,
+        (_, "transition") => 7,
+        (_, "events") => 8,
+        _ => 7,
+    }
+}
+
+/// The columns of a table with columns `widths` (one cell apart) in sight in `room` cells with
+/// column `selected` among them: column 0 always, then from the first column that lets the
+/// selected one fit, as many as fit.
+fn visible_columns(widths: &[u16], selected: usize, room: u16) -> Vec<usize> {
+    let n = widths.len();
+    let selected = selected.min(n.saturating_sub(1));
+    let cost = |i: usize| widths[i].saturating_add(1);
+    let fixed = widths.first().map_or(0, |_| cost(0));
+    let span = |from: usize, to: usize| (from..=to).map(cost).fold(fixed, u16::saturating_add);
+    let mut first = 1.min(n);
+    while first < selected && span(first, selected) > room {
+        first += 1;
+    }
+    let mut last = selected.max(first);
+    while last + 1 < n && span(first, last + 1) <= room {
+        last += 1;
+    }
+    std::iter::once(0)
+        .chain(first.max(1)..=last.min(n.saturating_sub(1)))
+        .filter(|&i| i < n)
+        .collect()
 }
 
 /// The plot chosen with `1`–`8`.
@@ -423,7 +490,7 @@ fn draw_plot(frame: &mut Frame, area: Rect, session: &Session) {
             };
             let mut lines = Vec::new();
             frame.render_widget(
-                plot::profile_chart(view, quantity, cursor, &mut lines),
+                plot::profile_chart(view, quantity, cursor, &mut lines, session.monochrome),
                 area,
             );
         }

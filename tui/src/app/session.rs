@@ -7,6 +7,8 @@ use trajgen::io::job::PlannerKind;
 use trajgen::plan::Progress;
 
 use super::document::{Cell, Field, JobDocument};
+#[cfg(doc)]
+use super::plot;
 use super::state::State;
 use super::worker::PlanView;
 
@@ -311,6 +313,8 @@ pub struct Session {
     pub replan: bool,
     /// The session should end.
     pub quit: bool,
+    /// Series told apart by marks, not colours (`NO_COLOR`, [`plot::no_color`]).
+    pub monochrome: bool,
     /// A fixed compute time for the status line (tests), instead of the plan's.
     pub clock_ms: Option<f64>,
     /// The last checked view while `view` is the preview of a newer plan (shown again if
@@ -353,6 +357,7 @@ impl Session {
             jog,
             replan: true,
             quit: false,
+            monochrome: super::plot::no_color(),
             clock_ms: None,
             checked: None,
         }

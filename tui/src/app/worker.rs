@@ -462,7 +462,8 @@ pub struct Margin {
     pub name: String,
     /// Peak |value| / limit of velocity, acceleration and jerk (`None`: not limited).
     pub ratio: [Option<f64>; 3],
-    /// The binding order (0 velocity, 1 acceleration, 2 jerk): the largest ratio.
+    /// The binding order (0 velocity, 1 acceleration, 2 jerk): the largest ratio, when it is
+    /// above 0 (an axis that does not move binds nothing).
     pub binding: Option<usize>,
     /// Time of the binding order's worst sample, s.
     pub worst_time: Option<f64>,
@@ -481,6 +482,7 @@ impl Margin {
         let ratio = peaks.map(|p| p.map(|p| p.ratio));
         let binding = (0..3)
             .filter_map(|k| ratio[k].filter(|r| !r.is_nan()).map(|r| (k, r)))
+            .filter(|(_, r)| *r > 0.0)
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(k, _)| k);
         Margin {
@@ -535,7 +537,8 @@ pub struct PlanView {
     pub verdict: String,
     /// The planner's notes, and any problem sampling the plots.
     pub notes: Vec<String>,
-    /// Joint names, in chain order.
+    /// Joint names, in chain order, shortened for columns and legends
+    /// ([`fields::joint_names`](super::document::fields::joint_names)).
     pub joint_names: Vec<String>,
     /// Joint units: `"rad"` (revolute) or `"m"` (prismatic).
     pub joint_units: Vec<&'static str>,
@@ -687,11 +690,20 @@ impl PlanView {
             .filter(|c| c.norm)
             .and_then(|c| c.velocity.as_ref()?.first().copied());
         let tolerance = CheckOptions::default().ratio_tolerance;
+        let joint_names = super::document::fields::joint_names(robot);
         let margins = parts.report.map_or_else(Vec::new, |report| {
+            // The joints by the robot's names (the checker says q1, q2, ...).
             report
                 .joints
                 .iter()
-                .map(|a| Margin::from_axis(a, tolerance))
+                .enumerate()
+                .map(|(j, a)| {
+                    let mut m = Margin::from_axis(a, tolerance);
+                    if let Some(name) = joint_names.get(j) {
+                        m.name.clone_from(name);
+                    }
+                    m
+                })
                 .chain(
                     report
                         .axes
@@ -733,7 +745,7 @@ impl PlanView {
                 None => "not checked yet".to_string(),
             },
             notes: parts.notes,
-            joint_names: (0..n).map(|j| robot.joint_name(j).to_string()).collect(),
+            joint_names,
             joint_units: robot
                 .description()
                 .joints
@@ -781,7 +793,7 @@ impl PlanView {
     }
 
     /// The state at the series sample nearest to `t`, as lines for a panel: the time, one line
-    /// per joint (q, q̇, q̈, q⃛), the tool point and its speed.
+    /// per joint (q, q̇, q̈, q⃛; the units under the titles), the tool point and its speed.
     pub fn state_text(&self, t: f64) -> Vec<String> {
         if self.series.is_empty() {
             return vec!["no samples".to_string()];
@@ -789,19 +801,33 @@ impl PlanView {
         let k = self.index_at(t);
         let s = &self.series;
         let at = |v: &Vec<Vec<(f64, f64)>>, j: usize| v.get(j).and_then(|d| d.get(k)).map(|p| p.1);
+        // Each column's unit under its title (rad, rad/s, rad/s², rad/s³; `rad|m` for a mix of
+        // revolute and prismatic joints).
+        let unit = match self.joint_units.first() {
+            Some(u) if self.joint_units.iter().all(|v| v == u) => *u,
+            Some(_) => "rad|m",
+            None => "",
+        };
         let mut lines = vec![
             format!("t {:.4} s of {:.4} s", s.t[k], self.duration),
             format!(
-                "{:<8}{:>10}{:>11}{:>11}{:>11}",
+                "{:<8}{:>9}{:>10}{:>10}{:>10}",
                 "joint", "q", "q'", "q''", "q'''"
+            ),
+            format!(
+                "{:<8}{:>9}{:>10}{:>10}{:>10}",
+                "",
+                unit,
+                format!("{unit}/s"),
+                format!("{unit}/s²"),
+                format!("{unit}/s³")
             ),
         ];
         let number = |v: Option<f64>| v.map_or_else(|| "—".to_string(), |v| format!("{v:.4}"));
         for (j, name) in self.joint_names.iter().enumerate() {
-            let unit = self.joint_units.get(j).copied().unwrap_or("");
             lines.push(format!(
-                "{:<8}{:>10}{:>11}{:>11}{:>11} {unit}",
-                truncated(name, 7),
+                "{:<8}{:>9}{:>10}{:>10}{:>10}",
+                name,
                 number(at(&s.q, j)),
                 number(at(&s.qd, j)),
                 number(at(&s.qdd, j)),
@@ -816,11 +842,6 @@ impl PlanView {
         }
         lines
     }
-}
-
-/// At most `width` characters of `name`.
-fn truncated(name: &str, width: usize) -> String {
-    name.chars().take(width).collect()
 }
 
 /// The series of (already decimated) samples, with the tool speed from the Jacobian.

@@ -28,10 +28,16 @@ pub const MISSING_UNCHECKED: &str =
 
 /// A number as the session shows it: its shortest form that reads back as the same number
 /// (`0.25`, `2000`, `-1.5707963267948966`), so an edit that keeps the shown text changes
-/// nothing; `-0` as `0`.
+/// nothing; `-0` as `0`; from 10⁷ up and below 10⁻⁴ with an exponent (`1e20`, `2.5e-6`), so a
+/// narrow cell does not show `1e20` as its first digits `1000000`.
 pub fn number(v: f64) -> String {
     let v = if v == 0.0 { 0.0 } else { v };
-    format!("{v}")
+    let a = v.abs();
+    if a >= 1e7 || (a > 0.0 && a < 1e-4) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// Numbers as `a, b, c`.
@@ -186,6 +192,14 @@ pub fn parse_numbers(text: &str, key: &str) -> Result<Vec<f64>, String> {
         .collect()
 }
 
+/// The robot's joint names as columns and labels show them: at most
+/// [`JOINT_NAME_WIDTH`](crate::app::names::JOINT_NAME_WIDTH) characters, told apart
+/// ([`crate::app::names::short`]).
+pub fn joint_names(robot: &RuntimeRobot) -> Vec<String> {
+    let names: Vec<&str> = (0..robot.dof()).map(|j| robot.joint_name(j)).collect();
+    crate::app::names::short(&names, crate::app::names::JOINT_NAME_WIDTH)
+}
+
 fn field(cell: Cell, label: impl Into<String>, value: impl Into<String>) -> Field {
     Field {
         cell,
@@ -249,9 +263,7 @@ impl JobDocument {
     /// The coordinate column titles (see [`JobDocument::waypoint_header`]).
     fn coordinate_names(&self, robot: &RuntimeRobot) -> Vec<String> {
         if self.job.space == Space::Joint {
-            return (0..robot.dof())
-                .map(|j| robot.joint_name(j).to_string())
-                .collect();
+            return joint_names(robot);
         }
         let cylindrical = self
             .job
@@ -489,6 +501,7 @@ impl JobDocument {
             (None, None) => format!("{DEFAULT}false"),
         };
         fields.push(field(Cell::Norm, "cartesian norm", norm));
+        let joints = joint_names(robot);
         for (order, name) in LIMIT_ORDERS.iter().enumerate() {
             let over = match order {
                 0 => &self.job.joint.velocity,
@@ -505,7 +518,7 @@ impl JobDocument {
                     [one] => Some(*one),
                     many => many.get(joint).copied(),
                 });
-                let label = format!("joint {name} {}", robot.joint_name(joint));
+                let label = format!("joint {name} {}", joints[joint]);
                 let cell = Cell::JointLimit { order, joint };
                 fields.push(match (given, own) {
                     (Some(v), _) => field(cell, label, number(v)),
@@ -680,6 +693,9 @@ mod tests {
             1e-3,
             1e-12,
             -0.0,
+            1e20,
+            -3.25e9,
+            2.5e-6,
         ] {
             assert_eq!(
                 number(v).parse::<f64>().ok(),
@@ -688,5 +704,9 @@ mod tests {
         }
         assert_eq!(number(2000.0), "2000");
         assert_eq!(number(-0.0), "0");
+        // Large and small numbers with their exponent: a blend of 1e20 is not `1000000…`.
+        assert_eq!(number(1e20), "1e20");
+        assert_eq!(number(2.5e-6), "2.5e-6");
+        assert_eq!(number(1234567.0), "1234567");
     }
 }
