@@ -285,7 +285,7 @@ fn tab_moves_between_panels_and_the_help_overlay_opens_and_closes() {
     press(&mut s, &robot, &[KeyCode::BackTab, KeyCode::BackTab]);
     assert_eq!(s.panel, Panel::Planner);
     press(&mut s, &robot, &[KeyCode::Char('?')]);
-    assert_eq!(s.overlay, Overlay::Help);
+    assert_eq!(s.overlay, Overlay::Help { scroll: 0 });
     snapshot!("help_overlay", render(&s, &robot, 100, 30), dir);
     press(&mut s, &robot, &[KeyCode::Esc]);
     assert_eq!(s.overlay, Overlay::None);
@@ -863,4 +863,114 @@ fn the_ur5_joints_are_named_apart_and_told_apart_without_colour() {
             .any(|l| l.contains("└x -0.525 … -0.119 m, z 0.299 … 0.552 m─")),
         "{side}"
     );
+}
+
+/// The tool point at joints `q`.
+fn tool_at(robot: &RuntimeRobot, q: &[f64]) -> [f64; 3] {
+    Evaluation::new(robot, q, 0).position
+}
+
+/// Issue 18, item 9: the jog view opens at the pose of the motion at the time cursor; a joint
+/// jog and a tool jog along x (inverse kinematics: the tool moves by the step along x alone)
+/// move it; `Enter` inserts the pose as a waypoint after the selected one; the keys are in `?`.
+#[test]
+fn the_jog_view_teaches_a_waypoint_from_the_time_cursors_pose() {
+    use trajgen::io::job::Target;
+    let dir = scorbot_copy("teach");
+    let (mut s, robot) = session(&dir);
+    let Some(view) = s.view.clone() else {
+        panic!("no plan");
+    };
+    // The cursor half-way: the jog opens at the motion's pose there.
+    press(&mut s, &robot, &[KeyCode::Char('>'); 5]);
+    let k = view.index_at(s.cursor);
+    let expected: Vec<f64> = view.series.q.iter().map(|q| q[k].1).collect();
+    press(&mut s, &robot, &[KeyCode::Char('v')]);
+    assert_eq!(s.jog.q, expected);
+    // A tool jog along x: the tool moves 0.05 m along -x (outwards), y and z stay.
+    let before = tool_at(&robot, &s.jog.q);
+    press(&mut s, &robot, &[KeyCode::Char('c'), KeyCode::Left]);
+    assert!(s.jog.cartesian);
+    let after = tool_at(&robot, &s.jog.q);
+    assert!(
+        (after[0] - before[0] + 0.05).abs() < 1e-6
+            && (after[1] - before[1]).abs() < 1e-6
+            && (after[2] - before[2]).abs() < 1e-6,
+        "{before:?} → {after:?}: {:?}",
+        s.jog.notice
+    );
+    // ↓ selects y; ← moves the tool back along y.
+    press(&mut s, &robot, &[KeyCode::Down, KeyCode::Left]);
+    let y = tool_at(&robot, &s.jog.q);
+    assert!((y[1] - after[1] + 0.05).abs() < 1e-6, "{y:?}");
+    // A joint jog: back to joints, q1 up by the step.
+    press(&mut s, &robot, &[KeyCode::Char('c')]);
+    let q1 = s.jog.q[0];
+    press(
+        &mut s,
+        &robot,
+        &[KeyCode::Up, KeyCode::Up, KeyCode::Up, KeyCode::Right],
+    );
+    assert!((s.jog.q[0] - q1 - 0.05).abs() < 1e-12, "{:?}", s.jog);
+    // Enter: the pose after the selected waypoint (0), as its tool point.
+    let count = s.document.job().waypoints.len();
+    let tool = tool_at(&robot, &s.jog.q);
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    let job = s.document.job();
+    assert_eq!(job.waypoints.len(), count + 1, "{:?}", s.jog.notice);
+    match &job.waypoints[1].target {
+        Target::Position(p) => {
+            for i in 0..3 {
+                assert!((p[i] - tool[i]).abs() < 1e-9, "{p:?} vs {tool:?}");
+            }
+        }
+        t => panic!("{t:?}"),
+    }
+    assert!(s.replan && s.row == 1);
+    // Its keys are in the help.
+    press(&mut s, &robot, &[KeyCode::Char('?')]);
+    let help = render(&s, &robot, 100, 40);
+    assert!(
+        help.contains("jog Enter") && help.contains("insert the pose as a waypoint"),
+        "{help}"
+    );
+}
+
+/// Issue 18, item 9: a pose robot's tool jog keeps its orientation, and a joint-space job
+/// takes the jogged joints as they are.
+#[test]
+fn a_ur5_tool_jog_keeps_the_orientation_and_a_joint_job_takes_the_joints() {
+    use trajgen::io::job::Target;
+    let (mut s, robot) = open_bundled("jobs/ur5-joint-ptp.toml");
+    deliver(&mut s, &robot);
+    press(&mut s, &robot, &[KeyCode::Char('v')]);
+    let start = Evaluation::new(&robot, &s.jog.q, 0);
+    press(
+        &mut s,
+        &robot,
+        &[KeyCode::Char('c'), KeyCode::Down, KeyCode::Down],
+    );
+    press(&mut s, &robot, &[KeyCode::Char('[')]);
+    press(&mut s, &robot, &[KeyCode::Right]);
+    let moved = Evaluation::new(&robot, &s.jog.q, 0);
+    assert!(
+        (moved.position[2] - start.position[2] - 0.01).abs() < 1e-6,
+        "{:?}",
+        s.jog.notice
+    );
+    for i in 0..3 {
+        for j in 0..3 {
+            assert!((moved.rotation[i][j] - start.rotation[i][j]).abs() < 1e-6);
+        }
+    }
+    let q = s.jog.q.clone();
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    match &s.document.job().waypoints[1].target {
+        Target::Joints(got) => {
+            for (a, b) in got.iter().zip(&q) {
+                assert!((a - b).abs() < 1e-11);
+            }
+        }
+        t => panic!("{t:?}"),
+    }
 }

@@ -851,6 +851,41 @@ impl JobDocument {
         Ok(index)
     }
 
+    /// Insert the pose at joints `q` as a waypoint after waypoint `after` (first when `None`):
+    /// the joints in a joint-space job, the tool point (and roll, pitch, yaw for a pose robot)
+    /// in a Cartesian one, written to twelve decimals; returns its index.
+    ///
+    /// # Errors
+    /// No waypoint `after`, or the job refusing the waypoint (the job reader's message).
+    pub fn insert_pose(
+        &mut self,
+        after: Option<usize>,
+        q: &[f64],
+        robot: &RuntimeRobot,
+    ) -> Result<usize, String> {
+        let count = self.job.waypoints.len();
+        if let Some(i) = after
+            && i >= count
+        {
+            return Err(format!(
+                "waypoints[{i}]: no such waypoint (the job has {count})"
+            ));
+        }
+        let index = after.map_or(0, |i| i + 1);
+        let table = match self.job.space {
+            Space::Joint => {
+                let q: Vec<f64> = q.iter().map(|&v| convert::tidy(v)).collect();
+                waypoint_table(&Target::Joints(q), None, None)
+            }
+            Space::Cartesian => {
+                let (p, rpy) = convert::tool_point(robot, q);
+                waypoint_table(&Target::Position(tidy3(p)), rpy.map(tidy3), None)
+            }
+        };
+        self.apply(robot, |doc, _| edit::insert_waypoint(doc, index, table))?;
+        Ok(index)
+    }
+
     /// Delete waypoint `i` (refused when the planner needs more, with the job reader's
     /// message).
     pub fn delete_waypoint(&mut self, i: usize, robot: &RuntimeRobot) -> Result<(), String> {

@@ -26,10 +26,11 @@
 //! | `q`, `Ctrl-C` | quit (asks first when there are unsaved changes) |
 
 use crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
-use trajgen::RuntimeRobot;
+use trajgen::{Kinematics as _, RuntimeRobot};
 
 use super::document::{JobDocument, fields};
 use super::session::{Edit, Overlay, Panel, Plot, Screen, Session};
+use super::teach;
 use super::update as jog;
 
 /// Apply a terminal event (key presses only; other events change nothing).
@@ -49,34 +50,30 @@ fn ctrl(key: &KeyEvent, c: char) -> bool {
 pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
     // Overlays first: they take every key.
     match session.overlay.clone() {
-        Overlay::Help => {
+        Overlay::Help { scroll } => {
             if matches!(
                 key.code,
                 KeyCode::Esc | KeyCode::Char('?') | KeyCode::Char('q')
             ) || ctrl(&key, 'c')
             {
                 session.overlay = Overlay::None;
+            } else {
+                let scroll = scrolled(scroll, key.code);
+                session.overlay = Overlay::Help { scroll };
             }
             return;
         }
         Overlay::Notes { scroll } => {
-            let scroll = match key.code {
-                KeyCode::Esc | KeyCode::Char('n') | KeyCode::Char('q') => {
-                    session.overlay = Overlay::None;
-                    return;
-                }
-                _ if ctrl(&key, 'c') => {
-                    session.overlay = Overlay::None;
-                    return;
-                }
-                KeyCode::Down | KeyCode::Char('j') => scroll.saturating_add(1),
-                KeyCode::Up | KeyCode::Char('k') => scroll.saturating_sub(1),
-                KeyCode::PageDown => scroll.saturating_add(10),
-                KeyCode::PageUp => scroll.saturating_sub(10),
-                KeyCode::Home => 0,
-                _ => scroll,
-            };
-            session.overlay = Overlay::Notes { scroll };
+            if matches!(
+                key.code,
+                KeyCode::Esc | KeyCode::Char('n') | KeyCode::Char('q')
+            ) || ctrl(&key, 'c')
+            {
+                session.overlay = Overlay::None;
+            } else {
+                let scroll = scrolled(scroll, key.code);
+                session.overlay = Overlay::Notes { scroll };
+            }
             return;
         }
         Overlay::ConfirmQuit => {
@@ -143,23 +140,15 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
         return;
     }
     match key.code {
-        KeyCode::Char('?') => session.overlay = Overlay::Help,
+        KeyCode::Char('?') => session.overlay = Overlay::Help { scroll: 0 },
         KeyCode::Char('n') if session.screen == Screen::Plan => {
             session.overlay = Overlay::Notes { scroll: 0 };
         }
-        KeyCode::Char('v') => {
-            session.screen = match session.screen {
-                Screen::Plan => Screen::Jog,
-                Screen::Jog => Screen::Plan,
-            }
-        }
-        _ if session.screen == Screen::Jog => {
-            if let Some(action) = jog::action_for_key(&key)
-                && action != jog::Action::Quit
-            {
-                session.jog = jog::update(session.jog.clone(), action);
-            }
-        }
+        KeyCode::Char('v') => match session.screen {
+            Screen::Plan => open_jog(session, robot),
+            Screen::Jog => session.screen = Screen::Plan,
+        },
+        _ if session.screen == Screen::Jog => jog_key(session, key, robot),
         KeyCode::Tab | KeyCode::BackTab => {
             let panels = session.panels();
             let at = panels.iter().position(|p| *p == session.panel).unwrap_or(0);
@@ -218,10 +207,23 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
     clamp_selection(session, robot);
 }
 
-/// Keep the selection on a row and column that exist.
 /// Rows `PgUp` and `PgDn` move the selection by.
 const PAGE: usize = 10;
 
+/// An overlay's scroll after `code`: ↓ `j` one line down, ↑ `k` one up, `PgDn` `PgUp` ten,
+/// `Home` to the top (the view stops at the last line).
+fn scrolled(scroll: u16, code: KeyCode) -> u16 {
+    match code {
+        KeyCode::Down | KeyCode::Char('j') => scroll.saturating_add(1),
+        KeyCode::Up | KeyCode::Char('k') => scroll.saturating_sub(1),
+        KeyCode::PageDown => scroll.saturating_add(10),
+        KeyCode::PageUp => scroll.saturating_sub(10),
+        KeyCode::Home => 0,
+        _ => scroll,
+    }
+}
+
+/// Keep the selection on a row and column that exist.
 fn clamp_selection(session: &mut Session, robot: &RuntimeRobot) {
     if !session.panels().contains(&session.panel) {
         session.panel = Panel::Waypoints;
@@ -230,6 +232,93 @@ fn clamp_selection(session: &mut Session, robot: &RuntimeRobot) {
     session.row = session.row.min(rows.len().saturating_sub(1));
     let cols = rows.get(session.row).map_or(0, Vec::len);
     session.col = session.col.min(cols.saturating_sub(1));
+}
+
+/// Open the jog view at the pose of the motion at the time cursor (the start pose without a
+/// plan on screen).
+fn open_jog(session: &mut Session, robot: &RuntimeRobot) {
+    let shown = session
+        .view
+        .as_ref()
+        .and_then(|v| teach::pose_at(v, session.cursor, robot.dof()));
+    if let Some(q) = shown {
+        session.jog.q = q;
+        session.jog.notice = Some(format!(
+            "the pose at t = {:.4} s (r: the start pose)",
+            session.cursor
+        ));
+    }
+    session.screen = Screen::Jog;
+}
+
+/// A key in the jog view: `c` switches between a joint and a tool jog, `Enter` inserts the
+/// pose as a waypoint after the selected one; in a tool jog ↑ ↓ choose the axis and ← →
+/// move the tool along it (inverse kinematics, [`teach::jog_tool`]); the rest as in
+/// [`jog::update`].
+fn jog_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
+    let jog = &mut session.jog;
+    match key.code {
+        KeyCode::Char('c') => {
+            jog.cartesian = !jog.cartesian;
+            jog.notice = None;
+            return;
+        }
+        KeyCode::Enter => {
+            insert_pose(session, robot);
+            return;
+        }
+        _ => {}
+    }
+    let action = jog::action_for_key(&key);
+    match action {
+        Some(jog::Action::Quit) | None => {}
+        Some(jog::Action::SelectPrevious | jog::Action::SelectNext) if jog.cartesian => {
+            let n = teach::TOOL_AXES.len();
+            jog.axis = if action == Some(jog::Action::SelectNext) {
+                (jog.axis + 1) % n
+            } else {
+                (jog.axis + n - 1) % n
+            };
+        }
+        Some(a @ (jog::Action::Increase | jog::Action::Decrease)) if jog.cartesian => {
+            let step = if a == jog::Action::Increase {
+                jog.step_size()
+            } else {
+                -jog.step_size()
+            };
+            match teach::jog_tool(robot, &jog.q, jog.axis, step) {
+                Ok(q) => {
+                    jog.q = q;
+                    jog.notice = None;
+                }
+                Err(e) => jog.notice = Some(e),
+            }
+        }
+        Some(a) => *jog = jog::update(jog.clone(), a),
+    }
+}
+
+/// Insert the jogged pose as a waypoint after the selected waypoint (after the last one when
+/// the waypoint panel is not focused), and select it.
+fn insert_pose(session: &mut Session, robot: &RuntimeRobot) {
+    let count = session.document.job().waypoints.len();
+    let after = if session.panel == Panel::Waypoints {
+        session.row.min(count.saturating_sub(1))
+    } else {
+        count.saturating_sub(1)
+    };
+    let after = (count > 0).then_some(after);
+    let q = session.jog.q.clone();
+    match session.document.insert_pose(after, &q, robot) {
+        Ok(i) => {
+            session.panel = Panel::Waypoints;
+            session.row = i;
+            session.replan = true;
+            session.message = None;
+            session.jog.notice = Some(format!("inserted as waypoints[{i}] (v: back to the job)"));
+        }
+        Err(e) => session.jog.notice = Some(format!("refused: {e}")),
+    }
 }
 
 fn request_quit(session: &mut Session) {

@@ -18,6 +18,7 @@ pub mod session;
 pub mod state;
 pub mod summary;
 pub mod target;
+pub mod teach;
 pub mod update;
 pub mod view;
 pub mod worker;

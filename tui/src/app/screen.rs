@@ -15,7 +15,7 @@ use super::session::{Edit, Overlay, Panel, Plot, Screen, Session};
 use crate::eval::Evaluation;
 
 /// The key help, one `(keys, what)` per line.
-pub const KEYS: [(&str, &str); 21] = [
+pub const KEYS: [(&str, &str); 25] = [
     ("Tab / Shift-Tab", "next / previous panel"),
     ("arrows, h j k l", "move the selection"),
     (
@@ -44,7 +44,20 @@ pub const KEYS: [(&str, &str); 21] = [
     ("5 6", "plot the tool speed, ṡ(s) (pcm)"),
     ("7 8", "the tool path from above, from the side"),
     (", .  < >", "move the time cursor (small, big steps)"),
-    ("v", "joint jog view and back"),
+    ("v", "jog view (at the time cursor's pose) and back"),
+    (
+        "jog ↑ ↓ ← →",
+        "select a joint or tool axis, move it by the step",
+    ),
+    (
+        "jog [ ]  r",
+        "smaller / larger step, back to the start pose",
+    ),
+    ("jog c", "jog the joints, or the tool along x y z (IK)"),
+    (
+        "jog Enter",
+        "insert the pose as a waypoint after the selected one",
+    ),
     (
         "n",
         "every note of the plan and its full error (↑ ↓ scroll)",
@@ -53,7 +66,7 @@ pub const KEYS: [(&str, &str); 21] = [
     ("q  Ctrl-C", "quit (asks first with unsaved changes)"),
     (
         "",
-        "re-planned after every edit; the status line shows progress",
+        "re-planned after each edit; progress on the status line",
     ),
 ];
 
@@ -64,8 +77,16 @@ pub fn draw(frame: &mut Frame, session: &Session, robot: &RuntimeRobot, evaluati
         let [jog, keys] =
             Layout::vertical([Constraint::Fill(1), Constraint::Length(1)]).areas(area);
         super::view::draw_in(frame, jog, &session.jog, evaluation);
+        let mode = if session.jog.cartesian {
+            "c: jog joints"
+        } else {
+            "c: jog the tool (x y z)"
+        };
         frame.render_widget(
-            Line::from("v: back to the job   ?: keys   q: quit").dim(),
+            Line::from(format!(
+                "v: back to the job   Enter: insert as a waypoint   {mode}   ?: keys   q: quit"
+            ))
+            .dim(),
             keys,
         );
         draw_overlay(frame, session);
@@ -512,7 +533,7 @@ fn draw_overlay(frame: &mut Frame, session: &Session) {
     let area = frame.area();
     match &session.overlay {
         Overlay::None => {}
-        Overlay::Help => {
+        Overlay::Help { scroll } => {
             let lines: Vec<Line> = KEYS
                 .iter()
                 .map(|(k, what)| {
@@ -529,11 +550,19 @@ fn draw_overlay(frame: &mut Frame, session: &Session) {
                 .unwrap_or(u16::MAX)
                 .saturating_add(2);
             let boxed = centred(area, 76, height);
+            // Where the keys do not all fit, they scroll (to the last line, no further).
+            let rows = boxed.height.saturating_sub(2);
+            let hidden = height.saturating_sub(2).saturating_sub(rows);
+            let title = if hidden > 0 {
+                "keys (↑ ↓ scroll, Esc closes)"
+            } else {
+                "keys (Esc closes)"
+            };
             frame.render_widget(Clear, boxed);
             frame.render_widget(
                 Paragraph::new(lines)
-                    .block(Block::bordered().title("keys (Esc closes)"))
-                    .wrap(Wrap { trim: false }),
+                    .block(Block::bordered().title(title))
+                    .scroll(((*scroll).min(hidden), 0)),
                 boxed,
             );
         }

@@ -103,8 +103,11 @@ pub enum Screen {
 pub enum Overlay {
     /// Nothing.
     None,
-    /// The key help (`?`).
-    Help,
+    /// The key help (`?`), scrolled by `scroll` lines (↑ ↓, PgUp PgDn, Home).
+    Help {
+        /// Lines scrolled off the top.
+        scroll: u16,
+    },
     /// Quit with unsaved changes: `y` quits, `s` saves first, `n` / Esc stays.
     ConfirmQuit,
     /// Every note of the plan and its full error (`n`), scrolled by `scroll` lines.

@@ -75,6 +75,11 @@ pub struct State {
     pub selected: usize,
     /// Index into [`STEPS`].
     pub step: usize,
+    /// Whether the jog moves the tool along a base axis (through inverse kinematics) instead
+    /// of one joint.
+    pub cartesian: bool,
+    /// The tool axis a Cartesian jog moves along (0 x, 1 y, 2 z).
+    pub axis: usize,
     /// Whether the key help is expanded.
     pub help: bool,
     /// Whether the session should end.
@@ -100,6 +105,8 @@ impl State {
             q,
             selected: 0,
             step: DEFAULT_STEP,
+            cartesian: false,
+            axis: 0,
             help: false,
             quit: false,
             notice,

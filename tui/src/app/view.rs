@@ -59,7 +59,7 @@ pub fn draw_in(frame: &mut Frame, area: Rect, state: &State, evaluation: &Evalua
         Layout::vertical([Constraint::Length(tool_height), Constraint::Fill(1)]).areas(lower)
     };
     draw_joints(frame, joints, state);
-    draw_tool(frame, tool, evaluation);
+    draw_tool(frame, tool, state, evaluation);
     draw_jacobian(frame, jacobian, evaluation);
     if let Some(message) = &state.notice {
         frame.render_widget(Paragraph::new(message.as_str()).fg(Color::Yellow), notice);
@@ -125,17 +125,27 @@ fn draw_joints(frame: &mut Frame, area: Rect, state: &State) {
         .block(Block::bordered().title(title))
         .row_highlight_style(Style::new().reversed())
         .highlight_symbol("▶ ");
-    let mut table_state = TableState::default().with_selected(Some(state.selected));
+    // A Cartesian jog selects a tool axis (in the tool panel), not a joint.
+    let selected = (!state.cartesian).then_some(state.selected);
+    let mut table_state = TableState::default().with_selected(selected);
     frame.render_stateful_widget(table, area, &mut table_state);
 }
 
-fn draw_tool(frame: &mut Frame, area: Rect, e: &Evaluation) {
+fn draw_tool(frame: &mut Frame, area: Rect, state: &State, e: &Evaluation) {
     let labels = ["x", "y", "z", "roll", "pitch", "yaw"];
     let values = e.position.iter().chain(&e.rpy);
     let mut lines: Vec<Line> = labels
         .iter()
         .zip(values)
-        .map(|(l, &v)| Line::from(format!("{l:<6}{}", text::num(v))))
+        .enumerate()
+        .map(|(i, (l, &v))| {
+            let line = Line::from(format!("{l:<6}{}", text::num(v)));
+            if state.cartesian && i == state.axis {
+                line.reversed()
+            } else {
+                line
+            }
+        })
         .collect();
     lines.push(Line::from("m, rad; Rz·Ry·Rx").dim());
     frame.render_widget(
@@ -184,12 +194,17 @@ fn draw_jacobian(frame: &mut Frame, area: Rect, e: &Evaluation) {
 /// The key help at the bottom: short, or every key with `?`.
 fn help_line(state: &State) -> Line<'static> {
     let step = state.step_size();
+    let (what, unit) = if state.cartesian {
+        ("tool axis", " m")
+    } else {
+        ("joint", "")
+    };
     if state.help {
         Line::from(format!(
-            "↑↓ joint · ←→ move by {step} · [ ] step · r reset · ? less · q/Esc quit"
+            "↑↓ {what} · ←→ move by {step}{unit} · [ ] step · r reset · ? less · q/Esc quit"
         ))
     } else {
-        Line::from(format!("step {step} · ? keys · q quit")).dim()
+        Line::from(format!("step {step}{unit} · ? keys · q quit")).dim()
     }
 }
 
