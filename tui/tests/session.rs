@@ -974,3 +974,86 @@ fn a_ur5_tool_jog_keeps_the_orientation_and_a_joint_job_takes_the_joints() {
         t => panic!("{t:?}"),
     }
 }
+
+/// Issue 18, item 10: the points of a spline (`waypoints`) path are added, deleted and moved in
+/// the path panel (`a` `d` `K` `J`), the selection following the point, the job re-planned;
+/// a path keeps at least two points.
+#[test]
+fn a_spline_path_gets_points_added_moved_and_deleted() {
+    use trajgen::io::job::PathGeometry;
+    let dir = std::env::temp_dir().join(format!("trajtui-session-spline-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(std::fs::create_dir_all(dir.join("jobs")).is_ok());
+    assert!(std::fs::copy(robots().join("scorbot.toml"), dir.join("scorbot.toml")).is_ok());
+    let job = "robot = \"../scorbot.toml\"\nplanner = \"pcm\"\nspace = \"cartesian\"\n\n\
+               [limits.cartesian]\nvelocity = 0.37\nacceleration = 0.89\njerk = 4.45\n\n\
+               [path]\nshape = \"waypoints\"\n\
+               points = [[0.25, 0.0, 0.3], [0.2, 0.15, 0.3], [0.1, 0.25, 0.3]]\n";
+    assert!(std::fs::write(dir.join("jobs/spline.toml"), job).is_ok());
+    let robot_file = dir.join("scorbot.toml");
+    let robot = load(&robot_file);
+    let mut s = match open_session(Some(&dir.join("jobs/spline.toml")), &robot_file, &robot) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    };
+    let points = |s: &Session| match s.document.job().path.as_ref().map(|p| &p.geometry) {
+        Some(PathGeometry::Waypoints { points }) => points.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(s.panel, Panel::Path);
+    let first_point = s
+        .fields(Panel::Path, &robot)
+        .iter()
+        .position(|f| f.label == "point 0")
+        .unwrap_or(usize::MAX);
+    assert!(first_point < 10);
+    for _ in 0..first_point {
+        press(&mut s, &robot, &[KeyCode::Down]);
+    }
+    // a: a point half-way to the next, selected.
+    press(&mut s, &robot, &[KeyCode::Char('a')]);
+    assert_eq!(points(&s)[1], [0.225, 0.075, 0.3], "{:?}", s.message);
+    assert_eq!(points(&s).len(), 4);
+    assert!(s.replan);
+    assert_eq!(s.selected(&robot).map(|f| f.label), Some("point 1".into()));
+    // J: moved down one (swapped with the next); K back.
+    press(&mut s, &robot, &[KeyCode::Char('J')]);
+    assert_eq!(points(&s)[2], [0.225, 0.075, 0.3]);
+    assert_eq!(s.selected(&robot).map(|f| f.label), Some("point 2".into()));
+    press(&mut s, &robot, &[KeyCode::Char('K')]);
+    assert_eq!(points(&s)[1], [0.225, 0.075, 0.3]);
+    // After the last point: as far on as the last two are apart.
+    press(&mut s, &robot, &[KeyCode::End]);
+    let last = s.selected(&robot).map(|f| f.label);
+    if last != Some("point 3".into()) {
+        // The path panel has rows after the points (events): go up to the last point.
+        while s.selected(&robot).map(|f| f.label) != Some("point 3".into()) && s.row > 0 {
+            press(&mut s, &robot, &[KeyCode::Up]);
+        }
+    }
+    press(&mut s, &robot, &[KeyCode::Char('a')]);
+    let p = points(&s);
+    assert_eq!(p.len(), 5);
+    assert!(
+        (p[4][0] - 0.0).abs() < 1e-12 && (p[4][1] - 0.35).abs() < 1e-12,
+        "{p:?}"
+    );
+    // d: deleted, down to two points; the third deletion is refused.
+    for _ in 0..3 {
+        press(&mut s, &robot, &[KeyCode::Char('d')]);
+    }
+    assert_eq!(points(&s).len(), 2);
+    press(&mut s, &robot, &[KeyCode::Char('d')]);
+    assert_eq!(points(&s).len(), 2);
+    assert!(
+        s.message
+            .as_ref()
+            .is_some_and(|m| m.error && m.text.contains("path")),
+        "{:?}",
+        s.message
+    );
+    // Undo takes the points back one edit at a time.
+    press(&mut s, &robot, &[KeyCode::Char('u')]);
+    assert_eq!(points(&s).len(), 3);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -206,6 +206,20 @@ pub enum Cell {
     },
 }
 
+/// An edit of one point of a `waypoints` path ([`JobDocument::edit_path_point`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PointEdit {
+    /// A point after it.
+    Add,
+    /// Remove it.
+    Delete,
+    /// Swap it with the point before (`up`) or after it.
+    Move {
+        /// Towards the start of the path.
+        up: bool,
+    },
+}
+
 /// One editable value as the session shows it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Field {
@@ -884,6 +898,91 @@ impl JobDocument {
         };
         self.apply(robot, |doc, _| edit::insert_waypoint(doc, index, table))?;
         Ok(index)
+    }
+
+    /// A point of a `waypoints` path ([`PointEdit`]) on point `i`; returns the index of the
+    /// point the edit leaves selected (the new one, the one moved, or the one after the
+    /// deleted one).
+    ///
+    /// A point added after `i` is half-way to the next one, or after the last one as far
+    /// on as the last two are apart (0.02 m along x after a lone point).
+    ///
+    /// # Errors
+    /// A job without a `waypoints` path, no point `i`, a move off either end, or the job
+    /// refusing the result (a path needs two points; the job reader's message).
+    pub fn edit_path_point(
+        &mut self,
+        edit: PointEdit,
+        i: usize,
+        robot: &RuntimeRobot,
+    ) -> Result<usize, String> {
+        let key = format!("path.points[{i}]");
+        let points = match self.job.path.as_ref().map(|p| &p.geometry) {
+            Some(PathGeometry::Waypoints { points }) => points.clone(),
+            _ => return Err(format!("{key}: the path is not a waypoints path")),
+        };
+        let n = points.len();
+        if i >= n {
+            return Err(format!("{key}: no such point (the path has {n})"));
+        }
+        let (selected, change): (usize, Box<dyn FnOnce(&mut toml_edit::Array)>) = match edit {
+            PointEdit::Add => {
+                let p = points[i];
+                let new = match (points.get(i + 1), i.checked_sub(1).map(|k| points[k])) {
+                    (Some(next), _) => std::array::from_fn(|k| 0.5 * (p[k] + next[k])),
+                    (None, Some(before)) => std::array::from_fn(|k| 2.0 * p[k] - before[k]),
+                    (None, None) => [p[0] + 0.02, p[1], p[2]],
+                };
+                let mut value = floats(&tidy3(new));
+                (
+                    i + 1,
+                    Box::new(move |a| {
+                        // Laid out as the point it follows (one point a line stays so).
+                        if let Some(p) = a.get(i) {
+                            *value.decor_mut() = p.decor().clone();
+                        }
+                        a.insert_formatted(i + 1, value);
+                    }),
+                )
+            }
+            PointEdit::Delete => (
+                i.min(n.saturating_sub(2)),
+                Box::new(move |a| {
+                    a.remove(i);
+                }),
+            ),
+            PointEdit::Move { up } => {
+                let to = if up {
+                    i.checked_sub(1)
+                } else {
+                    Some(i + 1).filter(|&k| k < n)
+                };
+                let Some(to) = to else {
+                    return Err(format!(
+                        "{key}: already the {} point",
+                        if up { "first" } else { "last" }
+                    ));
+                };
+                (
+                    to,
+                    Box::new(move |a| {
+                        let v = a.remove(i);
+                        a.insert_formatted(to, v);
+                    }),
+                )
+            }
+        };
+        self.apply(robot, |doc, _| {
+            let Some(table) = edit::table_mut(doc, "", "path")? else {
+                return Err(format!("{key}: the job has no [path]"));
+            };
+            let Some(array) = table.get_mut("points").and_then(Item::as_array_mut) else {
+                return Err(format!("{key}: path.points is not an array"));
+            };
+            change(array);
+            Ok(())
+        })?;
+        Ok(selected)
     }
 
     /// Delete waypoint `i` (refused when the planner needs more, with the job reader's

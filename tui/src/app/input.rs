@@ -28,7 +28,7 @@
 use crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use trajgen::{Kinematics as _, RuntimeRobot};
 
-use super::document::{JobDocument, fields};
+use super::document::{Cell, JobDocument, PointEdit, fields};
 use super::session::{Edit, Overlay, Panel, Plot, Screen, Session};
 use super::teach;
 use super::update as jog;
@@ -190,6 +190,11 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
             if session.panel == Panel::Waypoints =>
         {
             waypoint_key(session, key.code, robot);
+        }
+        KeyCode::Char('a') | KeyCode::Char('d') | KeyCode::Char('K') | KeyCode::Char('J')
+            if session.panel == Panel::Path =>
+        {
+            path_point_key(session, key.code, robot);
         }
         KeyCode::Char(c @ '1'..='8') => {
             let i = usize::from(c as u8 - b'1');
@@ -464,6 +469,42 @@ fn apply(
             session.say(format!("refused: {e}"), true);
             false
         }
+    }
+}
+
+/// `a` `d` `K` `J` on a point of a `waypoints` path: add a point after it, delete it, move it
+/// up or down; the selection follows the point.
+fn path_point_key(session: &mut Session, code: KeyCode, robot: &RuntimeRobot) {
+    let point = |cell: &Cell| match cell {
+        Cell::PathKey {
+            key,
+            index: Some(i),
+        } if key == "points" => Some(*i),
+        _ => None,
+    };
+    let Some(i) = session.selected(robot).and_then(|f| point(&f.cell)) else {
+        session.say(
+            "a d K J edit the points of a waypoints path (select one: shape = waypoints)",
+            true,
+        );
+        return;
+    };
+    let edit = match code {
+        KeyCode::Char('a') => PointEdit::Add,
+        KeyCode::Char('d') => PointEdit::Delete,
+        KeyCode::Char('K') => PointEdit::Move { up: true },
+        _ => PointEdit::Move { up: false },
+    };
+    match session.document.edit_path_point(edit, i, robot) {
+        Ok(selected) => {
+            let fields = session.fields(Panel::Path, robot);
+            if let Some(row) = fields.iter().position(|f| point(&f.cell) == Some(selected)) {
+                session.row = row;
+            }
+            session.replan = true;
+            session.message = None;
+        }
+        Err(e) => session.say(format!("refused: {e}"), true),
     }
 }
 
