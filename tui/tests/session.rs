@@ -1057,3 +1057,60 @@ fn a_spline_path_gets_points_added_moved_and_deleted() {
     assert_eq!(points(&s).len(), 3);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue 18, item 11: saving over a job file another program changed since it was read asks
+/// first; `n` keeps the file, `y` writes the session's job.
+#[test]
+fn saving_over_a_file_changed_on_disk_asks_first() {
+    let dir = scorbot_copy("conflict");
+    let (mut s, robot) = session(&dir);
+    let file = dir.join("jobs/pick-and-place.toml");
+    edit_blend(&mut s, &robot);
+    typed(&mut s, &robot, "0.03");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    let theirs = format!(
+        "{}\n# written by another program\n",
+        std::fs::read_to_string(&file).unwrap_or_default()
+    );
+    assert!(std::fs::write(&file, &theirs).is_ok());
+    press(&mut s, &robot, &[KeyCode::Char('s')]);
+    assert_eq!(s.overlay, Overlay::ConfirmOverwrite);
+    assert!(render(&s, &robot, 100, 30).contains("changed on disk"));
+    press(&mut s, &robot, &[KeyCode::Char('n')]);
+    assert_eq!(
+        std::fs::read_to_string(&file).ok().as_deref(),
+        Some(theirs.as_str())
+    );
+    assert!(s.document.is_dirty());
+    press(&mut s, &robot, &[KeyCode::Char('s'), KeyCode::Char('y')]);
+    let saved = std::fs::read_to_string(&file).unwrap_or_default();
+    assert!(
+        saved.contains("blend = 0.03") && !saved.contains("another program"),
+        "{saved}"
+    );
+    assert!(!s.document.is_dirty());
+    // Saved: the file is the session's again, s writes without asking.
+    press(&mut s, &robot, &[KeyCode::Char('s')]);
+    assert_eq!(s.overlay, Overlay::None);
+}
+
+/// Issue 18, item 11: a generated job has no file, so its plan's errors name none (not
+/// `unsaved-job.toml:18`).
+#[test]
+fn a_generated_jobs_errors_name_no_file() {
+    use trajgen::io::job::Target;
+    let (s, robot) = open_bundled("ur5.urdf");
+    assert!(s.document.path().is_none());
+    assert_eq!(s.document.job().file, None);
+    let mut far = s.document.job().clone();
+    match far.waypoints.last_mut().map(|w| &mut w.target) {
+        Some(Target::Position(p)) => p[0] = 30.0,
+        Some(Target::Joints(q)) => q[0] = 300.0,
+        other => panic!("{other:?}"),
+    }
+    let error = match plan(&far, &robot, &PlanOptions::default()) {
+        Ok(_) => panic!("30 m away was planned"),
+        Err(e) => e.to_string(),
+    };
+    assert!(!error.contains("unsaved-job"), "{error}");
+}

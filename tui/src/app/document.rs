@@ -591,7 +591,9 @@ impl JobDocument {
                 Job::parse_str(&text, unsaved).and_then(|job| job.validate(robot).map(|()| job));
             let doc = text.parse::<DocumentMut>();
             match (checked, doc) {
-                (Ok(job), Ok(doc)) => {
+                (Ok(mut job), Ok(doc)) => {
+                    // Not a file yet: the plan's errors must not name one.
+                    job.file = None;
                     return Ok(JobDocument {
                         doc,
                         job,
@@ -713,9 +715,23 @@ impl JobDocument {
 
     /// Read `text` as the job and check it against `robot`.
     fn check(&self, text: &str, robot: &RuntimeRobot) -> Result<Job, String> {
-        let job = Job::parse_str(text, &self.parse_path()).map_err(|e| message(&e))?;
+        let mut job = Job::parse_str(text, &self.parse_path()).map_err(|e| message(&e))?;
         job.validate(robot).map_err(|e| message(&e))?;
+        if self.path.is_none() {
+            // Not a file yet: the plan's errors must not name one.
+            job.file = None;
+        }
         Ok(job)
+    }
+
+    /// Whether the job file changed on disk since the session read or last saved it (another
+    /// program wrote it): its text is not the one read. A file that is gone has not changed
+    /// (saving writes it again); a job without a file neither.
+    pub fn changed_on_disk(&self) -> bool {
+        self.path
+            .as_ref()
+            .and_then(|p| std::fs::read(p).ok())
+            .is_some_and(|bytes| bytes != self.saved.as_bytes())
     }
 
     /// Make `text` the document (already known to be a valid job, or checked here).

@@ -94,6 +94,24 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
             }
             return;
         }
+        Overlay::ConfirmOverwrite => {
+            match key.code {
+                KeyCode::Char('y') => {
+                    session.overlay = Overlay::None;
+                    write(session);
+                }
+                KeyCode::Char('n') | KeyCode::Esc => {
+                    session.overlay = Overlay::None;
+                    session.say(
+                        "not saved: the file on disk is kept (the edits stay in the session)",
+                        true,
+                    );
+                }
+                _ if ctrl(&key, 'c') => session.overlay = Overlay::None,
+                _ => {}
+            }
+            return;
+        }
         Overlay::SaveAs { mut buffer } => {
             match key.code {
                 KeyCode::Esc => session.overlay = Overlay::None,
@@ -334,6 +352,8 @@ fn request_quit(session: &mut Session) {
     }
 }
 
+/// `s`: save the job, asking for a name when it has none and before writing over a file that
+/// changed on disk since it was read.
 fn save(session: &mut Session) {
     if session.document.path().is_none() {
         session.overlay = Overlay::SaveAs {
@@ -341,6 +361,15 @@ fn save(session: &mut Session) {
         };
         return;
     }
+    if session.document.changed_on_disk() {
+        session.overlay = Overlay::ConfirmOverwrite;
+        return;
+    }
+    write(session);
+}
+
+/// Write the job to its file.
+fn write(session: &mut Session) {
     match session.document.save() {
         Ok(path) => session.say(format!("saved {}", path.display()), false),
         Err(e) => session.say(e, true),

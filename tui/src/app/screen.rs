@@ -589,6 +589,18 @@ fn draw_overlay(frame: &mut Frame, session: &Session) {
                 boxed,
             );
         }
+        Overlay::ConfirmOverwrite => {
+            let boxed = centred(area, 72, 4);
+            frame.render_widget(Clear, boxed);
+            frame.render_widget(
+                Paragraph::new(
+                    "the job file changed on disk since it was read\n\
+                     y: overwrite it with the session's job  n: keep the file",
+                )
+                .block(Block::bordered().title("save over a changed file?")),
+                boxed,
+            );
+        }
         Overlay::SaveAs { buffer } => {
             let boxed = centred(area, 64, 3);
             frame.render_widget(Clear, boxed);

@@ -110,6 +110,9 @@ pub enum Overlay {
     },
     /// Quit with unsaved changes: `y` quits, `s` saves first, `n` / Esc stays.
     ConfirmQuit,
+    /// Save over a job file that changed on disk since it was read: `y` overwrites it, `n` /
+    /// Esc keeps it (and the edits in the session).
+    ConfirmOverwrite,
     /// Every note of the plan and its full error (`n`), scrolled by `scroll` lines.
     Notes {
         /// Lines scrolled off the top.
