@@ -1114,3 +1114,64 @@ fn a_generated_jobs_errors_name_no_file() {
     };
     assert!(!error.contains("unsaved-job"), "{error}");
 }
+
+/// Issue 18, navigation: `]` `[` put the time cursor on the next / previous waypoint or event
+/// (every event's time among them), `m` `M` select a margin row and put the cursor on its
+/// worst sample, `+` `-` `0` zoom the plots' time axis around the cursor.
+#[test]
+fn the_cursor_jumps_to_waypoints_events_and_worst_samples_and_the_plots_zoom() {
+    let dir = scorbot_copy("navigate");
+    let (mut s, robot) = session(&dir);
+    let Some(view) = s.view.clone() else {
+        panic!("no plan");
+    };
+    let marks = view.marks();
+    assert!(marks.len() >= view.waypoints.len(), "{marks:?}");
+    let mut visited = vec![s.cursor];
+    for _ in 0..marks.len() + 1 {
+        press(&mut s, &robot, &[KeyCode::Char(']')]);
+        visited.push(s.cursor);
+    }
+    for (name, t) in &view.events {
+        assert!(
+            visited.contains(t),
+            "{name} at {t} not visited: {visited:?}"
+        );
+    }
+    // The waypoints passed in order: each mark is where the tool comes nearest to a waypoint.
+    let times = view.waypoint_times();
+    assert_eq!(times.len(), view.waypoints.len());
+    assert!(times.windows(2).all(|w| w[0] <= w[1]), "{times:?}");
+    let k = view.index_at(times[2]);
+    let d: f64 = (0..3)
+        .map(|i| (view.series.xyz[k][i] - view.waypoints[2][i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(d <= view.blends[2] + 1e-9, "{d}");
+    assert_eq!(s.cursor, view.duration, "the last mark is the end");
+    press(&mut s, &robot, &[KeyCode::Char('[')]);
+    assert!(s.cursor < view.duration);
+    // m: the first margin row (q1), its worst sample; M from there: the last row (z).
+    press(&mut s, &robot, &[KeyCode::Char('m')]);
+    assert_eq!(s.margin, Some(0));
+    assert_eq!(Some(s.cursor), view.margins[0].worst_time);
+    press(&mut s, &robot, &[KeyCode::Char('M')]);
+    let last = view.margins.len() - 1;
+    assert_eq!(s.margin, Some(last));
+    assert_eq!(Some(s.cursor), view.margins[last].worst_time);
+    // Zoom: a quarter of the motion around the cursor, on the plot's time axis.
+    press(&mut s, &robot, &[KeyCode::Char('+'), KeyCode::Char('+')]);
+    let Some([a, b]) = s.window() else {
+        panic!("no zoom");
+    };
+    assert!((b - a - view.duration / 4.0).abs() < 1e-9 && a <= s.cursor && s.cursor <= b);
+    let screen = render(&s, &robot, 100, 30);
+    assert!(screen.contains(&format!("{b:.2}")), "{b}:\n{screen}");
+    press(&mut s, &robot, &[KeyCode::Char('-')]);
+    assert!(
+        s.window()
+            .is_some_and(|[a, b]| (b - a - view.duration / 2.0).abs() < 1e-9)
+    );
+    press(&mut s, &robot, &[KeyCode::Char('0')]);
+    assert_eq!(s.window(), None);
+}

@@ -16,12 +16,17 @@
 //! | `Esc` | cancel an edit, close an overlay |
 //! | `a` `d` `c` | add a waypoint after the selected one, delete it, duplicate it |
 //! | `K` `J` | move the selected waypoint up / down |
+//! | `a` `d` `K` `J` on a spline point | add a point after it, delete it, move it (path panel) |
 //! | `u` / `Ctrl-R` | undo / redo |
 //! | `s` | save the job (asks for a file name when it has none) |
 //! | `e` | export the CSV and its events next to the job (as `trajtui plan -o`) |
 //! | `1`–`8` | plot: q, q̇, q̈, q⃛, tool speed, ṡ(s), top view, side view |
 //! | `,` `.` (`<` `>` for big steps) | move the time cursor |
-//! | `v` | switch to the joint jog view and back |
+//! | `[` `]` | the time cursor to the previous / next waypoint or event |
+//! | `m` `M` | select the next / previous margin row, the cursor to its worst sample |
+//! | `+` `-` `0` | zoom the plots' time axis in / out around the cursor, the whole motion |
+//! | `v` | switch to the jog view (at the time cursor's pose) and back |
+//! | in the jog view: `c`, `Enter` | jog the joints or the tool along x y z; insert the pose as a waypoint |
 //! | `?` | key help |
 //! | `q`, `Ctrl-C` | quit (asks first when there are unsaved changes) |
 
@@ -218,9 +223,18 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
             let i = usize::from(c as u8 - b'1');
             session.plot = Plot::ALL[i];
         }
+        KeyCode::Char(c @ ('[' | ']')) => jump_to_mark(session, c == ']'),
+        KeyCode::Char(c @ ('m' | 'M')) => select_margin(session, c == 'm'),
+        KeyCode::Char('+' | '=') => {
+            session.zoom = (session.zoom + 1).min(super::session::MAX_ZOOM);
+        }
+        KeyCode::Char('-') => session.zoom = session.zoom.saturating_sub(1),
+        KeyCode::Char('0') => session.zoom = 0,
         KeyCode::Char(c @ (',' | '.' | '<' | '>')) => {
+            // Steps of the window shown (the whole motion unzoomed).
             let duration = session.view.as_ref().map_or(0.0, |v| v.duration);
-            let step = duration / if matches!(c, '<' | '>') { 10.0 } else { 100.0 };
+            let shown = session.window().map_or(duration, |[a, b]| b - a);
+            let step = shown / if matches!(c, '<' | '>') { 10.0 } else { 100.0 };
             let sign = if matches!(c, ',' | '<') { -1.0 } else { 1.0 };
             session.cursor = (session.cursor + sign * step).clamp(0.0, duration);
         }
@@ -255,6 +269,59 @@ fn clamp_selection(session: &mut Session, robot: &RuntimeRobot) {
     session.row = session.row.min(rows.len().saturating_sub(1));
     let cols = rows.get(session.row).map_or(0, Vec::len);
     session.col = session.col.min(cols.saturating_sub(1));
+}
+
+/// `]` / `[`: the time cursor to the next / previous waypoint or event
+/// ([`PlanView::marks`](super::worker::PlanView::marks)).
+fn jump_to_mark(session: &mut Session, forward: bool) {
+    let Some(view) = &session.view else {
+        return;
+    };
+    let marks = view.marks();
+    let now = session.cursor;
+    let next = if forward {
+        marks.iter().copied().find(|&t| t > now + 1e-9)
+    } else {
+        marks.iter().rev().copied().find(|&t| t < now - 1e-9)
+    };
+    match next {
+        Some(t) => session.cursor = t,
+        None => session.say(
+            if forward {
+                "no waypoint or event after the cursor"
+            } else {
+                "no waypoint or event before the cursor"
+            },
+            false,
+        ),
+    }
+}
+
+/// `m` / `M`: select the next / previous margin row and put the time cursor on its worst
+/// sample (the binding order's).
+fn select_margin(session: &mut Session, forward: bool) {
+    let Some(view) = &session.view else {
+        return;
+    };
+    let n = view.margins.len();
+    if n == 0 {
+        return;
+    }
+    let row = match (session.margin, forward) {
+        (None, true) => 0,
+        (None, false) => n - 1,
+        (Some(i), true) => (i + 1) % n,
+        (Some(i), false) => (i + n - 1) % n,
+    };
+    session.margin = Some(row);
+    let m = &view.margins[row];
+    match m.worst_time {
+        Some(t) => session.cursor = t.clamp(0.0, view.duration),
+        None => session.say(
+            format!("{}: nothing binds (it does not move)", m.name),
+            false,
+        ),
+    }
 }
 
 /// Open the jog view at the pose of the motion at the time cursor (the start pose without a

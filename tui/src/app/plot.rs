@@ -207,13 +207,15 @@ type Curve<'a> = (String, Color, &'a [(f64, f64)]);
 /// plots over `s` instead of time, the cursor at the motion's `s` at that time; a view without
 /// such curves (not a `pcm` plan) gives an empty chart saying so. `monochrome` (under
 /// `NO_COLOR`, [`no_color`]): each series is drawn with its [`MONOCHROME`] mark, named in the
-/// legend with it.
+/// legend with it. `window` (a zoom on the time axis): the part of the motion shown, the y
+/// range fitted to the samples inside it.
 pub fn profile_chart<'a>(
     view: &'a PlanView,
     quantity: Quantity,
     cursor: Option<f64>,
     limit_lines: &'a mut Vec<Vec<(f64, f64)>>,
     monochrome: bool,
+    window: Option<[f64; 2]>,
 ) -> Chart<'a> {
     limit_lines.clear();
     let mut title = quantity.title().to_string();
@@ -263,7 +265,9 @@ pub fn profile_chart<'a>(
             } else {
                 1.0
             };
-            x_bounds = [0.0, duration];
+            x_bounds = window
+                .filter(|[a, b]| a.is_finite() && b > a)
+                .unwrap_or([0.0, duration]);
             x_title = "t s".to_string();
             let data: Vec<&'a Vec<(f64, f64)>> = match quantity.order() {
                 Some(0) => view.series.q.iter().collect(),
@@ -285,7 +289,8 @@ pub fn profile_chart<'a>(
                     _ => view.joint_names.get(j).cloned().unwrap_or_default(),
                 };
                 curves.push((name, series_color(j), d.as_slice()));
-                y_values.extend(d.iter().map(|p| p.1));
+                let inside = |p: &&(f64, f64)| p.0 >= x_bounds[0] && p.0 <= x_bounds[1];
+                y_values.extend(d.iter().filter(inside).map(|p| p.1));
             }
             if view.series.is_empty() {
                 title.push_str(" — no samples");
@@ -517,6 +522,7 @@ pub fn path_canvas(
 pub struct Margins<'a> {
     view: &'a PlanView,
     title: &'static str,
+    selected: Option<usize>,
 }
 
 /// Per joint and task axis, one row: bars of peak / limit for velocity, acceleration and jerk
@@ -527,6 +533,7 @@ pub fn margins(view: &PlanView) -> Margins<'_> {
     Margins {
         view,
         title: "margins: peak / limit",
+        selected: None,
     }
 }
 
@@ -571,6 +578,14 @@ fn ratio_text(r: f64) -> String {
 }
 
 impl Margins<'_> {
+    /// Row `row` selected (`m` `M`): shown reversed, and the rows scrolled to keep it in
+    /// sight.
+    #[must_use]
+    pub fn selected(mut self, row: Option<usize>) -> Self {
+        self.selected = row;
+        self
+    }
+
     /// The rows for an area `width` cells wide.
     fn lines(&self, width: u16) -> Vec<Line<'static>> {
         let view = self.view;
@@ -601,14 +616,17 @@ impl Margins<'_> {
         } else if view.margins.is_empty() {
             lines.push(Line::from("no limits checked"));
         }
-        for m in &view.margins {
+        for (row, m) in view.margins.iter().enumerate() {
             let mut spans = Vec::new();
             let name: String = m.name.chars().take(name_width).collect();
-            let name_style = if m.violated {
+            let mut name_style = if m.violated {
                 Style::default().fg(ALARM).add_modifier(Modifier::BOLD)
             } else {
                 Style::default()
             };
+            if self.selected == Some(row) {
+                name_style = name_style.add_modifier(Modifier::REVERSED);
+            }
             let flag = if m.violated { VIOLATION } else { "" };
             spans.push(Span::styled(
                 cell(&format!("{name}{flag}"), name_width + 1),
@@ -665,8 +683,14 @@ impl Widget for Margins<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let block = Block::bordered().title(self.title);
         let inner = block.inner(area);
+        // The selected row (after the header) in sight.
+        let scroll = self.selected.map_or(0, |row| {
+            let line = u16::try_from(row + 2).unwrap_or(u16::MAX);
+            line.saturating_sub(inner.height)
+        });
         Paragraph::new(self.lines(inner.width))
             .block(block)
+            .scroll((scroll, 0))
             .render(area, buf);
     }
 }
@@ -804,7 +828,7 @@ pub fn render_dashboard(
         .zip([c0, c1, c2, c3])
         .zip(scratch.iter_mut())
     {
-        profile_chart(view, *q, cursor, lines, monochrome).render(a, buf);
+        profile_chart(view, *q, cursor, lines, monochrome, None).render(a, buf);
     }
     path_canvas(view, true, cursor, path).render(path, buf);
 }
@@ -877,7 +901,7 @@ mod tests {
         for q in Quantity::ALL {
             for c in [None, cursor, Some(-1.0), Some(f64::NAN), Some(1e9)] {
                 let mut lines = Vec::new();
-                profile_chart(view, q, c, &mut lines, false).render(area, &mut buf);
+                profile_chart(view, q, c, &mut lines, false, None).render(area, &mut buf);
             }
         }
         for top in [true, false] {
@@ -1054,7 +1078,7 @@ mod tests {
     fn charts_carry_the_limits_and_the_cursor() {
         let v = view("robots/jobs/scorbot-joint-ptp.toml");
         let mut lines = Vec::new();
-        let _ = profile_chart(&v, Quantity::Velocity, Some(0.5), &mut lines, false);
+        let _ = profile_chart(&v, Quantity::Velocity, Some(0.5), &mut lines, false, None);
         // Distinct ± velocity limits, then the cursor.
         let mut limits: Vec<f64> = v.joint_limits.iter().filter_map(|l| l[0]).collect();
         limits.sort_by(f64::total_cmp);
@@ -1071,10 +1095,17 @@ mod tests {
             assert!(limits.iter().any(|l| (l.abs() - y.abs()).abs() < 1e-12));
         }
         // Without a path there are no path speed curves, and the chart says so.
-        let _ = profile_chart(&v, Quantity::PathSpeed, Some(0.5), &mut lines, false);
+        let _ = profile_chart(&v, Quantity::PathSpeed, Some(0.5), &mut lines, false, None);
         assert!(lines.is_empty());
         let helix = view("robots/jobs/scorbot-helix.toml");
-        let _ = profile_chart(&helix, Quantity::PathSpeed, Some(1.0), &mut lines, false);
+        let _ = profile_chart(
+            &helix,
+            Quantity::PathSpeed,
+            Some(1.0),
+            &mut lines,
+            false,
+            None,
+        );
         assert_eq!(lines.len(), 1);
         let s = lines[0][0].0;
         assert!(s > 0.0 && s < 1.0);

@@ -15,7 +15,7 @@ use super::session::{Edit, Overlay, Panel, Plot, Screen, Session};
 use crate::eval::Evaluation;
 
 /// The key help, one `(keys, what)` per line.
-pub const KEYS: [(&str, &str); 25] = [
+pub const KEYS: [(&str, &str); 28] = [
     ("Tab / Shift-Tab", "next / previous panel"),
     ("arrows, h j k l", "move the selection"),
     (
@@ -35,8 +35,11 @@ pub const KEYS: [(&str, &str); 25] = [
         "delete before the cursor, the word before it",
     ),
     ("Esc", "cancel an edit, close this help"),
-    ("a  d  c", "add / delete / duplicate a waypoint"),
-    ("K  J", "move the waypoint up / down"),
+    (
+        "a  d  c",
+        "add / delete / duplicate a waypoint (a d: a spline point)",
+    ),
+    ("K  J", "move the waypoint or spline point up / down"),
     ("u  Ctrl-R", "undo / redo"),
     ("s", "save the job (comments kept)"),
     ("e", "export the CSV and events next to the job"),
@@ -44,6 +47,18 @@ pub const KEYS: [(&str, &str); 25] = [
     ("5 6", "plot the tool speed, ṡ(s) (pcm)"),
     ("7 8", "the tool path from above, from the side"),
     (", .  < >", "move the time cursor (small, big steps)"),
+    (
+        "[  ]",
+        "time cursor to the previous / next waypoint or event",
+    ),
+    (
+        "m  M",
+        "next / previous margin row, the cursor to its worst sample",
+    ),
+    (
+        "+  -  0",
+        "zoom the time axis in / out around the cursor, all of it",
+    ),
     ("v", "jog view (at the time cursor's pose) and back"),
     (
         "jog ↑ ↓ ← →",
@@ -119,8 +134,13 @@ pub fn draw(frame: &mut Frame, session: &Session, robot: &RuntimeRobot, evaluati
         Layout::vertical([Constraint::Fill(1), Constraint::Length(margin_height)]).areas(right);
     draw_plot(frame, plot_area, session);
     match (&session.view, &session.plan_error) {
-        (Some(view), None) => frame.render_widget(plot::margins(view), margins),
-        (Some(view), Some(_)) => frame.render_widget(plot::margins(view).of_last_good(), margins),
+        (Some(view), None) => {
+            frame.render_widget(plot::margins(view).selected(session.margin), margins);
+        }
+        (Some(view), Some(_)) => frame.render_widget(
+            plot::margins(view).of_last_good().selected(session.margin),
+            margins,
+        ),
         (None, _) => frame.render_widget(Block::bordered().title("margins"), margins),
     }
     frame.render_widget(message_line(session), message);
@@ -511,7 +531,14 @@ fn draw_plot(frame: &mut Frame, area: Rect, session: &Session) {
             };
             let mut lines = Vec::new();
             frame.render_widget(
-                plot::profile_chart(view, quantity, cursor, &mut lines, session.monochrome),
+                plot::profile_chart(
+                    view,
+                    quantity,
+                    cursor,
+                    &mut lines,
+                    session.monochrome,
+                    session.window(),
+                ),
                 area,
             );
         }

@@ -12,6 +12,9 @@ use super::plot;
 use super::state::State;
 use super::worker::PlanView;
 
+/// The deepest time-axis zoom: 1/1024 of the motion.
+pub const MAX_ZOOM: u32 = 10;
+
 /// The editing panels, in `Tab` order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Panel {
@@ -311,6 +314,11 @@ pub struct Session {
     pub plot: Plot,
     /// The time cursor (s).
     pub cursor: f64,
+    /// The selected margin row (`m` `M`), if any.
+    pub margin: Option<usize>,
+    /// The time-axis zoom of the plots: they show `1 / 2^zoom` of the motion around the
+    /// cursor (`+` `-`, `0` the whole motion).
+    pub zoom: u32,
     /// The screen shown.
     pub screen: Screen,
     /// The joint jog view's state.
@@ -359,6 +367,8 @@ impl Session {
             overlay: Overlay::None,
             plot: Plot::Velocity,
             cursor: 0.0,
+            margin: None,
+            zoom: 0,
             screen: Screen::Plan,
             jog,
             replan: true,
@@ -384,6 +394,7 @@ impl Session {
                     self.checked = None;
                 }
                 self.cursor = self.cursor.min(view.duration);
+                self.margin = self.margin.filter(|&i| i < view.margins.len());
                 self.view = Some(view);
                 self.plan_error = None;
             }
@@ -437,6 +448,18 @@ impl Session {
             0
         };
         row.get(col).cloned()
+    }
+
+    /// The time window the plots show: the whole motion, or at zoom `z` a `1 / 2^z` part of
+    /// it around the cursor, moved inside `[0, duration]`.
+    pub fn window(&self) -> Option<[f64; 2]> {
+        let duration = self.view.as_ref()?.duration;
+        if self.zoom == 0 || !(duration > 0.0) {
+            return None;
+        }
+        let width = duration / f64::from(2u32.saturating_pow(self.zoom.min(MAX_ZOOM)));
+        let start = (self.cursor - 0.5 * width).clamp(0.0, duration - width);
+        Some([start, start + width])
     }
 
     /// Say `text` (an error when `error`).

@@ -772,6 +772,36 @@ impl PlanView {
         }
     }
 
+    /// When the motion reaches each waypoint: per waypoint in order, the time of the sample
+    /// nearest to it, searched forward from the previous waypoint's (a blend passes near its
+    /// waypoint, not through it); empty without samples.
+    pub fn waypoint_times(&self) -> Vec<f64> {
+        let xyz = &self.series.xyz;
+        let mut from = 0;
+        let mut out = Vec::with_capacity(self.waypoints.len());
+        for w in &self.waypoints {
+            let distance = |p: &[f64; 3]| (0..3).map(|i| (p[i] - w[i]).powi(2)).sum::<f64>();
+            let Some(k) =
+                (from..xyz.len()).min_by(|&a, &b| distance(&xyz[a]).total_cmp(&distance(&xyz[b])))
+            else {
+                break;
+            };
+            out.push(self.series.t[k]);
+            from = k;
+        }
+        out
+    }
+
+    /// The times the cursor jumps between (`[` `]`): the waypoints' ([`PlanView::waypoint_times`])
+    /// and the events', in order, each once.
+    pub fn marks(&self) -> Vec<f64> {
+        let mut marks = self.waypoint_times();
+        marks.extend(self.events.iter().map(|e| e.1).filter(|t| t.is_finite()));
+        marks.sort_by(f64::total_cmp);
+        marks.dedup_by(|a, b| (*a - *b).abs() <= 1e-9);
+        marks
+    }
+
     /// The index of the series sample nearest to `t` (0 for an empty series).
     pub fn index_at(&self, t: f64) -> usize {
         let times = &self.series.t;
