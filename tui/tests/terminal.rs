@@ -195,3 +195,35 @@ fn sigterm_restores_the_terminal() {
     let _ = tmux(&["kill-session", "-t", &session]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue 18, items 1 and 2 in a real terminal: on the iiwa's generated job (four notes) `n`
+/// lists them all, the second too; a re-plan that fails (waypoint 1 moved 3 m out) leaves no
+/// "feasible" anywhere on the screen, the status line saying the plan failed.
+#[test]
+fn notes_are_read_with_n_and_a_failed_re_plan_shows_no_verdict() {
+    let session = format!("trajtui-fail-{}", std::process::id());
+    let command = format!(
+        "{} {}",
+        env!("CARGO_BIN_EXE_trajtui"),
+        root().join("robots/iiwa7.toml").display()
+    );
+    start(&session, &command);
+    let first = wait_for(&session, 60, "the first plan's verdict", |t| {
+        motion_time(t).is_some() && t.contains("feasible")
+    });
+    assert!(first.contains("4 notes"), "{first}");
+    keys(&session, &["n"]);
+    wait_for(&session, 10, "the notes overlay", |t| {
+        t.contains("notes (↑ ↓ scroll")
+            && t.contains("holds a3")
+            && t.contains("segment from waypoints[0]")
+    });
+    keys(&session, &["Escape"]);
+    // Waypoint 1's x (target kind, then x): typed over with 3 m.
+    keys(&session, &["Down", "Right", "Enter", "3", "Enter"]);
+    let failed = wait_for(&session, 60, "the failed re-plan", |t| {
+        t.contains("✗ plan failed")
+    });
+    assert!(!failed.contains("feasible"), "{failed}");
+    let _ = tmux(&["kill-session", "-t", &session]);
+}

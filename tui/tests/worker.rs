@@ -523,7 +523,7 @@ fn margins_use_the_robots_joint_names_and_a_zero_ratio_binds_nothing() {
     let still = AxisReport {
         name: "q1".into(),
         velocity: Some(peak(0.0)),
-        acceleration: Some(peak(0.0)),
+        acceleration: Some(peak(1e-7)),
         jerk: None,
     };
     let m = Margin::from_axis(&still, 1e-6);

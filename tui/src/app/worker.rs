@@ -454,6 +454,10 @@ impl Series {
     }
 }
 
+/// The smallest ratio that binds: half the last digit the margins show (`0.000` is not
+/// marked binding).
+pub const BINDING_FLOOR: f64 = 5e-4;
+
 /// How close one joint or task axis came to its limits.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Margin {
@@ -463,7 +467,8 @@ pub struct Margin {
     /// Peak |value| / limit of velocity, acceleration and jerk (`None`: not limited).
     pub ratio: [Option<f64>; 3],
     /// The binding order (0 velocity, 1 acceleration, 2 jerk): the largest ratio, when it is
-    /// above 0 (an axis that does not move binds nothing).
+    /// at least [`BINDING_FLOOR`] (an axis that does not move, or moves by rounding noise,
+    /// binds nothing).
     pub binding: Option<usize>,
     /// Time of the binding order's worst sample, s.
     pub worst_time: Option<f64>,
@@ -482,7 +487,7 @@ impl Margin {
         let ratio = peaks.map(|p| p.map(|p| p.ratio));
         let binding = (0..3)
             .filter_map(|k| ratio[k].filter(|r| !r.is_nan()).map(|r| (k, r)))
-            .filter(|(_, r)| *r > 0.0)
+            .filter(|(_, r)| *r >= BINDING_FLOOR)
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(k, _)| k);
         Margin {
