@@ -1175,3 +1175,83 @@ fn the_cursor_jumps_to_waypoints_events_and_worst_samples_and_the_plots_zoom() {
     press(&mut s, &robot, &[KeyCode::Char('0')]);
     assert_eq!(s.window(), None);
 }
+
+/// The text of the reversed (selected) cells in the left `width` columns of the screen.
+fn selected_text(s: &Session, robot: &RuntimeRobot, width: u16, height: u16, left: u16) -> String {
+    let mut terminal = match Terminal::new(TestBackend::new(width, height)) {
+        Ok(t) => t,
+        Err(e) => panic!("{e}"),
+    };
+    let evaluation = Evaluation::new(robot, &s.jog.q, 1);
+    if let Err(e) = terminal.draw(|f| screen::draw(f, s, robot, &evaluation)) {
+        panic!("{e}");
+    }
+    let buffer = terminal.backend().buffer().clone();
+    let mut text = String::new();
+    // Below the title and the tabs (the focused tab is reversed too).
+    for y in 2..height {
+        for x in 0..left {
+            let cell = &buffer[(x, y)];
+            if cell.modifier.contains(ratatui::style::Modifier::REVERSED) {
+                text.push_str(cell.symbol());
+            }
+        }
+    }
+    text
+}
+
+/// Issue 18, item 8: at 80×24 the 7-axis iiwa's session keeps every panel reachable and the
+/// selected cell in sight: on every row and column of every panel the reversed cell on screen
+/// is the selected field's value (its start, where the column is narrower).
+#[test]
+fn the_iiwa_at_80_by_24_keeps_every_selection_in_sight() {
+    let (mut s, robot) = open_bundled("iiwa7.toml");
+    deliver(&mut s, &robot);
+    s.clock_ms = Some(1.0);
+    let mut seen = Vec::new();
+    for _ in 0..s.panels().len() {
+        let panel = s.panel;
+        seen.push(panel);
+        press(&mut s, &robot, &[KeyCode::Home]);
+        let rows = s.table_rows(&robot);
+        for r in 0..rows.len() {
+            for _ in 0..s.col {
+                press(&mut s, &robot, &[KeyCode::Left]);
+            }
+            for c in 0..rows[r].len() {
+                assert_eq!((s.row, s.col.min(rows[r].len() - 1)), (r, c));
+                let Some(field) = s.selected(&robot) else {
+                    panic!("{panel:?} row {r} col {c}: nothing selected");
+                };
+                let value = field
+                    .value
+                    .strip_prefix("(default) ")
+                    .unwrap_or(&field.value);
+                let shown = match &field.note {
+                    Some(note) => format!("{value} ({note})"),
+                    None => value.to_string(),
+                };
+                // The reversed cell (blank for an empty value) starts the value.
+                let raw = selected_text(&s, &robot, 80, 24, 40);
+                let selected = raw.trim();
+                assert!(
+                    !raw.is_empty() && shown.starts_with(selected),
+                    "{panel:?} row {r} col {c}: {shown:?} shown as {selected:?}\n{}",
+                    render(&s, &robot, 80, 24)
+                );
+                if panel == Panel::Waypoints {
+                    press(&mut s, &robot, &[KeyCode::Right]);
+                }
+            }
+            if panel == Panel::Waypoints {
+                // Back to the first column, then the next row.
+                for _ in 0..rows[r].len() {
+                    press(&mut s, &robot, &[KeyCode::Left]);
+                }
+            }
+            press(&mut s, &robot, &[KeyCode::Down]);
+        }
+        press(&mut s, &robot, &[KeyCode::Tab]);
+    }
+    assert_eq!(seen, s.panels());
+}
