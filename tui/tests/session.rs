@@ -1255,3 +1255,92 @@ fn the_iiwa_at_80_by_24_keeps_every_selection_in_sight() {
     }
     assert_eq!(seen, s.panels());
 }
+
+/// Issue 18, item 11: a job file with an error opens to be fixed, not refused: its lines the
+/// only panel, the selection on the line the error names, the error in the notes overlay,
+/// nothing planned; the line edited, the file reads as a job and is planned; `s` saves it
+/// with its comments.
+#[test]
+fn a_job_file_with_an_error_opens_to_be_fixed_in_the_session() {
+    let dir = scorbot_copy("broken");
+    let file = dir.join("jobs/pick-and-place.toml");
+    let good = std::fs::read_to_string(&file).unwrap_or_default();
+    let broken = good.replacen("blend = 0.1", "blend = -1", 1);
+    assert_ne!(broken, good);
+    assert!(std::fs::write(&file, &broken).is_ok());
+    let robot_file = dir.join("scorbot.toml");
+    let robot = load(&robot_file);
+    let mut s = match open_session(None, &robot_file, &robot) {
+        Ok(s) => s,
+        Err(e) => panic!("refused at start-up: {e}"),
+    };
+    assert_eq!(s.panels(), vec![Panel::File]);
+    assert!(!s.replan && s.view.is_none());
+    assert_eq!(s.overlay, Overlay::Notes { scroll: 0 });
+    let screen = render(&s, &robot, 100, 30);
+    assert!(
+        screen.contains("the job file has errors") && screen.contains("blend"),
+        "{screen}"
+    );
+    // The selection is on the line with the error.
+    assert_eq!(
+        s.selected(&robot).map(|f| f.value),
+        Some("blend = -1".to_string())
+    );
+    // A line that still does not read: the new error, still no plan.
+    press(&mut s, &robot, &[KeyCode::Esc, KeyCode::Enter]);
+    typed(&mut s, &robot, "blend = -2");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert!(s.repair.is_some() && !s.replan);
+    assert!(
+        s.message
+            .as_ref()
+            .is_some_and(|m| m.error && m.text.contains("-2")),
+        "{:?}",
+        s.message
+    );
+    // Fixed: the job is read and planned, unsaved.
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    typed(&mut s, &robot, "blend = 0.05");
+    press(&mut s, &robot, &[KeyCode::Enter]);
+    assert!(s.repair.is_none(), "{:?}", s.message);
+    assert!(s.replan && s.document.is_dirty());
+    assert_eq!(s.document.job().waypoints[1].blend, 0.05);
+    assert_eq!(
+        std::fs::read_to_string(&file).ok().as_deref(),
+        Some(broken.as_str())
+    );
+    press(&mut s, &robot, &[KeyCode::Char('s')]);
+    let saved = std::fs::read_to_string(&file).unwrap_or_default();
+    assert_eq!(saved, good.replacen("blend = 0.1", "blend = 0.05", 1));
+}
+
+/// Issue 18, item 11: a line a job file must not have is deleted with `d`; a file saved
+/// while it has errors keeps them (`s` writes the text as it is).
+#[test]
+fn a_bad_line_is_deleted_and_a_file_with_errors_can_be_saved() {
+    let dir = scorbot_copy("bogus");
+    let file = dir.join("jobs/pick-and-place.toml");
+    let good = std::fs::read_to_string(&file).unwrap_or_default();
+    let broken = format!("bogus_key = 1\n{good}");
+    assert!(std::fs::write(&file, &broken).is_ok());
+    let robot_file = dir.join("scorbot.toml");
+    let robot = load(&robot_file);
+    let mut s = match open_session(None, &robot_file, &robot) {
+        Ok(s) => s,
+        Err(e) => panic!("refused at start-up: {e}"),
+    };
+    assert!(s.repair.is_some());
+    press(
+        &mut s,
+        &robot,
+        &[KeyCode::Esc, KeyCode::Home, KeyCode::Char('a')],
+    );
+    typed(&mut s, &robot, "# a comment");
+    press(&mut s, &robot, &[KeyCode::Enter, KeyCode::Char('s')]);
+    let saved = std::fs::read_to_string(&file).unwrap_or_default();
+    assert!(saved.starts_with("bogus_key = 1\n# a comment\n"), "{saved}");
+    press(&mut s, &robot, &[KeyCode::Home, KeyCode::Char('d')]);
+    assert!(s.repair.is_none(), "{:?}", s.message);
+    assert!(s.replan);
+}

@@ -195,6 +195,11 @@ pub enum Cell {
     },
     /// `[path] shape`: `line`, `circle`, `helix`, `spiral` or `waypoints`.
     PathShape,
+    /// A line of a job file with errors being fixed ([`super::repair`]); not a job key.
+    FileLine {
+        /// 0-based line.
+        line: usize,
+    },
     /// Another `[path]` key: `radius`, `centre` with `index: Some(1)` (one element) or `None`
     /// (`x, y, z`), `points` with `Some(i)` (point `i` as `x, y, z`; `i` = the number of points
     /// appends one, empty text deletes it), `rpy`, `rpy_start`, `rpy_end`, `events` (text).
@@ -462,7 +467,7 @@ fn same_file(a: &Path, b: &Path) -> bool {
 /// Write `text` to `path` atomically: a temporary file in the same folder, flushed to disk,
 /// renamed over `path` (an existing file's permissions kept). Never leaves a partial file or
 /// the temporary file behind.
-fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
+pub(super) fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
     let folder = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
@@ -549,7 +554,21 @@ impl JobDocument {
             .map_err(|e| format!("{}: cannot read the job file: {e}", path.display()))?;
         let text = String::from_utf8(bytes)
             .map_err(|_| format!("{}: the job file is not UTF-8 text", path.display()))?;
-        let job = Job::parse_str(&text, path).map_err(|e| e.to_string())?;
+        JobDocument::from_text(path, &text, &text, robot)
+    }
+
+    /// The job `text` of the file `path`, whose text on disk is `saved` (a text fixed in the
+    /// session and not saved yet differs from it).
+    ///
+    /// # Errors
+    /// The text is not a valid job for `robot` (the job reader's error, with file and line).
+    pub fn from_text(
+        path: &Path,
+        text: &str,
+        saved: &str,
+        robot: &RuntimeRobot,
+    ) -> Result<JobDocument, String> {
+        let job = Job::parse_str(text, path).map_err(|e| e.to_string())?;
         job.validate(robot).map_err(|e| e.to_string())?;
         let doc = text
             .parse::<DocumentMut>()
@@ -558,8 +577,8 @@ impl JobDocument {
             doc,
             job,
             path: Some(path.to_path_buf()),
-            style: Style::of(&text),
-            saved: text,
+            style: Style::of(text),
+            saved: saved.to_string(),
             history: History::new(),
             shapes: Vec::new(),
         })
@@ -665,6 +684,7 @@ impl JobDocument {
     pub fn cell_key(&self, cell: &Cell) -> String {
         let wp = |w: &usize| format!("waypoints[{w}]");
         match cell {
+            Cell::FileLine { line } => format!("line {}", line + 1),
             Cell::Planner => "planner".into(),
             Cell::Space => "space".into(),
             Cell::SampleRate => "sample_rate".into(),
@@ -1161,6 +1181,9 @@ fn edit_cell(
     key: &str,
 ) -> Result<(), String> {
     match cell {
+        Cell::FileLine { .. } => Err(format!(
+            "{key}: a line of the file's text, edited while the file has errors"
+        )),
         Cell::Planner => set_planner(doc, job, robot, choice(text, &PLANNERS, key)?),
         Cell::Space => set_space(doc, job, robot, choice(text, &SPACES, key)?),
         Cell::SampleRate => {

@@ -154,6 +154,10 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
         request_quit(session);
         return;
     }
+    if session.repair.is_some() && repair_key(session, key, robot) {
+        clamp_selection(session, robot);
+        return;
+    }
     if ctrl(&key, 'r') {
         if session.document.redo(robot) {
             session.replan = true;
@@ -391,6 +395,10 @@ fn jog_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
 /// Insert the jogged pose as a waypoint after the selected waypoint (after the last one when
 /// the waypoint panel is not focused), and select it.
 fn insert_pose(session: &mut Session, robot: &RuntimeRobot) {
+    if session.repair.is_some() {
+        session.jog.notice = Some("the job file has errors: fix them first".to_string());
+        return;
+    }
     let count = session.document.job().waypoints.len();
     let after = if session.panel == Panel::Waypoints {
         session.row.min(count.saturating_sub(1))
@@ -411,8 +419,49 @@ fn insert_pose(session: &mut Session, robot: &RuntimeRobot) {
     }
 }
 
+/// A key that acts otherwise on a job file being fixed (`true` when it was taken): `s` saves
+/// the text as it is, `a` adds an empty line after the selected one and opens it, `d` deletes
+/// the line; undo, redo, export and the waypoint keys wait until the file reads as a job.
+fn repair_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) -> bool {
+    let Some(fix) = session.repair.as_mut() else {
+        return false;
+    };
+    let later = |session: &mut Session| {
+        session.say(
+            "the job file has errors: fix them first (this key works once it reads as a job)",
+            true,
+        );
+    };
+    match key.code {
+        _ if ctrl(&key, 'r') => later(session),
+        KeyCode::Char('u' | 'e' | 'c' | 'K' | 'J') => later(session),
+        KeyCode::Char('s') => match fix.save() {
+            Ok(()) => {
+                let text = format!(
+                    "saved {} (it still has errors: n reads them)",
+                    fix.path.display()
+                );
+                session.say(text, false);
+            }
+            Err(e) => session.say(e, true),
+        },
+        KeyCode::Char('a') => {
+            let line = fix.add_line(session.row);
+            session.row = line;
+            session.edit = Some(Edit::open(Cell::FileLine { line }, ""));
+        }
+        KeyCode::Char('d') => {
+            if let Some(doc) = fix.delete_line(session.row, robot) {
+                session.fixed(doc);
+            }
+        }
+        _ => return false,
+    }
+    true
+}
+
 fn request_quit(session: &mut Session) {
-    if session.document.is_dirty() {
+    if session.is_dirty() {
         session.overlay = Overlay::ConfirmQuit;
     } else {
         session.quit = true;
@@ -479,6 +528,11 @@ fn start_edit(session: &mut Session, robot: &RuntimeRobot) {
     let Some(field) = session.selected(robot) else {
         return;
     };
+    if matches!(field.cell, Cell::FileLine { .. }) {
+        // A line of a file being fixed: its text as it is.
+        session.edit = Some(Edit::open(field.cell, &field.value));
+        return;
+    }
     // The value without the mark of where it comes from (the robot file, a default).
     let value = [fields::FROM_ROBOT, fields::DEFAULT]
         .iter()
@@ -555,6 +609,17 @@ fn apply(
     text: &str,
     robot: &RuntimeRobot,
 ) -> bool {
+    if let (Cell::FileLine { line }, Some(fix)) = (cell, session.repair.as_mut()) {
+        // The line is taken; the file reads as a job, or says what is still wrong.
+        match fix.set_line(*line, text, robot) {
+            Some(doc) => session.fixed(doc),
+            None => {
+                let still = format!("still an error: {}", fix.error);
+                session.say(still, true);
+            }
+        }
+        return true;
+    }
     match session.document.set(cell, text, robot) {
         Ok(()) => {
             session.replan = true;

@@ -13,6 +13,7 @@ pub mod history;
 pub mod input;
 pub mod names;
 pub mod plot;
+pub mod repair;
 pub mod screen;
 pub mod session;
 pub mod state;
@@ -59,7 +60,9 @@ fn default_job(robot_file: &Path, robot: &RuntimeRobot) -> Option<PathBuf> {
     Some(folder.join(job))
 }
 
-/// The session on `path` (a robot or a job file) for `robot` read from `robot_file`.
+/// The session on `path` (a robot or a job file) for `robot` read from `robot_file`. A job
+/// file that reads as text but not as a valid job opens to be fixed ([`repair`]): its lines,
+/// its error in the notes overlay.
 pub fn open_session(
     target: Option<&Path>,
     robot_file: &Path,
@@ -68,8 +71,19 @@ pub fn open_session(
     let job = target
         .map(Path::to_path_buf)
         .or_else(|| default_job(robot_file, robot));
+    let mut broken = None;
     let document = match &job {
-        Some(job) => JobDocument::open(job, robot).map_err(Failure::File)?,
+        Some(job) => match JobDocument::open(job, robot) {
+            Ok(doc) => doc,
+            Err(e) => match repair::Repair::diagnose(job, robot) {
+                // A stand-in while the file is fixed (never shown, planned or saved).
+                Some(fix) => {
+                    broken = Some(fix);
+                    JobDocument::generated(robot_file, robot).map_err(|_| Failure::File(e))?
+                }
+                None => return Err(Failure::File(e)),
+            },
+        },
         None => JobDocument::generated(robot_file, robot).map_err(Failure::File)?,
     };
     let joints = robot::joints(robot).iter().map(JointInfo::from).collect();
@@ -94,6 +108,13 @@ pub fn open_session(
             "a job generated for this robot (it names no default_job): s saves it",
             false,
         );
+    }
+    if let Some((fix, line)) = broken {
+        session.say(
+            "the job file has errors: fix its lines here (n: the error, s saves)",
+            true,
+        );
+        session.fix(fix, line);
     }
     Ok(session)
 }
@@ -135,6 +156,10 @@ pub fn start_configuration(job: &Job, robot: &RuntimeRobot) -> Option<Vec<f64>> 
 pub fn run(path: &Path, args: &RobotArgs) -> Result<(), Failure> {
     let (session, robot) = open(path, args)?;
     let stdout = std::io::stdout();
+    if let Some(fix) = session.repair.as_ref().filter(|_| !stdout.is_terminal()) {
+        // Without a terminal there is no fixing: the error, as before.
+        return Err(Failure::File(fix.error.clone()));
+    }
     if stdout.is_terminal() {
         interactive(robot, session)
     } else {

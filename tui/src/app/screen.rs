@@ -211,11 +211,14 @@ fn window(before: &str, after: &str, room: usize) -> (String, String) {
 }
 
 fn title_line(session: &Session) -> Line<'static> {
-    let job = session.document.path().map_or_else(
-        || "(new job, not saved)".to_string(),
-        |p| p.display().to_string(),
-    );
-    let dirty = if session.document.is_dirty() {
+    let job = match &session.repair {
+        Some(fix) => format!("{} (with errors)", fix.path.display()),
+        None => session.document.path().map_or_else(
+            || "(new job, not saved)".to_string(),
+            |p| p.display().to_string(),
+        ),
+    };
+    let dirty = if session.is_dirty() {
         " [modified]"
     } else {
         ""
@@ -232,6 +235,16 @@ fn title_line(session: &Session) -> Line<'static> {
 /// The status line; after a failed re-plan it says so first and names the motion still shown
 /// the last good one, with no verdict of its own (the job on screen has none).
 fn status(session: &Session) -> Line<'static> {
+    if session.repair.is_some() {
+        return Line::from(vec![
+            Span::styled(
+                "✗ the job file has errors",
+                Style::default().fg(Color::Red).add_modifier(Modifier::BOLD),
+            ),
+            Span::raw(" │ no plan until it reads as a job"),
+            Span::raw(" │ n: the error in full").dim(),
+        ]);
+    }
     let mut line = plot::status_line(session.view.as_ref(), session.progress, session.clock_ms);
     let noted = session.view.as_ref().is_some_and(|v| !v.notes.is_empty());
     if session.plan_error.is_none() {
@@ -265,6 +278,13 @@ fn status(session: &Session) -> Line<'static> {
 /// The lines of the notes overlay: the plan's error in full, then every note.
 fn notes_lines(session: &Session) -> Vec<Line<'static>> {
     let mut lines = Vec::new();
+    if let Some(fix) = &session.repair {
+        lines.push(Line::from(format!("✗ the job file has errors: {}", fix.error)).fg(Color::Red));
+        lines.push(Line::default());
+        lines.push(Line::from(
+            "Fix it in the file panel: Enter edits the selected line, a adds a line, d deletes              one; the file is read again after each; s saves the text as it is.",
+        ));
+    }
     if let Some(e) = &session.plan_error {
         lines.push(Line::from(format!("✗ the plan failed: {e}")).fg(Color::Red));
         lines.push(Line::default());
@@ -343,6 +363,7 @@ fn draw_panel(frame: &mut Frame, area: Rect, session: &Session, robot: &RuntimeR
     );
     let header: Vec<String> = match session.panel {
         Panel::Waypoints => session.document.waypoint_header(robot),
+        Panel::File => vec!["line".into(), "text".into()],
         _ => vec!["".into(), "value".into()],
     };
     let columns = header.len().max(1);
@@ -447,6 +468,7 @@ fn draw_panel(frame: &mut Frame, area: Rect, session: &Session, robot: &RuntimeR
                 })
                 .collect()
         }
+        Panel::File => vec![Constraint::Length(4), Constraint::Fill(1)],
         _ => vec![Constraint::Percentage(55), Constraint::Percentage(45)],
     };
     let header: Vec<String> = shown.iter().map(|&i| header[i].clone()).collect();

@@ -9,6 +9,7 @@ use trajgen::plan::Progress;
 use super::document::{Cell, Field, JobDocument};
 #[cfg(doc)]
 use super::plot;
+use super::repair::Repair;
 use super::state::State;
 use super::worker::PlanView;
 
@@ -26,6 +27,8 @@ pub enum Panel {
     Limits,
     /// Planner, space, sample rate, knots.
     Planner,
+    /// The text of a job file with errors, line by line (the only panel while it has them).
+    File,
 }
 
 impl Panel {
@@ -39,6 +42,7 @@ impl Panel {
             Panel::Path => "path",
             Panel::Limits => "limits",
             Panel::Planner => "planner",
+            Panel::File => "job file with errors (Enter edits a line; a d add, delete)",
         }
     }
 }
@@ -323,6 +327,9 @@ pub struct Session {
     pub screen: Screen,
     /// The joint jog view's state.
     pub jog: State,
+    /// The job file being fixed, while it has errors (the document is then a stand-in, never
+    /// shown, planned or saved).
+    pub repair: Option<Repair>,
     /// The job changed: plan it again.
     pub replan: bool,
     /// The session should end.
@@ -371,6 +378,7 @@ impl Session {
             zoom: 0,
             screen: Screen::Plan,
             jog,
+            repair: None,
             replan: true,
             quit: false,
             monochrome: super::plot::no_color(),
@@ -407,8 +415,11 @@ impl Session {
         }
     }
 
-    /// The panels this job has (`path` only for pcm).
+    /// The panels this job has (`path` only for pcm; the file alone while it has errors).
     pub fn panels(&self) -> Vec<Panel> {
+        if self.repair.is_some() {
+            return vec![Panel::File];
+        }
         Panel::ALL
             .into_iter()
             .filter(|p| *p != Panel::Path || self.document.job().planner == PlannerKind::Pcm)
@@ -419,6 +430,18 @@ impl Session {
     /// fields instead ([`Session::table_rows`]).
     pub fn fields(&self, panel: Panel, robot: &trajgen::RuntimeRobot) -> Vec<Field> {
         match panel {
+            Panel::File => self.repair.as_ref().map_or_else(Vec::new, |r| {
+                r.lines
+                    .iter()
+                    .enumerate()
+                    .map(|(line, text)| Field {
+                        cell: Cell::FileLine { line },
+                        label: format!("{}", line + 1),
+                        value: text.clone(),
+                        note: None,
+                    })
+                    .collect()
+            }),
             Panel::Waypoints => Vec::new(),
             Panel::Path => self.document.path_fields(),
             Panel::Limits => self.document.limit_fields(robot),
@@ -448,6 +471,45 @@ impl Session {
             0
         };
         row.get(col).cloned()
+    }
+
+    /// Open the job file `repair` to be fixed: its lines the only panel, the selection on
+    /// `line`, the error in the notes overlay, nothing planned until it reads.
+    pub fn fix(&mut self, repair: Repair, line: Option<usize>) {
+        self.repair = Some(repair);
+        self.panel = Panel::File;
+        self.row = line.unwrap_or(0);
+        self.col = 0;
+        self.replan = false;
+        self.view = None;
+        self.plan_error = None;
+        self.overlay = Overlay::Notes { scroll: 0 };
+    }
+
+    /// The fixed text read as a job: `document` replaces the stand-in, the panels come back
+    /// and the job is planned.
+    pub fn fixed(&mut self, document: JobDocument) {
+        self.panel = if document.job().planner == PlannerKind::Pcm {
+            Panel::Path
+        } else {
+            Panel::Waypoints
+        };
+        self.document = document;
+        self.repair = None;
+        self.row = 0;
+        self.col = 0;
+        self.replan = true;
+        self.say(
+            "the job file reads now: it is planned (s saves the fix)",
+            false,
+        );
+    }
+
+    /// Whether the job (or a file being fixed) has changes not saved.
+    pub fn is_dirty(&self) -> bool {
+        self.repair
+            .as_ref()
+            .map_or_else(|| self.document.is_dirty(), Repair::is_dirty)
     }
 
     /// The time window the plots show: the whole motion, or at zoom `z` a `1 / 2^z` part of
