@@ -1214,12 +1214,12 @@ fn the_iiwa_at_80_by_24_keeps_every_selection_in_sight() {
         seen.push(panel);
         press(&mut s, &robot, &[KeyCode::Home]);
         let rows = s.table_rows(&robot);
-        for r in 0..rows.len() {
+        for (r, row) in rows.iter().enumerate() {
             for _ in 0..s.col {
                 press(&mut s, &robot, &[KeyCode::Left]);
             }
-            for c in 0..rows[r].len() {
-                assert_eq!((s.row, s.col.min(rows[r].len() - 1)), (r, c));
+            for c in 0..row.len() {
+                assert_eq!((s.row, s.col.min(row.len() - 1)), (r, c));
                 let Some(field) = s.selected(&robot) else {
                     panic!("{panel:?} row {r} col {c}: nothing selected");
                 };
@@ -1245,7 +1245,7 @@ fn the_iiwa_at_80_by_24_keeps_every_selection_in_sight() {
             }
             if panel == Panel::Waypoints {
                 // Back to the first column, then the next row.
-                for _ in 0..rows[r].len() {
+                for _ in 0..row.len() {
                     press(&mut s, &robot, &[KeyCode::Left]);
                 }
             }

@@ -961,51 +961,28 @@ impl JobDocument {
         if i >= n {
             return Err(format!("{key}: no such point (the path has {n})"));
         }
-        let (selected, change): (usize, Box<dyn FnOnce(&mut toml_edit::Array)>) = match edit {
-            PointEdit::Add => {
-                let p = points[i];
-                let new = match (points.get(i + 1), i.checked_sub(1).map(|k| points[k])) {
-                    (Some(next), _) => std::array::from_fn(|k| 0.5 * (p[k] + next[k])),
-                    (None, Some(before)) => std::array::from_fn(|k| 2.0 * p[k] - before[k]),
-                    (None, None) => [p[0] + 0.02, p[1], p[2]],
-                };
-                let mut value = floats(&tidy3(new));
-                (
-                    i + 1,
-                    Box::new(move |a| {
-                        // Laid out as the point it follows (one point a line stays so).
-                        if let Some(p) = a.get(i) {
-                            *value.decor_mut() = p.decor().clone();
-                        }
-                        a.insert_formatted(i + 1, value);
-                    }),
-                )
-            }
-            PointEdit::Delete => (
-                i.min(n.saturating_sub(2)),
-                Box::new(move |a| {
-                    a.remove(i);
-                }),
-            ),
+        // The point added, and where a moved point goes.
+        let p = points[i];
+        let added: [f64; 3] = match (points.get(i + 1), i.checked_sub(1).map(|k| points[k])) {
+            (Some(next), _) => std::array::from_fn(|k| 0.5 * (p[k] + next[k])),
+            (None, Some(before)) => std::array::from_fn(|k| 2.0 * p[k] - before[k]),
+            (None, None) => [p[0] + 0.02, p[1], p[2]],
+        };
+        let selected = match edit {
+            PointEdit::Add => i + 1,
+            PointEdit::Delete => i.min(n.saturating_sub(2)),
             PointEdit::Move { up } => {
                 let to = if up {
                     i.checked_sub(1)
                 } else {
                     Some(i + 1).filter(|&k| k < n)
                 };
-                let Some(to) = to else {
-                    return Err(format!(
+                to.ok_or_else(|| {
+                    format!(
                         "{key}: already the {} point",
                         if up { "first" } else { "last" }
-                    ));
-                };
-                (
-                    to,
-                    Box::new(move |a| {
-                        let v = a.remove(i);
-                        a.insert_formatted(to, v);
-                    }),
-                )
+                    )
+                })?
             }
         };
         self.apply(robot, |doc, _| {
@@ -1015,7 +992,23 @@ impl JobDocument {
             let Some(array) = table.get_mut("points").and_then(Item::as_array_mut) else {
                 return Err(format!("{key}: path.points is not an array"));
             };
-            change(array);
+            match edit {
+                PointEdit::Add => {
+                    let mut value = floats(&tidy3(added));
+                    // Laid out as the point it follows (one point a line stays so).
+                    if let Some(before) = array.get(i) {
+                        *value.decor_mut() = before.decor().clone();
+                    }
+                    array.insert_formatted(selected, value);
+                }
+                PointEdit::Delete => {
+                    array.remove(i);
+                }
+                PointEdit::Move { .. } => {
+                    let moved = array.remove(i);
+                    array.insert_formatted(selected, moved);
+                }
+            }
             Ok(())
         })?;
         Ok(selected)

@@ -42,7 +42,7 @@ impl Panel {
             Panel::Path => "path",
             Panel::Limits => "limits",
             Panel::Planner => "planner",
-            Panel::File => "job file with errors (Enter edits a line; a d add, delete)",
+            Panel::File => "job file with errors",
         }
     }
 }
@@ -516,7 +516,7 @@ impl Session {
     /// it around the cursor, moved inside `[0, duration]`.
     pub fn window(&self) -> Option<[f64; 2]> {
         let duration = self.view.as_ref()?.duration;
-        if self.zoom == 0 || !(duration > 0.0) {
+        if self.zoom == 0 || duration.is_nan() || duration <= 0.0 {
             return None;
         }
         let width = duration / f64::from(2u32.saturating_pow(self.zoom.min(MAX_ZOOM)));
