@@ -305,7 +305,8 @@ fn folder(path: &Path) -> &Path {
 }
 
 /// A new temporary file `.NAME.XXXXXX.tmp` next to `path` (checked with [`check_target`]),
-/// created with the permissions of a new file (0666 less the umask), removed when dropped.
+/// created with the permissions of a new file (0666 less the umask), or of the file it is to
+/// replace (a file made private stays so), removed when dropped.
 fn temp_file(path: &Path) -> Result<NamedTempFile, CsvError> {
     check_target(path)?;
     let name = path
@@ -320,9 +321,15 @@ fn temp_file(path: &Path) -> Result<NamedTempFile, CsvError> {
         use std::os::unix::fs::PermissionsExt;
         builder.permissions(fs::Permissions::from_mode(0o666));
     }
-    builder
+    let temp = builder
         .tempfile_in(folder(path))
-        .map_err(|e| write_error(path, e))
+        .map_err(|e| write_error(path, e))?;
+    if let Ok(meta) = fs::metadata(path)
+        && meta.is_file()
+    {
+        fs::set_permissions(temp.path(), meta.permissions()).map_err(|e| write_error(path, e))?;
+    }
+    Ok(temp)
 }
 
 /// A complete file written next to its target, flushed and synced, not yet renamed into place
@@ -1057,6 +1064,25 @@ mod tests {
     use super::*;
 
     type TestResult = Result<(), Box<dyn std::error::Error>>;
+
+    /// A file written over keeps its permissions (the session saves job files with this
+    /// writer: a job made private stays private); a new file gets 0666 less the umask.
+    #[cfg(unix)]
+    #[test]
+    fn a_file_written_over_keeps_its_permissions() -> TestResult {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir()?;
+        let path = dir.path().join("job.toml");
+        write_atomic(&path, |w| w.write_all(b"a = 1\n"))?;
+        fs::set_permissions(&path, fs::Permissions::from_mode(0o600))?;
+        write_atomic(&path, |w| w.write_all(b"a = 2\n"))?;
+        assert_eq!(fs::metadata(&path)?.permissions().mode() & 0o777, 0o600);
+        assert_eq!(fs::read_to_string(&path)?, "a = 2\n");
+        fs::set_permissions(&path, fs::Permissions::from_mode(0o640))?;
+        write_atomic(&path, |w| w.write_all(b"a = 3\n"))?;
+        assert_eq!(fs::metadata(&path)?.permissions().mode() & 0o777, 0o640);
+        Ok(())
+    }
 
     /// The names in `dir`, sorted.
     fn entries(dir: &Path) -> Vec<String> {

@@ -66,7 +66,6 @@ pub mod fields;
 #[cfg(test)]
 mod tests;
 
-use std::io::Write as _;
 use std::path::{Component, Path, PathBuf};
 
 use toml_edit::{DocumentMut, Item, Table, Value};
@@ -468,41 +467,10 @@ fn same_file(a: &Path, b: &Path) -> bool {
 /// renamed over `path` (an existing file's permissions kept). Never leaves a partial file or
 /// the temporary file behind.
 pub(super) fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
-    let folder = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let failed = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".trajtui-job-")
-        .suffix(".tmp")
-        .tempfile_in(folder)
-        .map_err(failed)?;
-    tmp.write_all(text.as_bytes()).map_err(failed)?;
-    tmp.as_file().sync_all().map_err(failed)?;
-    let permissions = match std::fs::metadata(path) {
-        Ok(meta) => Some(meta.permissions()),
-        Err(_) => new_file_permissions(),
-    };
-    if let Some(p) = permissions {
-        std::fs::set_permissions(tmp.path(), p).map_err(failed)?;
-    }
-    tmp.persist(path).map_err(|e| failed(e.error))?;
-    Ok(())
-}
-
-/// Permissions of a new job file: read and write for the owner, read for everyone (the
-/// temporary file is created private).
-#[cfg(unix)]
-fn new_file_permissions() -> Option<std::fs::Permissions> {
-    use std::os::unix::fs::PermissionsExt;
-    Some(std::fs::Permissions::from_mode(0o644))
-}
-
-/// Permissions of a new job file: as created.
-#[cfg(not(unix))]
-fn new_file_permissions() -> Option<std::fs::Permissions> {
-    None
+    // The planner's writer, as for its CSV files: a temporary file beside the target, synced
+    // and renamed over it, the target's permissions kept (a new file: 0666 less the umask).
+    trajgen::io::csv::write_atomic(path, |w| w.write_all(text.as_bytes()))
+        .map_err(|e| e.to_string())
 }
 
 /// How a file writes what `toml_edit` does not keep: `\r\n` line ends (read as `\n`) and a
