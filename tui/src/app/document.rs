@@ -8,6 +8,11 @@
 //! cell. An accepted edit can be undone and redone ([`super::history`]): undoing restores the
 //! text byte for byte.
 //!
+//! The edits are kept by what they edit, as the panels are: `planner.rs` (planner, space,
+//! `[pcm]`, seed), `waypoints.rs`, `limits.rs` (`[limits.*]`), `path.rs` (`[path]`); cell
+//! text ↔ TOML values in `edit.rs` and `fields.rs`, conversions in `convert.rs`. Files are
+//! written with the planner's atomic writer (`trajgen::io::csv::write_atomic`).
+//!
 //! # What a cell's text is
 //!
 //! * Numbers: any `f64` Rust reads (`0.25`, `-1`, `1e-3`), finite; written back as TOML floats
@@ -19,8 +24,9 @@
 //!   `[limits.joint]`, the whole of a Cartesian limit with `axis: None`, `[pcm] knots`, an
 //!   optional `[path]` key such as `normal`), so its default applies again.
 //! * Lists of numbers (a Cartesian limit with `axis: None`, a `[path]` point or vector with
-//!   `index: None`): numbers separated by commas, `0.4, -0.1, 0.3`; all the points of a
-//!   `waypoints` path at once separated by `;`.
+//!   `index: None`): numbers separated by commas, `0.4, -0.1, 0.3`, with or without the
+//!   brackets the job file writes (`[0.4, -0.1, 0.3]`); all the points of a `waypoints` path
+//!   at once separated by `;` or as the job file writes them, `[[0, 0, 0], [0.1, 0, 0]]`.
 //! * **Events** ([`Cell::Events`], and `[path]` `events` as [`Cell::PathKey`]): a list
 //!   separated by commas, each `name` (fires on arrival at the waypoint) or `name@fraction`
 //!   (at that fraction of the segment leaving the waypoint; for path events, `name@at` with
@@ -62,10 +68,13 @@
 mod convert;
 mod edit;
 pub mod fields;
+mod limits;
+mod path;
+mod planner;
 #[cfg(test)]
 mod tests;
+mod waypoints;
 
-use std::io::Write as _;
 use std::path::{Component, Path, PathBuf};
 
 use toml_edit::{DocumentMut, Item, Table, Value};
@@ -81,6 +90,10 @@ use edit::{
     CARTESIAN_KEYS, JOINT_KEYS, WAYPOINT_KEYS, float, floats, number_of, numbers_of, set_number,
     set_number_element, set_value,
 };
+use limits::{cartesian_table, set_cartesian_limit, set_joint_limit};
+use path::{path_table, set_path_key, set_shape};
+use planner::{set_knots, set_pcm_method, set_planner, set_seed, set_space};
+use waypoints::{events_value, set_target_kind, target_key, waypoint_table};
 
 /// The names of the three limit orders, as in `[limits.*]`.
 pub const LIMIT_ORDERS: [&str; 3] = ["velocity", "acceleration", "jerk"];
@@ -194,6 +207,11 @@ pub enum Cell {
     },
     /// `[path] shape`: `line`, `circle`, `helix`, `spiral` or `waypoints`.
     PathShape,
+    /// A line of a job file with errors being fixed ([`super::repair`]); not a job key.
+    FileLine {
+        /// 0-based line.
+        line: usize,
+    },
     /// Another `[path]` key: `radius`, `centre` with `index: Some(1)` (one element) or `None`
     /// (`x, y, z`), `points` with `Some(i)` (point `i` as `x, y, z`; `i` = the number of points
     /// appends one, empty text deletes it), `rpy`, `rpy_start`, `rpy_end`, `events` (text).
@@ -202,6 +220,20 @@ pub enum Cell {
         key: String,
         /// The element, for arrays.
         index: Option<usize>,
+    },
+}
+
+/// An edit of one point of a `waypoints` path ([`JobDocument::edit_path_point`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PointEdit {
+    /// A point after it.
+    Add,
+    /// Remove it.
+    Delete,
+    /// Swap it with the point before (`up`) or after it.
+    Move {
+        /// Towards the start of the path.
+        up: bool,
     },
 }
 
@@ -254,156 +286,6 @@ fn choice<'c>(text: &str, options: &[&'c str], key: &str) -> Result<&'c str, Str
         })
 }
 
-/// The key of a waypoint's target.
-fn target_key(target: &Target) -> &'static str {
-    match target {
-        Target::Position(_) => "position",
-        Target::Cylindrical { .. } => "cylindrical",
-        Target::Joints(_) => "joints",
-    }
-}
-
-/// The `[path]` keys holding three numbers.
-const VECTOR_KEYS: [&str; 7] = [
-    "start",
-    "end",
-    "centre",
-    "normal",
-    "rpy",
-    "rpy_start",
-    "rpy_end",
-];
-
-/// The `[path]` keys holding one number.
-const SCALAR_KEYS: [&str; 6] = [
-    "radius",
-    "start_angle",
-    "turns",
-    "rise",
-    "start_radius",
-    "end_radius",
-];
-
-/// The `[path]` table of a geometry and orientation: `shape` and the shape's parameters
-/// (optional ones only where they differ from the default), then the orientation.
-fn path_table(geometry: &PathGeometry, orientation: &PathOrientation) -> Table {
-    let mut t = Table::new();
-    t.insert("shape", Item::Value(Value::from(geometry.shape().as_str())));
-    for (key, value) in shape_values(geometry) {
-        t.insert(key, Item::Value(value));
-    }
-    match orientation {
-        PathOrientation::None => {}
-        PathOrientation::Fixed(r) => {
-            t.insert("rpy", Item::Value(floats(r)));
-        }
-        PathOrientation::Turn { start, end } => {
-            t.insert("rpy_start", Item::Value(floats(start)));
-            t.insert("rpy_end", Item::Value(floats(end)));
-        }
-    }
-    t
-}
-
-/// The keys and values of a shape's parameters (optional ones left out at their default).
-fn shape_values(geometry: &PathGeometry) -> Vec<(&'static str, Value)> {
-    use trajgen::path::{DEFAULT_NORMAL, DEFAULT_START_ANGLE, DEFAULT_TURNS};
-    let mut out = Vec::new();
-    let plane = |out: &mut Vec<(&'static str, Value)>, normal: &[f64; 3], a: f64, t: f64| {
-        if *normal != DEFAULT_NORMAL {
-            out.push(("normal", floats(normal)));
-        }
-        if a != DEFAULT_START_ANGLE {
-            out.push(("start_angle", float(a)));
-        }
-        if t != DEFAULT_TURNS {
-            out.push(("turns", float(t)));
-        }
-    };
-    match geometry {
-        PathGeometry::Line { start, end } => {
-            out.push(("start", floats(start)));
-            out.push(("end", floats(end)));
-        }
-        PathGeometry::Circle {
-            centre,
-            radius,
-            normal,
-            start_angle,
-            turns,
-        } => {
-            out.push(("centre", floats(centre)));
-            out.push(("radius", float(*radius)));
-            plane(&mut out, normal, *start_angle, *turns);
-        }
-        PathGeometry::Helix {
-            centre,
-            radius,
-            normal,
-            start_angle,
-            turns,
-            rise,
-        } => {
-            out.push(("centre", floats(centre)));
-            out.push(("radius", float(*radius)));
-            plane(&mut out, normal, *start_angle, *turns);
-            out.push(("rise", float(*rise)));
-        }
-        PathGeometry::Spiral {
-            centre,
-            normal,
-            start_radius,
-            end_radius,
-            start_angle,
-            turns,
-        } => {
-            out.push(("centre", floats(centre)));
-            out.push(("start_radius", float(*start_radius)));
-            out.push(("end_radius", float(*end_radius)));
-            plane(&mut out, normal, *start_angle, *turns);
-        }
-        PathGeometry::Waypoints { points } => {
-            let mut array: toml_edit::Array = points.iter().map(|p| floats(p)).collect();
-            array.fmt();
-            out.push(("points", Value::Array(array)));
-        }
-    }
-    out
-}
-
-/// A fresh `[[waypoints]]` table: the target, `rpy`, and `blend` / `transition` where given.
-fn waypoint_table(target: &Target, rpy: Option<[f64; 3]>, blend: Option<f64>) -> Table {
-    let mut t = Table::new();
-    let values = match target {
-        Target::Position(p) => p.to_vec(),
-        Target::Cylindrical { r, phi, z } => vec![*r, *phi, *z],
-        Target::Joints(q) => q.clone(),
-    };
-    t.insert(target_key(target), Item::Value(floats(&values)));
-    if let Some(r) = rpy {
-        t.insert("rpy", Item::Value(floats(&r)));
-    }
-    if let Some(b) = blend {
-        t.insert("blend", Item::Value(float(b)));
-    }
-    t
-}
-
-/// An events array: `[{ name = "a" }, { name = "b", fraction = 0.5 }]` (`field` is
-/// `fraction` or `at`).
-fn events_value(events: &[(String, Option<f64>)], field: &str) -> Result<Value, String> {
-    let items: Vec<String> = events
-        .iter()
-        .map(|(name, at)| match at {
-            None => format!("{{ name = {} }}", convert::quoted(name)),
-            Some(v) => format!("{{ name = {}, {field} = {v:?} }}", convert::quoted(name)),
-        })
-        .collect();
-    format!("[{}]", items.join(", "))
-        .parse::<Value>()
-        .map_err(|e| format!("events: {e}"))
-}
-
 /// `path` relative to the folder `base` (both absolute), with `/` between components; `path`
 /// itself when they share no root.
 fn relative(path: &Path, base: &Path) -> String {
@@ -447,42 +329,11 @@ fn same_file(a: &Path, b: &Path) -> bool {
 /// Write `text` to `path` atomically: a temporary file in the same folder, flushed to disk,
 /// renamed over `path` (an existing file's permissions kept). Never leaves a partial file or
 /// the temporary file behind.
-fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
-    let folder = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let failed = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".trajtui-job-")
-        .suffix(".tmp")
-        .tempfile_in(folder)
-        .map_err(failed)?;
-    tmp.write_all(text.as_bytes()).map_err(failed)?;
-    tmp.as_file().sync_all().map_err(failed)?;
-    let permissions = match std::fs::metadata(path) {
-        Ok(meta) => Some(meta.permissions()),
-        Err(_) => new_file_permissions(),
-    };
-    if let Some(p) = permissions {
-        std::fs::set_permissions(tmp.path(), p).map_err(failed)?;
-    }
-    tmp.persist(path).map_err(|e| failed(e.error))?;
-    Ok(())
-}
-
-/// Permissions of a new job file: read and write for the owner, read for everyone (the
-/// temporary file is created private).
-#[cfg(unix)]
-fn new_file_permissions() -> Option<std::fs::Permissions> {
-    use std::os::unix::fs::PermissionsExt;
-    Some(std::fs::Permissions::from_mode(0o644))
-}
-
-/// Permissions of a new job file: as created.
-#[cfg(not(unix))]
-fn new_file_permissions() -> Option<std::fs::Permissions> {
-    None
+pub(super) fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
+    // The planner's writer, as for its CSV files: a temporary file beside the target, synced
+    // and renamed over it, the target's permissions kept (a new file: 0666 less the umask).
+    trajgen::io::csv::write_atomic(path, |w| w.write_all(text.as_bytes()))
+        .map_err(|e| e.to_string())
 }
 
 /// How a file writes what `toml_edit` does not keep: `\r\n` line ends (read as `\n`) and a
@@ -534,7 +385,21 @@ impl JobDocument {
             .map_err(|e| format!("{}: cannot read the job file: {e}", path.display()))?;
         let text = String::from_utf8(bytes)
             .map_err(|_| format!("{}: the job file is not UTF-8 text", path.display()))?;
-        let job = Job::parse_str(&text, path).map_err(|e| e.to_string())?;
+        JobDocument::from_text(path, &text, &text, robot)
+    }
+
+    /// The job `text` of the file `path`, whose text on disk is `saved` (a text fixed in the
+    /// session and not saved yet differs from it).
+    ///
+    /// # Errors
+    /// The text is not a valid job for `robot` (the job reader's error, with file and line).
+    pub fn from_text(
+        path: &Path,
+        text: &str,
+        saved: &str,
+        robot: &RuntimeRobot,
+    ) -> Result<JobDocument, String> {
+        let job = Job::parse_str(text, path).map_err(|e| e.to_string())?;
         job.validate(robot).map_err(|e| e.to_string())?;
         let doc = text
             .parse::<DocumentMut>()
@@ -543,8 +408,8 @@ impl JobDocument {
             doc,
             job,
             path: Some(path.to_path_buf()),
-            style: Style::of(&text),
-            saved: text,
+            style: Style::of(text),
+            saved: saved.to_string(),
             history: History::new(),
             shapes: Vec::new(),
         })
@@ -576,7 +441,9 @@ impl JobDocument {
                 Job::parse_str(&text, unsaved).and_then(|job| job.validate(robot).map(|()| job));
             let doc = text.parse::<DocumentMut>();
             match (checked, doc) {
-                (Ok(job), Ok(doc)) => {
+                (Ok(mut job), Ok(doc)) => {
+                    // Not a file yet: the plan's errors must not name one.
+                    job.file = None;
                     return Ok(JobDocument {
                         doc,
                         job,
@@ -648,6 +515,7 @@ impl JobDocument {
     pub fn cell_key(&self, cell: &Cell) -> String {
         let wp = |w: &usize| format!("waypoints[{w}]");
         match cell {
+            Cell::FileLine { line } => format!("line {}", line + 1),
             Cell::Planner => "planner".into(),
             Cell::Space => "space".into(),
             Cell::SampleRate => "sample_rate".into(),
@@ -698,9 +566,23 @@ impl JobDocument {
 
     /// Read `text` as the job and check it against `robot`.
     fn check(&self, text: &str, robot: &RuntimeRobot) -> Result<Job, String> {
-        let job = Job::parse_str(text, &self.parse_path()).map_err(|e| message(&e))?;
+        let mut job = Job::parse_str(text, &self.parse_path()).map_err(|e| message(&e))?;
         job.validate(robot).map_err(|e| message(&e))?;
+        if self.path.is_none() {
+            // Not a file yet: the plan's errors must not name one.
+            job.file = None;
+        }
         Ok(job)
+    }
+
+    /// Whether the job file changed on disk since the session read or last saved it (another
+    /// program wrote it): its text is not the one read. A file that is gone has not changed
+    /// (saving writes it again); a job without a file neither.
+    pub fn changed_on_disk(&self) -> bool {
+        self.path
+            .as_ref()
+            .and_then(|p| std::fs::read(p).ok())
+            .is_some_and(|bytes| bytes != self.saved.as_bytes())
     }
 
     /// Make `text` the document (already known to be a valid job, or checked here).
@@ -747,156 +629,6 @@ impl JobDocument {
         self.apply(robot, |doc, job| {
             edit_cell(doc, job, robot, cell, text, &key)
         })
-    }
-
-    /// `[path] shape`: the new shape's parameters are the ones it had when it was left (in this
-    /// session), else defaults fitted to the current path's ends; the parameters of the shape
-    /// left are remembered.
-    fn set_shape(&mut self, name: &str, robot: &RuntimeRobot, key: &str) -> Result<(), String> {
-        let leaving = self.job.path.as_ref().map(|spec| {
-            let shape = spec.shape();
-            let values = match self.doc.get("path").and_then(Item::as_table_like) {
-                Some(table) => shape
-                    .keys()
-                    .iter()
-                    .filter(|k| !SHARED_PATH_KEYS.contains(*k))
-                    .filter_map(|k| {
-                        let v = table.get(k)?.as_value()?.clone();
-                        Some(((*k).to_string(), v))
-                    })
-                    .collect(),
-                None => Vec::new(),
-            };
-            (shape.as_str(), values)
-        });
-        let remembered = self
-            .shapes
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, v)| v.clone());
-        self.apply(robot, |doc, job| {
-            set_shape(doc, job, name, key, remembered.as_deref())
-        })?;
-        if let Some((left, values)) = leaving
-            && left != name
-        {
-            self.shapes.retain(|(n, _)| *n != left);
-            self.shapes.push((left, values));
-        }
-        Ok(())
-    }
-
-    /// Add a waypoint after waypoint `after` (`None`: before the first): a copy of that
-    /// waypoint (the first one for `None`) moved a little — 0.02 m along x, 0.05 rad in phi,
-    /// or the first joint by 0.05 — with its orientation, blend and transition but no events;
-    /// in a job without waypoints, the tool point (or joints) of the robot's home. Returns the
-    /// new waypoint's index.
-    pub fn add_waypoint(
-        &mut self,
-        after: Option<usize>,
-        robot: &RuntimeRobot,
-    ) -> Result<usize, String> {
-        let count = self.job.waypoints.len();
-        if let Some(i) = after
-            && i >= count
-        {
-            return Err(format!(
-                "waypoints[{i}]: no such waypoint (the job has {count})"
-            ));
-        }
-        let index = after.map_or(0, |i| i + 1);
-        let neighbour = after.or((count > 0).then_some(0));
-        let table = match neighbour.and_then(|i| self.job.waypoints.get(i)) {
-            Some(w) => {
-                let target = match &w.target {
-                    Target::Position(p) => Target::Position(tidy3([p[0] + 0.02, p[1], p[2]])),
-                    Target::Cylindrical { r, phi, z } => Target::Cylindrical {
-                        r: *r,
-                        phi: convert::tidy(phi + 0.05),
-                        z: *z,
-                    },
-                    Target::Joints(q) => {
-                        let mut moved = q.clone();
-                        if let Some(first) = moved.first_mut() {
-                            let upper = robot.joint_limits().first().and_then(|l| l.position);
-                            let step = match upper {
-                                Some([_, hi]) if *first + 0.05 > hi => -0.05,
-                                _ => 0.05,
-                            };
-                            *first = convert::tidy(*first + step);
-                        }
-                        Target::Joints(convert::clamp(robot, &moved))
-                    }
-                };
-                let blend = (w.blend > 0.0).then_some(w.blend);
-                let mut t = waypoint_table(&target, w.rpy, blend);
-                if w.transition == trajgen::io::job::Transition::Special {
-                    t.insert("transition", Item::Value(Value::from("special")));
-                }
-                t
-            }
-            None => {
-                let q = convert::start(&self.job, robot);
-                match self.job.space {
-                    Space::Joint => waypoint_table(&Target::Joints(q), None, None),
-                    Space::Cartesian => {
-                        let (p, rpy) = convert::tool_point(robot, &q);
-                        waypoint_table(&Target::Position(tidy3(p)), rpy.map(tidy3), None)
-                    }
-                }
-            }
-        };
-        self.apply(robot, |doc, _| edit::insert_waypoint(doc, index, table))?;
-        Ok(index)
-    }
-
-    /// Delete waypoint `i` (refused when the planner needs more, with the job reader's
-    /// message).
-    pub fn delete_waypoint(&mut self, i: usize, robot: &RuntimeRobot) -> Result<(), String> {
-        self.apply(robot, |doc, _| edit::remove_waypoint(doc, i))
-    }
-
-    /// Insert a copy of waypoint `i` after it (its comments left with the original); returns
-    /// the copy's index. The planner merges consecutive equal waypoints, with a note.
-    pub fn duplicate_waypoint(&mut self, i: usize, robot: &RuntimeRobot) -> Result<usize, String> {
-        let count = self.job.waypoints.len();
-        let mut tables = self.doc.clone();
-        let table = edit::waypoints_mut(&mut tables)?.and_then(|list| list.get(i).cloned());
-        let Some(mut table) = table else {
-            return Err(format!(
-                "waypoints[{i}]: no such waypoint (the job has {count})"
-            ));
-        };
-        *table.decor_mut() = toml_edit::Decor::new("\n", "");
-        self.apply(robot, |doc, _| edit::insert_waypoint(doc, i + 1, table))?;
-        Ok(i + 1)
-    }
-
-    /// Move waypoint `i` one place up (towards 0) or down; returns its new index.
-    pub fn move_waypoint(
-        &mut self,
-        i: usize,
-        up: bool,
-        robot: &RuntimeRobot,
-    ) -> Result<usize, String> {
-        let count = self.job.waypoints.len();
-        if i >= count {
-            return Err(format!(
-                "waypoints[{i}]: no such waypoint (the job has {count})"
-            ));
-        }
-        let j = match (up, i) {
-            (true, 0) => return Err(format!("waypoints[{i}] is the first waypoint already")),
-            (true, _) => i - 1,
-            (false, _) if i + 1 == count => {
-                return Err(format!("waypoints[{i}] is the last waypoint already"));
-            }
-            (false, _) => i + 1,
-        };
-        self.apply(robot, |doc, _| {
-            edit::swap_waypoints(doc, i.min(j), i.max(j))
-        })?;
-        Ok(j)
     }
 
     /// Undo the last accepted edit; `false` if there is none (or its text no longer checks
@@ -1010,6 +742,9 @@ fn edit_cell(
     key: &str,
 ) -> Result<(), String> {
     match cell {
+        Cell::FileLine { .. } => Err(format!(
+            "{key}: a line of the file's text, edited while the file has errors"
+        )),
         Cell::Planner => set_planner(doc, job, robot, choice(text, &PLANNERS, key)?),
         Cell::Space => set_space(doc, job, robot, choice(text, &SPACES, key)?),
         Cell::SampleRate => {
@@ -1150,648 +885,6 @@ fn edit_cell(
     }
 }
 
-/// `planner`, with `[path]` added for pcm or removed (with `[pcm]`) for another planner.
-fn set_planner(
-    doc: &mut DocumentMut,
-    job: &Job,
-    robot: &RuntimeRobot,
-    name: &str,
-) -> Result<(), String> {
-    let planner = PlannerKind::ALL
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map_or(job.planner, |(_, p)| *p);
-    if planner == job.planner {
-        return Ok(());
-    }
-    edit::set_root_string(doc, "planner", name);
-    if planner == PlannerKind::Pcm && job.path.is_none() {
-        let (geometry, orientation) = convert::default_path(job, robot);
-        let mut table = path_table(&geometry, &orientation);
-        let at = edit::end_position(doc);
-        edit::place(doc, &mut table, at);
-        doc.insert("path", Item::Table(table));
-    }
-    if job.planner == PlannerKind::Pcm {
-        edit::remove_table(doc, "", "path");
-        edit::remove_table(doc, "", "pcm");
-        if job.waypoints.len() < 2
-            && let Some(spec) = &job.path
-        {
-            for (p, rpy) in convert::path_ends(spec)? {
-                let table = waypoint_table(&Target::Position(p), rpy, None);
-                let count = match edit::waypoints_mut(doc)? {
-                    Some(list) => list.len(),
-                    None => 0,
-                };
-                edit::insert_waypoint(doc, count, table)?;
-            }
-        }
-    }
-    Ok(())
-}
-
-/// `space`, converting every waypoint.
-fn set_space(
-    doc: &mut DocumentMut,
-    job: &Job,
-    robot: &RuntimeRobot,
-    name: &str,
-) -> Result<(), String> {
-    let space = if name == "joint" {
-        Space::Joint
-    } else {
-        Space::Cartesian
-    };
-    if space == job.space && doc.contains_key("space") {
-        return Ok(());
-    }
-    match space {
-        Space::Joint => {
-            let joints = convert::joints_of_waypoints(job, robot)?;
-            for (i, (w, q)) in job.waypoints.iter().zip(&joints).enumerate() {
-                let table = edit::waypoint_mut(doc, i)?;
-                table.remove("rpy");
-                edit::rename_key(table, target_key(&w.target), "joints", floats(q));
-            }
-        }
-        Space::Cartesian => {
-            for (i, w) in job.waypoints.iter().enumerate() {
-                let Target::Joints(q) = &w.target else {
-                    continue;
-                };
-                if q.len() != robot.dof() {
-                    return Err(format!(
-                        "waypoints[{i}].joints: {} joint values, but the robot has {}",
-                        q.len(),
-                        robot.dof()
-                    ));
-                }
-                let (p, rpy) = convert::tool_point(robot, q);
-                let table = edit::waypoint_mut(doc, i)?;
-                edit::rename_key(table, "joints", "position", floats(&tidy3(p)));
-                if let Some(r) = rpy {
-                    set_value(table, "rpy", floats(&tidy3(r)), &WAYPOINT_KEYS);
-                }
-            }
-        }
-    }
-    edit::set_root_string(doc, "space", name);
-    Ok(())
-}
-
-/// `[pcm] knots` (empty: removed, and `[pcm]` with it when left empty).
-fn set_knots(doc: &mut DocumentMut, text: &str, key: &str) -> Result<(), String> {
-    if text.is_empty() {
-        if let Some(t) = edit::table_mut(doc, "", "pcm")? {
-            t.remove("knots");
-            if t.is_empty() {
-                edit::remove_table(doc, "", "pcm");
-            }
-        }
-        return Ok(());
-    }
-    let v = number(text, key)?;
-    if v.fract() != 0.0 || !(0.0..=1e15).contains(&v) {
-        return Err(format!(
-            "{key}: the number of knot intervals is a whole number, got {text}"
-        ));
-    }
-    let knots = v as i64;
-    let at = edit::end_position(doc);
-    let table = edit::table_or_create(doc, "", "pcm", at)?;
-    if table.get("knots").and_then(Item::as_integer) != Some(knots) {
-        set_value(table, "knots", Value::from(knots), &["knots"]);
-    }
-    Ok(())
-}
-
-/// `[pcm] method` (the table made where missing).
-fn set_pcm_method(doc: &mut DocumentMut, name: &str) -> Result<(), String> {
-    let at = edit::end_position(doc);
-    let table = edit::table_or_create(doc, "", "pcm", at)?;
-    if table.get("method").and_then(Item::as_str) != Some(name) {
-        set_value(table, "method", Value::from(name), &["knots", "method"]);
-    }
-    Ok(())
-}
-
-/// `seed`: a whole number >= 0, or no key (empty text).
-fn set_seed(doc: &mut DocumentMut, text: &str, key: &str) -> Result<(), String> {
-    let root = doc.as_table_mut();
-    let text = text.trim();
-    if text.is_empty() {
-        root.remove("seed");
-        return Ok(());
-    }
-    let seed: i64 = text
-        .parse()
-        .ok()
-        .filter(|s| *s >= 0)
-        .ok_or_else(|| format!("{key}: a whole number >= 0, got \"{text}\""))?;
-    if root.get("seed").and_then(Item::as_integer) != Some(seed) {
-        set_value(root, "seed", Value::from(seed), &edit::ROOT_KEYS);
-    }
-    Ok(())
-}
-
-/// A waypoint's target kind: position ↔ cylindrical converted; joints refused.
-fn set_target_kind(
-    doc: &mut DocumentMut,
-    job: &Job,
-    i: usize,
-    kind: &str,
-    key: &str,
-) -> Result<(), String> {
-    let Some(w) = job.waypoints.get(i) else {
-        return Err(format!(
-            "{key}: no such waypoint (the job has {})",
-            job.waypoints.len()
-        ));
-    };
-    let current = target_key(&w.target);
-    if current == kind {
-        return Ok(());
-    }
-    let (new, values) = match (&w.target, kind) {
-        (Target::Position(p), "cylindrical") => {
-            let (r, phi, z) = cartesian_to_cylindrical(*p);
-            ("cylindrical", tidy3([r, phi, z]))
-        }
-        (Target::Cylindrical { r, phi, z }, "position") => {
-            let p = cylindrical_to_cartesian(*r, *phi, *z)
-                .map_err(|e| format!("{key}.cylindrical: {e}"))?;
-            ("position", tidy3(p))
-        }
-        (_, "joints") => {
-            return Err(format!(
-                "{key}: joint targets need space = \"joint\": change the space to convert every \
-                 waypoint"
-            ));
-        }
-        _ => {
-            return Err(format!(
-                "{key}: in joint space every waypoint is joints = [...]: change the space to \
-                 convert every waypoint"
-            ));
-        }
-    };
-    let table = edit::waypoint_mut(doc, i)?;
-    edit::rename_key(table, current, new, floats(&values));
-    Ok(())
-}
-
-/// The job's `[limits.cartesian]`, created with the robot file's values (in Cartesian space)
-/// when missing, before the waypoints and the path.
-fn cartesian_table<'d>(
-    doc: &'d mut DocumentMut,
-    job: &Job,
-    robot: &RuntimeRobot,
-) -> Result<&'d mut Table, String> {
-    if edit::table_mut(doc, "limits", "cartesian")?.is_some() {
-        return edit::table_mut(doc, "limits", "cartesian")?
-            .ok_or_else(|| edit::inline("limits.cartesian"));
-    }
-    let at = match doc
-        .get("limits")
-        .and_then(|l| l.get("joint"))
-        .and_then(Item::as_table)
-        .and_then(Table::position)
-    {
-        Some(p) => p,
-        None => body_position(doc),
-    };
-    let table = edit::table_or_create(doc, "limits", "cartesian", at)?;
-    if job.space == Space::Cartesian
-        && let Some(c) = robot.cartesian_limits()
-    {
-        for (name, values) in [
-            ("velocity", &c.velocity),
-            ("acceleration", &c.acceleration),
-            ("jerk", &c.jerk),
-        ] {
-            match values.as_deref() {
-                Some([one]) => {
-                    table.insert(name, Item::Value(float(*one)));
-                }
-                Some(many) => {
-                    table.insert(name, Item::Value(floats(many)));
-                }
-                None => {}
-            }
-        }
-        table.insert("norm", Item::Value(Value::from(c.norm)));
-    }
-    Ok(table)
-}
-
-/// Where a new `[limits.*]` table goes: before the waypoints, the path and `[pcm]`, else at
-/// the end.
-fn body_position(doc: &mut DocumentMut) -> isize {
-    edit::first_position(doc, &["waypoints", "path", "pcm"])
-        .unwrap_or_else(|| edit::end_position(doc))
-}
-
-/// A Cartesian limit (see [`Cell::CartesianLimit`]).
-fn set_cartesian_limit(
-    doc: &mut DocumentMut,
-    job: &Job,
-    robot: &RuntimeRobot,
-    order: usize,
-    axis: Option<usize>,
-    text: &str,
-    key: &str,
-) -> Result<(), String> {
-    let Some(name) = LIMIT_ORDERS.get(order).copied() else {
-        return Err(format!(
-            "{key}: the order is 0 (velocity), 1 (acceleration) or 2 (jerk)"
-        ));
-    };
-    let dim = robot.task().dim();
-    if axis.is_some_and(|a| a >= dim) {
-        return Err(format!(
-            "{key}: a {} task has {dim} axes",
-            robot.task().as_str()
-        ));
-    }
-    let values = if text.is_empty() {
-        None
-    } else {
-        Some(fields::parse_numbers(text, key)?)
-    };
-    let table = cartesian_table(doc, job, robot)?;
-    match (axis, values) {
-        (None, None) => {
-            table.remove(name);
-        }
-        (None, Some(v)) if v.len() == 1 => set_number(table, name, v[0], &CARTESIAN_KEYS),
-        (None, Some(v)) => {
-            if table.get(name).and_then(numbers_of).as_deref() != Some(v.as_slice()) {
-                set_value(table, name, floats(&v), &CARTESIAN_KEYS);
-            }
-        }
-        (Some(_), None) => {
-            return Err(format!(
-                "{key}: enter a number (clear the whole limit to remove it)"
-            ));
-        }
-        (Some(a), Some(v)) => {
-            let [v] = v.as_slice() else {
-                return Err(format!("{key}: expected one number, got {}", v.len()));
-            };
-            let current = table.get(name);
-            let scalar = current.and_then(number_of);
-            let array_len = current.and_then(Item::as_array).map(toml_edit::Array::len);
-            match (scalar, array_len) {
-                (_, Some(n)) if a < n => {
-                    if let Some(item) = table.get_mut(name) {
-                        set_number_element(item, a, *v);
-                    }
-                }
-                (Some(s), _) => {
-                    let mut all = vec![s; dim];
-                    all[a] = *v;
-                    set_value(table, name, floats(&all), &CARTESIAN_KEYS);
-                }
-                _ => {
-                    set_value(table, name, floats(&vec![*v; dim]), &CARTESIAN_KEYS);
-                }
-            }
-        }
-    }
-    Ok(())
-}
-
-/// A joint limit override (see [`Cell::JointLimit`]).
-fn set_joint_limit(
-    doc: &mut DocumentMut,
-    job: &Job,
-    robot: &RuntimeRobot,
-    order: usize,
-    joint: usize,
-    text: &str,
-    key: &str,
-) -> Result<(), String> {
-    let Some(name) = LIMIT_ORDERS.get(order).copied() else {
-        return Err(format!(
-            "{key}: the order is 0 (velocity), 1 (acceleration) or 2 (jerk)"
-        ));
-    };
-    let dof = robot.dof();
-    if joint >= dof {
-        return Err(format!("{key}: the robot has {dof} joints"));
-    }
-    let own: Vec<Option<f64>> = robot
-        .joint_limits()
-        .iter()
-        .map(|l| match order {
-            0 => l.velocity,
-            1 => l.acceleration,
-            _ => l.jerk,
-        })
-        .collect();
-    let over = match order {
-        0 => &job.joint.velocity,
-        1 => &job.joint.acceleration,
-        _ => &job.joint.jerk,
-    };
-    let given = |k: usize| {
-        over.as_ref().and_then(|v| match v.as_slice() {
-            [one] => Some(*one),
-            many => many.get(k).copied(),
-        })
-    };
-    let value = if text.is_empty() {
-        if over.is_none() {
-            return Ok(());
-        }
-        match own[joint] {
-            Some(v) => v,
-            None => {
-                return Err(format!(
-                    "{key}: the robot file gives joint {} no {name} limit: enter a number",
-                    joint + 1
-                ));
-            }
-        }
-    } else {
-        number(text, key)?
-    };
-    let all: Vec<f64> = (0..dof)
-        .map(|k| {
-            if k == joint {
-                value
-            } else {
-                given(k).or(own[k]).unwrap_or(value)
-            }
-        })
-        .collect();
-    let at = match doc
-        .get("limits")
-        .and_then(|l| l.get("cartesian"))
-        .and_then(Item::as_table)
-        .and_then(Table::position)
-    {
-        Some(p) => p + 1,
-        None => body_position(doc),
-    };
-    if all.iter().zip(&own).all(|(v, o)| Some(*v) == *o) && text.is_empty() {
-        if let Some(t) = edit::table_mut(doc, "limits", "joint")? {
-            t.remove(name);
-            if t.is_empty() {
-                edit::remove_table(doc, "limits", "joint");
-            }
-        }
-        return Ok(());
-    }
-    let table = edit::table_or_create(doc, "limits", "joint", at)?;
-    let per_joint = table
-        .get(name)
-        .and_then(Item::as_array)
-        .is_some_and(|a| a.len() == dof);
-    match table.get_mut(name) {
-        Some(item) if per_joint => {
-            set_number_element(item, joint, value);
-        }
-        _ => set_value(table, name, floats(&all), &JOINT_KEYS),
-    }
-    Ok(())
-}
-
 /// `[path] shape`: the old shape's keys replaced by values around its start.
 /// Keys of `[path]` that belong to every shape (kept by a shape change).
 const SHARED_PATH_KEYS: [&str; 5] = ["shape", "rpy", "rpy_start", "rpy_end", "events"];
-
-/// `[path] shape = name` with the shape's defaults fitted to the current path's ends, then the
-/// `remembered` parameters over them.
-fn set_shape(
-    doc: &mut DocumentMut,
-    job: &Job,
-    name: &str,
-    key: &str,
-    remembered: Option<&[(String, Value)]>,
-) -> Result<(), String> {
-    let Some(spec) = &job.path else {
-        return Err(format!(
-            "{key}: the job has no [path] (choose planner = \"pcm\" first)"
-        ));
-    };
-    let Some(shape) = PathShape::ALL
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, s)| *s)
-    else {
-        return Err(format!("{key}: unknown shape \"{name}\""));
-    };
-    if shape == spec.shape() {
-        return Ok(());
-    }
-    let ends = convert::path_points(spec, &[0.0, 1.0])?;
-    let (p0, p1) = match ends.as_slice() {
-        [a, b] => (a.0, b.0),
-        _ => ([0.0; 3], [0.0; 3]),
-    };
-    let geometry = convert::shape_defaults(shape, p0, p1);
-    let Some(table) = edit::table_mut(doc, "", "path")? else {
-        return Err(format!("{key}: the job has no [path]"));
-    };
-    for old in spec.shape().keys() {
-        if !SHARED_PATH_KEYS.contains(old) {
-            table.remove(old);
-        }
-    }
-    set_value(table, "shape", Value::from(name), shape.keys());
-    for (k, v) in shape_values(&geometry) {
-        edit::insert_ordered(table, k, Item::Value(v), shape.keys());
-    }
-    for (k, v) in remembered.unwrap_or_default() {
-        set_value(table, k, v.clone(), shape.keys());
-    }
-    Ok(())
-}
-
-/// Another `[path]` key (see [`Cell::PathKey`]).
-fn set_path_key(
-    doc: &mut DocumentMut,
-    job: &Job,
-    name: &str,
-    index: Option<usize>,
-    text: &str,
-    key: &str,
-) -> Result<(), String> {
-    let Some(spec) = &job.path else {
-        return Err(format!(
-            "{key}: the job has no [path] (choose planner = \"pcm\" first)"
-        ));
-    };
-    let order = spec.shape().keys();
-    let Some(table) = edit::table_mut(doc, "", "path")? else {
-        return Err(format!("{key}: the job has no [path]"));
-    };
-    if name == "events" {
-        let events = fields::parse_events(text, key)?;
-        let mut checked = Vec::with_capacity(events.len());
-        for (i, (n, at)) in events.into_iter().enumerate() {
-            let Some(at) = at else {
-                return Err(format!(
-                    "{key}[{i}]: a path event needs @at, the fraction of the path's length \
-                     where it fires (name@0.5)"
-                ));
-            };
-            checked.push((n, Some(at)));
-        }
-        let current: Vec<(String, Option<f64>)> = spec
-            .events
-            .iter()
-            .map(|e| (e.name.clone(), Some(e.at)))
-            .collect();
-        if checked == current {
-            return Ok(());
-        }
-        if checked.is_empty() {
-            table.remove("events");
-        } else {
-            set_value(table, "events", events_value(&checked, "at")?, order);
-        }
-        return Ok(());
-    }
-    if name == "points" {
-        return set_points(table, index, text, key);
-    }
-    if SCALAR_KEYS.contains(&name) {
-        if index.is_some() {
-            return Err(format!("{key}: path.{name} is one number"));
-        }
-        if text.is_empty() {
-            table.remove(name);
-        } else {
-            set_number(table, name, number(text, key)?, order);
-        }
-        return Ok(());
-    }
-    if !VECTOR_KEYS.contains(&name) {
-        return Err(format!("{key}: not a key of [path]"));
-    }
-    // Switch between a constant orientation and a turning one.
-    if name == "rpy"
-        && !table.contains_key("rpy")
-        && let PathOrientation::Turn { start, .. } = spec.orientation
-    {
-        table.remove("rpy_end");
-        edit::rename_key(table, "rpy_start", "rpy", floats(&start));
-    }
-    if matches!(name, "rpy_start" | "rpy_end")
-        && !table.contains_key(name)
-        && let PathOrientation::Fixed(r) = spec.orientation
-    {
-        edit::rename_key(table, "rpy", "rpy_start", floats(&r));
-        edit::insert_ordered(table, "rpy_end", Item::Value(floats(&r)), order);
-    }
-    match index {
-        None if text.is_empty() => {
-            table.remove(name);
-        }
-        None => {
-            let v = fields::parse_numbers(text, key)?;
-            if v.len() != 3 {
-                return Err(format!("{key}: expected 3 numbers, got {}", v.len()));
-            }
-            if table.get(name).and_then(numbers_of).as_deref() != Some(v.as_slice()) {
-                set_value(table, name, floats(&v), order);
-            }
-        }
-        Some(i) if i >= 3 => return Err(format!("{key}: path.{name} has 3 elements")),
-        Some(_) if text.is_empty() => {
-            return Err(format!(
-                "{key}: enter a number (clear path.{name} as a whole to remove it)"
-            ));
-        }
-        Some(i) => {
-            let v = number(text, key)?;
-            let done = table
-                .get_mut(name)
-                .is_some_and(|item| set_number_element(item, i, v));
-            if !done {
-                let mut base = match fields::path_default(name) {
-                    Some(d) => d.as_array().map_or(vec![0.0; 3], |a| {
-                        a.iter().filter_map(Value::as_float).collect()
-                    }),
-                    None => vec![0.0; 3],
-                };
-                base.resize(3, 0.0);
-                base[i] = v;
-                set_value(table, name, floats(&base), order);
-            }
-        }
-    }
-    Ok(())
-}
-
-/// `[path] points` of a `waypoints` path (see [`Cell::PathKey`]).
-fn set_points(
-    table: &mut Table,
-    index: Option<usize>,
-    text: &str,
-    key: &str,
-) -> Result<(), String> {
-    let order = PathShape::Waypoints.keys();
-    let point = |text: &str| -> Result<Vec<f64>, String> {
-        let v = fields::parse_numbers(text, key)?;
-        if v.len() == 3 {
-            Ok(v)
-        } else {
-            Err(format!(
-                "{key}: a point is x, y, z (3 numbers), got {}",
-                v.len()
-            ))
-        }
-    };
-    match index {
-        None => {
-            let points = text
-                .split(';')
-                .filter(|p| !p.trim().is_empty())
-                .map(point)
-                .collect::<Result<Vec<_>, _>>()?;
-            let mut array: toml_edit::Array = points.iter().map(|p| floats(p)).collect();
-            array.fmt();
-            set_value(table, "points", Value::Array(array), order);
-        }
-        Some(i) => {
-            let Some(array) = table.get_mut("points").and_then(Item::as_array_mut) else {
-                return Err(format!("{key}: path.points is not an array"));
-            };
-            if i > array.len() {
-                return Err(format!(
-                    "{key}: the path has {} points (point {} appends one)",
-                    array.len(),
-                    array.len()
-                ));
-            }
-            if text.is_empty() {
-                if i < array.len() {
-                    array.remove(i);
-                }
-                return Ok(());
-            }
-            let p = point(text)?;
-            let current = array.get(i).and_then(|v| {
-                v.as_array()
-                    .map(|a| a.iter().filter_map(Value::as_float).collect::<Vec<_>>())
-            });
-            if current.as_deref() == Some(p.as_slice()) {
-                return Ok(());
-            }
-            if i == array.len() {
-                let mut value = floats(&p);
-                if let Some(last) = array.get(i.wrapping_sub(1)) {
-                    *value.decor_mut() = last.decor().clone();
-                }
-                array.push_formatted(value);
-            } else {
-                array.replace(i, floats(&p));
-            }
-        }
-    }
-    Ok(())
-}

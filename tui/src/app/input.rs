@@ -10,23 +10,32 @@
 //! | `Tab` / `Shift-Tab` | next / previous panel (waypoints, path, limits, planner) |
 //! | arrows, `h` `j` `k` `l` | move the selection |
 //! | `Enter` | edit the cell (a choice cell: the next choice); `Enter` again applies |
+//! | typing, while editing | replaces the value while it is selected (as `Enter` opens it) |
+//! | `←` `→` `Home` `End`, `Ctrl-A` `Ctrl-E` | move the cursor in the value being edited |
+//! | `Backspace` `Delete`, `Ctrl-U` `Ctrl-W` | delete a character, all before the cursor, a word |
 //! | `Esc` | cancel an edit, close an overlay |
 //! | `a` `d` `c` | add a waypoint after the selected one, delete it, duplicate it |
 //! | `K` `J` | move the selected waypoint up / down |
+//! | `a` `d` `K` `J` on a spline point | add a point after it, delete it, move it (path panel) |
 //! | `u` / `Ctrl-R` | undo / redo |
 //! | `s` | save the job (asks for a file name when it has none) |
 //! | `e` | export the CSV and its events next to the job (as `trajtui plan -o`) |
 //! | `1`–`8` | plot: q, q̇, q̈, q⃛, tool speed, ṡ(s), top view, side view |
 //! | `,` `.` (`<` `>` for big steps) | move the time cursor |
-//! | `v` | switch to the joint jog view and back |
+//! | `[` `]` | the time cursor to the previous / next waypoint or event |
+//! | `m` `M` | select the next / previous margin row, the cursor to its worst sample |
+//! | `+` `-` `0` | zoom the plots' time axis in / out around the cursor, the whole motion |
+//! | `v` | switch to the jog view (at the time cursor's pose) and back |
+//! | in the jog view: `c`, `Enter` | jog the joints or the tool along x y z; insert the pose as a waypoint |
 //! | `?` | key help |
 //! | `q`, `Ctrl-C` | quit (asks first when there are unsaved changes) |
 
 use crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
-use trajgen::RuntimeRobot;
+use trajgen::{Kinematics as _, RuntimeRobot};
 
-use super::document::{JobDocument, fields};
+use super::document::{Cell, JobDocument, PointEdit, fields};
 use super::session::{Edit, Overlay, Panel, Plot, Screen, Session};
+use super::teach;
 use super::update as jog;
 
 /// Apply a terminal event (key presses only; other events change nothing).
@@ -46,34 +55,30 @@ fn ctrl(key: &KeyEvent, c: char) -> bool {
 pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
     // Overlays first: they take every key.
     match session.overlay.clone() {
-        Overlay::Help => {
+        Overlay::Help { scroll } => {
             if matches!(
                 key.code,
                 KeyCode::Esc | KeyCode::Char('?') | KeyCode::Char('q')
             ) || ctrl(&key, 'c')
             {
                 session.overlay = Overlay::None;
+            } else {
+                let scroll = scrolled(scroll, key.code);
+                session.overlay = Overlay::Help { scroll };
             }
             return;
         }
         Overlay::Notes { scroll } => {
-            let scroll = match key.code {
-                KeyCode::Esc | KeyCode::Char('n') | KeyCode::Char('q') => {
-                    session.overlay = Overlay::None;
-                    return;
-                }
-                _ if ctrl(&key, 'c') => {
-                    session.overlay = Overlay::None;
-                    return;
-                }
-                KeyCode::Down | KeyCode::Char('j') => scroll.saturating_add(1),
-                KeyCode::Up | KeyCode::Char('k') => scroll.saturating_sub(1),
-                KeyCode::PageDown => scroll.saturating_add(10),
-                KeyCode::PageUp => scroll.saturating_sub(10),
-                KeyCode::Home => 0,
-                _ => scroll,
-            };
-            session.overlay = Overlay::Notes { scroll };
+            if matches!(
+                key.code,
+                KeyCode::Esc | KeyCode::Char('n') | KeyCode::Char('q')
+            ) || ctrl(&key, 'c')
+            {
+                session.overlay = Overlay::None;
+            } else {
+                let scroll = scrolled(scroll, key.code);
+                session.overlay = Overlay::Notes { scroll };
+            }
             return;
         }
         Overlay::ConfirmQuit => {
@@ -90,6 +95,24 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
                 }
                 KeyCode::Char('n') | KeyCode::Esc => session.overlay = Overlay::None,
                 _ if ctrl(&key, 'c') => session.quit = true,
+                _ => {}
+            }
+            return;
+        }
+        Overlay::ConfirmOverwrite => {
+            match key.code {
+                KeyCode::Char('y') => {
+                    session.overlay = Overlay::None;
+                    write(session);
+                }
+                KeyCode::Char('n') | KeyCode::Esc => {
+                    session.overlay = Overlay::None;
+                    session.say(
+                        "not saved: the file on disk is kept (the edits stay in the session)",
+                        true,
+                    );
+                }
+                _ if ctrl(&key, 'c') => session.overlay = Overlay::None,
                 _ => {}
             }
             return;
@@ -131,6 +154,10 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
         request_quit(session);
         return;
     }
+    if session.repair.is_some() && repair_key(session, key, robot) {
+        clamp_selection(session, robot);
+        return;
+    }
     if ctrl(&key, 'r') {
         if session.document.redo(robot) {
             session.replan = true;
@@ -140,23 +167,15 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
         return;
     }
     match key.code {
-        KeyCode::Char('?') => session.overlay = Overlay::Help,
+        KeyCode::Char('?') => session.overlay = Overlay::Help { scroll: 0 },
         KeyCode::Char('n') if session.screen == Screen::Plan => {
             session.overlay = Overlay::Notes { scroll: 0 };
         }
-        KeyCode::Char('v') => {
-            session.screen = match session.screen {
-                Screen::Plan => Screen::Jog,
-                Screen::Jog => Screen::Plan,
-            }
-        }
-        _ if session.screen == Screen::Jog => {
-            if let Some(action) = jog::action_for_key(&key)
-                && action != jog::Action::Quit
-            {
-                session.jog = jog::update(session.jog.clone(), action);
-            }
-        }
+        KeyCode::Char('v') => match session.screen {
+            Screen::Plan => open_jog(session, robot),
+            Screen::Jog => session.screen = Screen::Plan,
+        },
+        _ if session.screen == Screen::Jog => jog_key(session, key, robot),
         KeyCode::Tab | KeyCode::BackTab => {
             let panels = session.panels();
             let at = panels.iter().position(|p| *p == session.panel).unwrap_or(0);
@@ -199,13 +218,27 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
         {
             waypoint_key(session, key.code, robot);
         }
+        KeyCode::Char('a') | KeyCode::Char('d') | KeyCode::Char('K') | KeyCode::Char('J')
+            if session.panel == Panel::Path =>
+        {
+            path_point_key(session, key.code, robot);
+        }
         KeyCode::Char(c @ '1'..='8') => {
             let i = usize::from(c as u8 - b'1');
             session.plot = Plot::ALL[i];
         }
+        KeyCode::Char(c @ ('[' | ']')) => jump_to_mark(session, c == ']'),
+        KeyCode::Char(c @ ('m' | 'M')) => select_margin(session, c == 'm'),
+        KeyCode::Char('+' | '=') => {
+            session.zoom = (session.zoom + 1).min(super::session::MAX_ZOOM);
+        }
+        KeyCode::Char('-') => session.zoom = session.zoom.saturating_sub(1),
+        KeyCode::Char('0') => session.zoom = 0,
         KeyCode::Char(c @ (',' | '.' | '<' | '>')) => {
+            // Steps of the window shown (the whole motion unzoomed).
             let duration = session.view.as_ref().map_or(0.0, |v| v.duration);
-            let step = duration / if matches!(c, '<' | '>') { 10.0 } else { 100.0 };
+            let shown = session.window().map_or(duration, |[a, b]| b - a);
+            let step = shown / if matches!(c, '<' | '>') { 10.0 } else { 100.0 };
             let sign = if matches!(c, ',' | '<') { -1.0 } else { 1.0 };
             session.cursor = (session.cursor + sign * step).clamp(0.0, duration);
         }
@@ -215,10 +248,23 @@ pub fn handle_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
     clamp_selection(session, robot);
 }
 
-/// Keep the selection on a row and column that exist.
 /// Rows `PgUp` and `PgDn` move the selection by.
 const PAGE: usize = 10;
 
+/// An overlay's scroll after `code`: ↓ `j` one line down, ↑ `k` one up, `PgDn` `PgUp` ten,
+/// `Home` to the top (the view stops at the last line).
+fn scrolled(scroll: u16, code: KeyCode) -> u16 {
+    match code {
+        KeyCode::Down | KeyCode::Char('j') => scroll.saturating_add(1),
+        KeyCode::Up | KeyCode::Char('k') => scroll.saturating_sub(1),
+        KeyCode::PageDown => scroll.saturating_add(10),
+        KeyCode::PageUp => scroll.saturating_sub(10),
+        KeyCode::Home => 0,
+        _ => scroll,
+    }
+}
+
+/// Keep the selection on a row and column that exist.
 fn clamp_selection(session: &mut Session, robot: &RuntimeRobot) {
     if !session.panels().contains(&session.panel) {
         session.panel = Panel::Waypoints;
@@ -229,14 +275,201 @@ fn clamp_selection(session: &mut Session, robot: &RuntimeRobot) {
     session.col = session.col.min(cols.saturating_sub(1));
 }
 
+/// `]` / `[`: the time cursor to the next / previous waypoint or event
+/// ([`PlanView::marks`](super::worker::PlanView::marks)).
+fn jump_to_mark(session: &mut Session, forward: bool) {
+    let Some(view) = &session.view else {
+        return;
+    };
+    let marks = view.marks();
+    let now = session.cursor;
+    let next = if forward {
+        marks.iter().copied().find(|&t| t > now + 1e-9)
+    } else {
+        marks.iter().rev().copied().find(|&t| t < now - 1e-9)
+    };
+    match next {
+        Some(t) => session.cursor = t,
+        None => session.say(
+            if forward {
+                "no waypoint or event after the cursor"
+            } else {
+                "no waypoint or event before the cursor"
+            },
+            false,
+        ),
+    }
+}
+
+/// `m` / `M`: select the next / previous margin row and put the time cursor on its worst
+/// sample (the binding order's).
+fn select_margin(session: &mut Session, forward: bool) {
+    let Some(view) = &session.view else {
+        return;
+    };
+    let n = view.margins.len();
+    if n == 0 {
+        return;
+    }
+    let row = match (session.margin, forward) {
+        (None, true) => 0,
+        (None, false) => n - 1,
+        (Some(i), true) => (i + 1) % n,
+        (Some(i), false) => (i + n - 1) % n,
+    };
+    session.margin = Some(row);
+    let m = &view.margins[row];
+    match m.worst_time {
+        Some(t) => session.cursor = t.clamp(0.0, view.duration),
+        None => session.say(
+            format!("{}: nothing binds (it does not move)", m.name),
+            false,
+        ),
+    }
+}
+
+/// Open the jog view at the pose of the motion at the time cursor (the start pose without a
+/// plan on screen).
+fn open_jog(session: &mut Session, robot: &RuntimeRobot) {
+    let shown = session
+        .view
+        .as_ref()
+        .and_then(|v| teach::pose_at(v, session.cursor, robot.dof()));
+    if let Some(q) = shown {
+        session.jog.q = q;
+        session.jog.notice = Some(format!(
+            "the pose at t = {:.4} s (r: the start pose)",
+            session.cursor
+        ));
+    }
+    session.screen = Screen::Jog;
+}
+
+/// A key in the jog view: `c` switches between a joint and a tool jog, `Enter` inserts the
+/// pose as a waypoint after the selected one; in a tool jog ↑ ↓ choose the axis and ← →
+/// move the tool along it (inverse kinematics, [`teach::jog_tool`]); the rest as in
+/// [`jog::update`].
+fn jog_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
+    let jog = &mut session.jog;
+    match key.code {
+        KeyCode::Char('c') => {
+            jog.cartesian = !jog.cartesian;
+            jog.notice = None;
+            return;
+        }
+        KeyCode::Enter => {
+            insert_pose(session, robot);
+            return;
+        }
+        _ => {}
+    }
+    let action = jog::action_for_key(&key);
+    match action {
+        Some(jog::Action::Quit) | None => {}
+        Some(jog::Action::SelectPrevious | jog::Action::SelectNext) if jog.cartesian => {
+            let n = teach::TOOL_AXES.len();
+            jog.axis = if action == Some(jog::Action::SelectNext) {
+                (jog.axis + 1) % n
+            } else {
+                (jog.axis + n - 1) % n
+            };
+        }
+        Some(a @ (jog::Action::Increase | jog::Action::Decrease)) if jog.cartesian => {
+            let step = if a == jog::Action::Increase {
+                jog.step_size()
+            } else {
+                -jog.step_size()
+            };
+            match teach::jog_tool(robot, &jog.q, jog.axis, step) {
+                Ok(q) => {
+                    jog.q = q;
+                    jog.notice = None;
+                }
+                Err(e) => jog.notice = Some(e),
+            }
+        }
+        Some(a) => *jog = jog::update(jog.clone(), a),
+    }
+}
+
+/// Insert the jogged pose as a waypoint after the selected waypoint (after the last one when
+/// the waypoint panel is not focused), and select it.
+fn insert_pose(session: &mut Session, robot: &RuntimeRobot) {
+    if session.repair.is_some() {
+        session.jog.notice = Some("the job file has errors: fix them first".to_string());
+        return;
+    }
+    let count = session.document.job().waypoints.len();
+    let after = if session.panel == Panel::Waypoints {
+        session.row.min(count.saturating_sub(1))
+    } else {
+        count.saturating_sub(1)
+    };
+    let after = (count > 0).then_some(after);
+    let q = session.jog.q.clone();
+    match session.document.insert_pose(after, &q, robot) {
+        Ok(i) => {
+            session.panel = Panel::Waypoints;
+            session.row = i;
+            session.replan = true;
+            session.message = None;
+            session.jog.notice = Some(format!("inserted as waypoints[{i}] (v: back to the job)"));
+        }
+        Err(e) => session.jog.notice = Some(format!("refused: {e}")),
+    }
+}
+
+/// A key that acts otherwise on a job file being fixed (`true` when it was taken): `s` saves
+/// the text as it is, `a` adds an empty line after the selected one and opens it, `d` deletes
+/// the line; undo, redo, export and the waypoint keys wait until the file reads as a job.
+fn repair_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) -> bool {
+    let Some(fix) = session.repair.as_mut() else {
+        return false;
+    };
+    let later = |session: &mut Session| {
+        session.say(
+            "the job file has errors: fix them first (this key works once it reads as a job)",
+            true,
+        );
+    };
+    match key.code {
+        _ if ctrl(&key, 'r') => later(session),
+        KeyCode::Char('u' | 'e' | 'c' | 'K' | 'J') => later(session),
+        KeyCode::Char('s') => match fix.save() {
+            Ok(()) => {
+                let text = format!(
+                    "saved {} (it still has errors: n reads them)",
+                    fix.path.display()
+                );
+                session.say(text, false);
+            }
+            Err(e) => session.say(e, true),
+        },
+        KeyCode::Char('a') => {
+            let line = fix.add_line(session.row);
+            session.row = line;
+            session.edit = Some(Edit::open(Cell::FileLine { line }, ""));
+        }
+        KeyCode::Char('d') => {
+            if let Some(doc) = fix.delete_line(session.row, robot) {
+                session.fixed(doc);
+            }
+        }
+        _ => return false,
+    }
+    true
+}
+
 fn request_quit(session: &mut Session) {
-    if session.document.is_dirty() {
+    if session.is_dirty() {
         session.overlay = Overlay::ConfirmQuit;
     } else {
         session.quit = true;
     }
 }
 
+/// `s`: save the job, asking for a name when it has none and before writing over a file that
+/// changed on disk since it was read.
 fn save(session: &mut Session) {
     if session.document.path().is_none() {
         session.overlay = Overlay::SaveAs {
@@ -244,6 +477,15 @@ fn save(session: &mut Session) {
         };
         return;
     }
+    if session.document.changed_on_disk() {
+        session.overlay = Overlay::ConfirmOverwrite;
+        return;
+    }
+    write(session);
+}
+
+/// Write the job to its file.
+fn write(session: &mut Session) {
     match session.document.save() {
         Ok(path) => session.say(format!("saved {}", path.display()), false),
         Err(e) => session.say(e, true),
@@ -286,6 +528,11 @@ fn start_edit(session: &mut Session, robot: &RuntimeRobot) {
     let Some(field) = session.selected(robot) else {
         return;
     };
+    if matches!(field.cell, Cell::FileLine { .. }) {
+        // A line of a file being fixed: its text as it is.
+        session.edit = Some(Edit::open(field.cell, &field.value));
+        return;
+    }
     // The value without the mark of where it comes from (the robot file, a default).
     let value = [fields::FROM_ROBOT, fields::DEFAULT]
         .iter()
@@ -320,10 +567,7 @@ fn start_edit(session: &mut Session, robot: &RuntimeRobot) {
         return;
     }
     let buffer = if value == fields::NONE { "" } else { value };
-    session.edit = Some(Edit {
-        cell: field.cell,
-        buffer: buffer.to_string(),
-    });
+    session.edit = Some(Edit::open(field.cell, buffer));
 }
 
 fn edit_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
@@ -342,10 +586,17 @@ fn edit_key(session: &mut Session, key: KeyEvent, robot: &RuntimeRobot) {
                 session.edit = None;
             }
         }
-        KeyCode::Backspace => {
-            edit.buffer.pop();
-        }
-        KeyCode::Char(c) if !key.modifiers.contains(KeyModifiers::CONTROL) => edit.buffer.push(c),
+        _ if ctrl(&key, 'u') => edit.discard_line(),
+        _ if ctrl(&key, 'w') => edit.discard_word(),
+        _ if ctrl(&key, 'a') => edit.home(),
+        _ if ctrl(&key, 'e') => edit.end(),
+        KeyCode::Left => edit.left(),
+        KeyCode::Right => edit.right(),
+        KeyCode::Home => edit.home(),
+        KeyCode::End => edit.end(),
+        KeyCode::Backspace => edit.backspace(),
+        KeyCode::Delete => edit.delete(),
+        KeyCode::Char(c) if !key.modifiers.contains(KeyModifiers::CONTROL) => edit.insert(c),
         _ => {}
     }
 }
@@ -358,6 +609,17 @@ fn apply(
     text: &str,
     robot: &RuntimeRobot,
 ) -> bool {
+    if let (Cell::FileLine { line }, Some(fix)) = (cell, session.repair.as_mut()) {
+        // The line is taken; the file reads as a job, or says what is still wrong.
+        match fix.set_line(*line, text, robot) {
+            Some(doc) => session.fixed(doc),
+            None => {
+                let still = format!("still an error: {}", fix.error);
+                session.say(still, true);
+            }
+        }
+        return true;
+    }
     match session.document.set(cell, text, robot) {
         Ok(()) => {
             session.replan = true;
@@ -368,6 +630,42 @@ fn apply(
             session.say(format!("refused: {e}"), true);
             false
         }
+    }
+}
+
+/// `a` `d` `K` `J` on a point of a `waypoints` path: add a point after it, delete it, move it
+/// up or down; the selection follows the point.
+fn path_point_key(session: &mut Session, code: KeyCode, robot: &RuntimeRobot) {
+    let point = |cell: &Cell| match cell {
+        Cell::PathKey {
+            key,
+            index: Some(i),
+        } if key == "points" => Some(*i),
+        _ => None,
+    };
+    let Some(i) = session.selected(robot).and_then(|f| point(&f.cell)) else {
+        session.say(
+            "a d K J edit the points of a waypoints path (select one: shape = waypoints)",
+            true,
+        );
+        return;
+    };
+    let edit = match code {
+        KeyCode::Char('a') => PointEdit::Add,
+        KeyCode::Char('d') => PointEdit::Delete,
+        KeyCode::Char('K') => PointEdit::Move { up: true },
+        _ => PointEdit::Move { up: false },
+    };
+    match session.document.edit_path_point(edit, i, robot) {
+        Ok(selected) => {
+            let fields = session.fields(Panel::Path, robot);
+            if let Some(row) = fields.iter().position(|f| point(&f.cell) == Some(selected)) {
+                session.row = row;
+            }
+            session.replan = true;
+            session.message = None;
+        }
+        Err(e) => session.say(format!("refused: {e}"), true),
     }
 }
 

@@ -34,6 +34,23 @@ pub const PALETTE: [Color; 6] = [
     Color::Red,
 ];
 
+/// Under `NO_COLOR`, the series are told apart by their marks instead: in joint order (repeated
+/// beyond six joints), each with the glyph the legend shows before the joint's name.
+pub const MONOCHROME: [(Marker, &str); 6] = [
+    (Marker::Braille, "⠒"),
+    (Marker::Dot, "•"),
+    (Marker::Bar, "▄"),
+    (Marker::Block, "█"),
+    (Marker::HalfBlock, "▀"),
+    (Marker::Quadrant, "▚"),
+];
+
+/// Whether the terminal is asked for no colours (`NO_COLOR` set and not empty, see
+/// no-color.org): the series get [`MONOCHROME`] marks.
+pub fn no_color() -> bool {
+    std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty())
+}
+
 /// Colour of a violated limit (always shown with [`VIOLATION`] too).
 const ALARM: Color = Color::Red;
 
@@ -188,12 +205,17 @@ type Curve<'a> = (String, Color, &'a [(f64, f64)]);
 /// default colour, once); the y range covers the series and the ± limits (for positions the
 /// series only: a range limit far away would flatten the motion). [`Quantity::PathSpeed`]
 /// plots over `s` instead of time, the cursor at the motion's `s` at that time; a view without
-/// such curves (not a `pcm` plan) gives an empty chart saying so.
+/// such curves (not a `pcm` plan) gives an empty chart saying so. `monochrome` (under
+/// `NO_COLOR`, [`no_color`]): each series is drawn with its [`MONOCHROME`] mark, named in the
+/// legend with it. `window` (a zoom on the time axis): the part of the motion shown, the y
+/// range fitted to the samples inside it.
 pub fn profile_chart<'a>(
     view: &'a PlanView,
     quantity: Quantity,
     cursor: Option<f64>,
     limit_lines: &'a mut Vec<Vec<(f64, f64)>>,
+    monochrome: bool,
+    window: Option<[f64; 2]>,
 ) -> Chart<'a> {
     limit_lines.clear();
     let mut title = quantity.title().to_string();
@@ -243,7 +265,9 @@ pub fn profile_chart<'a>(
             } else {
                 1.0
             };
-            x_bounds = [0.0, duration];
+            x_bounds = window
+                .filter(|[a, b]| a.is_finite() && b > a)
+                .unwrap_or([0.0, duration]);
             x_title = "t s".to_string();
             let data: Vec<&'a Vec<(f64, f64)>> = match quantity.order() {
                 Some(0) => view.series.q.iter().collect(),
@@ -265,7 +289,8 @@ pub fn profile_chart<'a>(
                     _ => view.joint_names.get(j).cloned().unwrap_or_default(),
                 };
                 curves.push((name, series_color(j), d.as_slice()));
-                y_values.extend(d.iter().map(|p| p.1));
+                let inside = |p: &&(f64, f64)| p.0 >= x_bounds[0] && p.0 <= x_bounds[1];
+                y_values.extend(d.iter().filter(inside).map(|p| p.1));
             }
             if view.series.is_empty() {
                 title.push_str(" — no samples");
@@ -326,10 +351,17 @@ pub fn profile_chart<'a>(
     let lines: &'a Vec<Vec<(f64, f64)>> = limit_lines;
     let mut datasets: Vec<Dataset<'a>> = curves
         .into_iter()
-        .map(|(name, color, data)| {
+        .enumerate()
+        .map(|(i, (name, color, data))| {
+            let (marker, name) = if monochrome {
+                let (marker, glyph) = MONOCHROME[i % MONOCHROME.len()];
+                (marker, format!("{glyph} {name}"))
+            } else {
+                (Marker::Braille, name)
+            };
             Dataset::default()
                 .name(name)
-                .marker(Marker::Braille)
+                .marker(marker)
                 .graph_type(GraphType::Line)
                 .style(Style::default().fg(color))
                 .data(data)
@@ -348,8 +380,9 @@ pub fn profile_chart<'a>(
     }));
     Chart::new(datasets)
         .block(Block::bordered().title(title))
-        // The legend names the joints' colours; hidden where it would cover much of the plot.
-        .hidden_legend_constraints((Constraint::Ratio(1, 3), Constraint::Ratio(1, 2)))
+        // The legend names the joints' colours (a 6-axis arm's six rows too); hidden only where
+        // it would cover most of the plot.
+        .hidden_legend_constraints((Constraint::Ratio(1, 3), Constraint::Ratio(2, 3)))
         .x_axis(
             Axis::default()
                 .title(x_title)
@@ -404,7 +437,7 @@ fn equal_bounds(
 /// The tool path of `view` in the plane x–y (`top`) or x–z, to be rendered into `area` (its
 /// size sets the equal scaling; the block's borders are taken into account): the path as a
 /// line, the waypoints as small squares, each blend sphere as its circle in the plane, and the
-/// tool at the `cursor` time as `●`.
+/// tool at the `cursor` time as `●`; the span of each axis in m under the view.
 pub fn path_canvas(
     view: &PlanView,
     top: bool,
@@ -423,9 +456,19 @@ pub fn path_canvas(
             (x, y, view.blends.get(i).copied().unwrap_or(0.0).max(0.0))
         })
         .collect();
-    let block = Block::bordered().title(if top { "top x–y m" } else { "side x–z m" });
-    let inner = block.inner(area);
+    let inner = Block::bordered().inner(area);
     let [xb, yb] = equal_bounds(&path, &spheres, inner.width, inner.height);
+    // The axes: what each spans, in m, under the view (the scales are equal).
+    let vertical = if top { "y" } else { "z" };
+    let block = Block::bordered()
+        .title(if top { "top x–y m" } else { "side x–z m" })
+        .title_bottom(format!(
+            "x {} … {} m, {vertical} {} … {} m",
+            label(xb[0]),
+            label(xb[1]),
+            label(yb[0]),
+            label(yb[1])
+        ));
     // One Braille dot in world units, for the waypoint squares.
     let dot = (xb[1] - xb[0]) / (2.0 * f64::from(inner.width.max(1)));
     let tool = cursor
@@ -479,6 +522,7 @@ pub fn path_canvas(
 pub struct Margins<'a> {
     view: &'a PlanView,
     title: &'static str,
+    selected: Option<usize>,
 }
 
 /// Per joint and task axis, one row: bars of peak / limit for velocity, acceleration and jerk
@@ -489,6 +533,7 @@ pub fn margins(view: &PlanView) -> Margins<'_> {
     Margins {
         view,
         title: "margins: peak / limit",
+        selected: None,
     }
 }
 
@@ -533,6 +578,14 @@ fn ratio_text(r: f64) -> String {
 }
 
 impl Margins<'_> {
+    /// Row `row` selected (`m` `M`): shown reversed, and the rows scrolled to keep it in
+    /// sight.
+    #[must_use]
+    pub fn selected(mut self, row: Option<usize>) -> Self {
+        self.selected = row;
+        self
+    }
+
     /// The rows for an area `width` cells wide.
     fn lines(&self, width: u16) -> Vec<Line<'static>> {
         let view = self.view;
@@ -563,14 +616,17 @@ impl Margins<'_> {
         } else if view.margins.is_empty() {
             lines.push(Line::from("no limits checked"));
         }
-        for m in &view.margins {
+        for (row, m) in view.margins.iter().enumerate() {
             let mut spans = Vec::new();
             let name: String = m.name.chars().take(name_width).collect();
-            let name_style = if m.violated {
+            let mut name_style = if m.violated {
                 Style::default().fg(ALARM).add_modifier(Modifier::BOLD)
             } else {
                 Style::default()
             };
+            if self.selected == Some(row) {
+                name_style = name_style.add_modifier(Modifier::REVERSED);
+            }
             let flag = if m.violated { VIOLATION } else { "" };
             spans.push(Span::styled(
                 cell(&format!("{name}{flag}"), name_width + 1),
@@ -627,8 +683,14 @@ impl Widget for Margins<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let block = Block::bordered().title(self.title);
         let inner = block.inner(area);
+        // The selected row (after the header) in sight.
+        let scroll = self.selected.map_or(0, |row| {
+            let line = u16::try_from(row + 2).unwrap_or(u16::MAX);
+            line.saturating_sub(inner.height)
+        });
         Paragraph::new(self.lines(inner.width))
             .block(block)
+            .scroll((scroll, 0))
             .render(area, buf);
     }
 }
@@ -734,6 +796,7 @@ pub fn render_dashboard(
     area: Rect,
     buf: &mut Buffer,
 ) {
+    let monochrome = no_color();
     let rows = u16::try_from(view.margins.len().max(1) + 3).unwrap_or(u16::MAX);
     let [main, table, status] = Layout::vertical([
         Constraint::Fill(1),
@@ -765,7 +828,7 @@ pub fn render_dashboard(
         .zip([c0, c1, c2, c3])
         .zip(scratch.iter_mut())
     {
-        profile_chart(view, *q, cursor, lines).render(a, buf);
+        profile_chart(view, *q, cursor, lines, monochrome, None).render(a, buf);
     }
     path_canvas(view, true, cursor, path).render(path, buf);
 }
@@ -838,7 +901,7 @@ mod tests {
         for q in Quantity::ALL {
             for c in [None, cursor, Some(-1.0), Some(f64::NAN), Some(1e9)] {
                 let mut lines = Vec::new();
-                profile_chart(view, q, c, &mut lines).render(area, &mut buf);
+                profile_chart(view, q, c, &mut lines, false, None).render(area, &mut buf);
             }
         }
         for top in [true, false] {
@@ -1015,7 +1078,7 @@ mod tests {
     fn charts_carry_the_limits_and_the_cursor() {
         let v = view("robots/jobs/scorbot-joint-ptp.toml");
         let mut lines = Vec::new();
-        let _ = profile_chart(&v, Quantity::Velocity, Some(0.5), &mut lines);
+        let _ = profile_chart(&v, Quantity::Velocity, Some(0.5), &mut lines, false, None);
         // Distinct ± velocity limits, then the cursor.
         let mut limits: Vec<f64> = v.joint_limits.iter().filter_map(|l| l[0]).collect();
         limits.sort_by(f64::total_cmp);
@@ -1032,10 +1095,17 @@ mod tests {
             assert!(limits.iter().any(|l| (l.abs() - y.abs()).abs() < 1e-12));
         }
         // Without a path there are no path speed curves, and the chart says so.
-        let _ = profile_chart(&v, Quantity::PathSpeed, Some(0.5), &mut lines);
+        let _ = profile_chart(&v, Quantity::PathSpeed, Some(0.5), &mut lines, false, None);
         assert!(lines.is_empty());
         let helix = view("robots/jobs/scorbot-helix.toml");
-        let _ = profile_chart(&helix, Quantity::PathSpeed, Some(1.0), &mut lines);
+        let _ = profile_chart(
+            &helix,
+            Quantity::PathSpeed,
+            Some(1.0),
+            &mut lines,
+            false,
+            None,
+        );
         assert_eq!(lines.len(), 1);
         let s = lines[0][0].0;
         assert!(s > 0.0 && s < 1.0);

@@ -7,8 +7,14 @@ use trajgen::io::job::PlannerKind;
 use trajgen::plan::Progress;
 
 use super::document::{Cell, Field, JobDocument};
+#[cfg(doc)]
+use super::plot;
+use super::repair::Repair;
 use super::state::State;
 use super::worker::PlanView;
+
+/// The deepest time-axis zoom: 1/1024 of the motion.
+pub const MAX_ZOOM: u32 = 10;
 
 /// The editing panels, in `Tab` order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -21,6 +27,8 @@ pub enum Panel {
     Limits,
     /// Planner, space, sample rate, knots.
     Planner,
+    /// The text of a job file with errors, line by line (the only panel while it has them).
+    File,
 }
 
 impl Panel {
@@ -34,6 +42,7 @@ impl Panel {
             Panel::Path => "path",
             Panel::Limits => "limits",
             Panel::Planner => "planner",
+            Panel::File => "job file with errors",
         }
     }
 }
@@ -101,10 +110,16 @@ pub enum Screen {
 pub enum Overlay {
     /// Nothing.
     None,
-    /// The key help (`?`).
-    Help,
+    /// The key help (`?`), scrolled by `scroll` lines (↑ ↓, PgUp PgDn, Home).
+    Help {
+        /// Lines scrolled off the top.
+        scroll: u16,
+    },
     /// Quit with unsaved changes: `y` quits, `s` saves first, `n` / Esc stays.
     ConfirmQuit,
+    /// Save over a job file that changed on disk since it was read: `y` overwrites it, `n` /
+    /// Esc keeps it (and the edits in the session).
+    ConfirmOverwrite,
     /// Every note of the plan and its full error (`n`), scrolled by `scroll` lines.
     Notes {
         /// Lines scrolled off the top.
@@ -117,13 +132,150 @@ pub enum Overlay {
     },
 }
 
-/// A cell being edited.
+/// A cell being edited, as a shell's command line: the text, a cursor in it, and whether the
+/// whole text is still selected (as `Enter` opens it: typing replaces the value, a cursor key
+/// or `Backspace` edits it instead).
+///
+/// The buffer is exactly what is shown (the cell and the edit line show the same text): no
+/// hidden digits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Edit {
     /// The cell.
     pub cell: Cell,
     /// The text typed so far (starts as the cell's value).
     pub buffer: String,
+    /// The cursor, in characters from the start (0 ..= the buffer's length).
+    pub cursor: usize,
+    /// The whole value is selected: the next character typed replaces it.
+    pub selected: bool,
+}
+
+impl Edit {
+    /// An edit of `cell` opened on `value`, the cursor at its end, the value selected.
+    pub fn open(cell: Cell, value: &str) -> Edit {
+        Edit {
+            cell,
+            buffer: value.to_string(),
+            cursor: value.chars().count(),
+            selected: !value.is_empty(),
+        }
+    }
+
+    /// The byte offset of character `at` of the buffer.
+    fn byte(&self, at: usize) -> usize {
+        self.buffer
+            .char_indices()
+            .nth(at)
+            .map_or(self.buffer.len(), |(i, _)| i)
+    }
+
+    fn len(&self) -> usize {
+        self.buffer.chars().count()
+    }
+
+    /// Type `c` at the cursor (replacing the value while it is selected).
+    pub fn insert(&mut self, c: char) {
+        if self.selected {
+            self.buffer.clear();
+            self.cursor = 0;
+            self.selected = false;
+        }
+        let at = self.byte(self.cursor);
+        self.buffer.insert(at, c);
+        self.cursor += 1;
+    }
+
+    /// `←`: one character left (a selection ends, the cursor at its start).
+    pub fn left(&mut self) {
+        if std::mem::take(&mut self.selected) {
+            self.cursor = 0;
+        } else {
+            self.cursor = self.cursor.saturating_sub(1);
+        }
+    }
+
+    /// `→`: one character right (a selection ends, the cursor at its end).
+    pub fn right(&mut self) {
+        if std::mem::take(&mut self.selected) {
+            self.cursor = self.len();
+        } else {
+            self.cursor = (self.cursor + 1).min(self.len());
+        }
+    }
+
+    /// `Home`, `Ctrl-A`: to the start.
+    pub fn home(&mut self) {
+        self.selected = false;
+        self.cursor = 0;
+    }
+
+    /// `End`, `Ctrl-E`: to the end.
+    pub fn end(&mut self) {
+        self.selected = false;
+        self.cursor = self.len();
+    }
+
+    /// Remove the characters `from..to` (character indices), the cursor at `from`.
+    fn remove(&mut self, from: usize, to: usize) {
+        let (a, b) = (self.byte(from), self.byte(to));
+        self.buffer.replace_range(a..b, "");
+        self.cursor = from;
+    }
+
+    /// A selected value is removed by `Backspace`, `Delete`, `Ctrl-U` and `Ctrl-W`: `true`
+    /// when it was.
+    fn remove_selection(&mut self) -> bool {
+        if std::mem::take(&mut self.selected) {
+            self.buffer.clear();
+            self.cursor = 0;
+            return true;
+        }
+        false
+    }
+
+    /// `Backspace`: the character before the cursor.
+    pub fn backspace(&mut self) {
+        if !self.remove_selection() && self.cursor > 0 {
+            self.remove(self.cursor - 1, self.cursor);
+        }
+    }
+
+    /// `Delete`: the character under the cursor.
+    pub fn delete(&mut self) {
+        if !self.remove_selection() && self.cursor < self.len() {
+            self.remove(self.cursor, self.cursor + 1);
+        }
+    }
+
+    /// `Ctrl-U`: everything before the cursor (as a shell's line discard).
+    pub fn discard_line(&mut self) {
+        if !self.remove_selection() {
+            self.remove(0, self.cursor);
+        }
+    }
+
+    /// `Ctrl-W`: the word before the cursor and the blanks after it; words end at white space,
+    /// `,` and `;` (the separators of lists), so `0.3, 0.4, 0.5` loses `0.5`.
+    pub fn discard_word(&mut self) {
+        if self.remove_selection() {
+            return;
+        }
+        let chars: Vec<char> = self.buffer.chars().collect();
+        let separator = |c: char| c.is_whitespace() || c == ',' || c == ';';
+        let mut from = self.cursor;
+        while from > 0 && separator(chars[from - 1]) {
+            from -= 1;
+        }
+        while from > 0 && !separator(chars[from - 1]) {
+            from -= 1;
+        }
+        self.remove(from, self.cursor);
+    }
+
+    /// The text before and after the cursor.
+    pub fn split(&self) -> (&str, &str) {
+        self.buffer.split_at(self.byte(self.cursor))
+    }
 }
 
 /// A message under the panels: what happened last.
@@ -166,14 +318,24 @@ pub struct Session {
     pub plot: Plot,
     /// The time cursor (s).
     pub cursor: f64,
+    /// The selected margin row (`m` `M`), if any.
+    pub margin: Option<usize>,
+    /// The time-axis zoom of the plots: they show `1 / 2^zoom` of the motion around the
+    /// cursor (`+` `-`, `0` the whole motion).
+    pub zoom: u32,
     /// The screen shown.
     pub screen: Screen,
     /// The joint jog view's state.
     pub jog: State,
+    /// The job file being fixed, while it has errors (the document is then a stand-in, never
+    /// shown, planned or saved).
+    pub repair: Option<Repair>,
     /// The job changed: plan it again.
     pub replan: bool,
     /// The session should end.
     pub quit: bool,
+    /// Series told apart by marks, not colours (`NO_COLOR`, [`plot::no_color`]).
+    pub monochrome: bool,
     /// A fixed compute time for the status line (tests), instead of the plan's.
     pub clock_ms: Option<f64>,
     /// The last checked view while `view` is the preview of a newer plan (shown again if
@@ -212,10 +374,14 @@ impl Session {
             overlay: Overlay::None,
             plot: Plot::Velocity,
             cursor: 0.0,
+            margin: None,
+            zoom: 0,
             screen: Screen::Plan,
             jog,
+            repair: None,
             replan: true,
             quit: false,
+            monochrome: super::plot::no_color(),
             clock_ms: None,
             checked: None,
         }
@@ -236,6 +402,7 @@ impl Session {
                     self.checked = None;
                 }
                 self.cursor = self.cursor.min(view.duration);
+                self.margin = self.margin.filter(|&i| i < view.margins.len());
                 self.view = Some(view);
                 self.plan_error = None;
             }
@@ -248,8 +415,11 @@ impl Session {
         }
     }
 
-    /// The panels this job has (`path` only for pcm).
+    /// The panels this job has (`path` only for pcm; the file alone while it has errors).
     pub fn panels(&self) -> Vec<Panel> {
+        if self.repair.is_some() {
+            return vec![Panel::File];
+        }
         Panel::ALL
             .into_iter()
             .filter(|p| *p != Panel::Path || self.document.job().planner == PlannerKind::Pcm)
@@ -260,6 +430,18 @@ impl Session {
     /// fields instead ([`Session::table_rows`]).
     pub fn fields(&self, panel: Panel, robot: &trajgen::RuntimeRobot) -> Vec<Field> {
         match panel {
+            Panel::File => self.repair.as_ref().map_or_else(Vec::new, |r| {
+                r.lines
+                    .iter()
+                    .enumerate()
+                    .map(|(line, text)| Field {
+                        cell: Cell::FileLine { line },
+                        label: format!("{}", line + 1),
+                        value: text.clone(),
+                        note: None,
+                    })
+                    .collect()
+            }),
             Panel::Waypoints => Vec::new(),
             Panel::Path => self.document.path_fields(),
             Panel::Limits => self.document.limit_fields(robot),
@@ -289,6 +471,57 @@ impl Session {
             0
         };
         row.get(col).cloned()
+    }
+
+    /// Open the job file `repair` to be fixed: its lines the only panel, the selection on
+    /// `line`, the error in the notes overlay, nothing planned until it reads.
+    pub fn fix(&mut self, repair: Repair, line: Option<usize>) {
+        self.repair = Some(repair);
+        self.panel = Panel::File;
+        self.row = line.unwrap_or(0);
+        self.col = 0;
+        self.replan = false;
+        self.view = None;
+        self.plan_error = None;
+        self.overlay = Overlay::Notes { scroll: 0 };
+    }
+
+    /// The fixed text read as a job: `document` replaces the stand-in, the panels come back
+    /// and the job is planned.
+    pub fn fixed(&mut self, document: JobDocument) {
+        self.panel = if document.job().planner == PlannerKind::Pcm {
+            Panel::Path
+        } else {
+            Panel::Waypoints
+        };
+        self.document = document;
+        self.repair = None;
+        self.row = 0;
+        self.col = 0;
+        self.replan = true;
+        self.say(
+            "the job file reads now: it is planned (s saves the fix)",
+            false,
+        );
+    }
+
+    /// Whether the job (or a file being fixed) has changes not saved.
+    pub fn is_dirty(&self) -> bool {
+        self.repair
+            .as_ref()
+            .map_or_else(|| self.document.is_dirty(), Repair::is_dirty)
+    }
+
+    /// The time window the plots show: the whole motion, or at zoom `z` a `1 / 2^z` part of
+    /// it around the cursor, moved inside `[0, duration]`.
+    pub fn window(&self) -> Option<[f64; 2]> {
+        let duration = self.view.as_ref()?.duration;
+        if self.zoom == 0 || duration.is_nan() || duration <= 0.0 {
+            return None;
+        }
+        let width = duration / f64::from(2u32.saturating_pow(self.zoom.min(MAX_ZOOM)));
+        let start = (self.cursor - 0.5 * width).clamp(0.0, duration - width);
+        Some([start, start + width])
     }
 
     /// Say `text` (an error when `error`).

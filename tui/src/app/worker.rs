@@ -454,6 +454,10 @@ impl Series {
     }
 }
 
+/// The smallest ratio that binds: half the last digit the margins show (`0.000` is not
+/// marked binding).
+pub const BINDING_FLOOR: f64 = 5e-4;
+
 /// How close one joint or task axis came to its limits.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Margin {
@@ -462,7 +466,9 @@ pub struct Margin {
     pub name: String,
     /// Peak |value| / limit of velocity, acceleration and jerk (`None`: not limited).
     pub ratio: [Option<f64>; 3],
-    /// The binding order (0 velocity, 1 acceleration, 2 jerk): the largest ratio.
+    /// The binding order (0 velocity, 1 acceleration, 2 jerk): the largest ratio, when it is
+    /// at least [`BINDING_FLOOR`] (an axis that does not move, or moves by rounding noise,
+    /// binds nothing).
     pub binding: Option<usize>,
     /// Time of the binding order's worst sample, s.
     pub worst_time: Option<f64>,
@@ -481,6 +487,7 @@ impl Margin {
         let ratio = peaks.map(|p| p.map(|p| p.ratio));
         let binding = (0..3)
             .filter_map(|k| ratio[k].filter(|r| !r.is_nan()).map(|r| (k, r)))
+            .filter(|(_, r)| *r >= BINDING_FLOOR)
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(k, _)| k);
         Margin {
@@ -535,7 +542,8 @@ pub struct PlanView {
     pub verdict: String,
     /// The planner's notes, and any problem sampling the plots.
     pub notes: Vec<String>,
-    /// Joint names, in chain order.
+    /// Joint names, in chain order, shortened for columns and legends
+    /// ([`fields::joint_names`](super::document::fields::joint_names)).
     pub joint_names: Vec<String>,
     /// Joint units: `"rad"` (revolute) or `"m"` (prismatic).
     pub joint_units: Vec<&'static str>,
@@ -687,11 +695,20 @@ impl PlanView {
             .filter(|c| c.norm)
             .and_then(|c| c.velocity.as_ref()?.first().copied());
         let tolerance = CheckOptions::default().ratio_tolerance;
+        let joint_names = super::document::fields::joint_names(robot);
         let margins = parts.report.map_or_else(Vec::new, |report| {
+            // The joints by the robot's names (the checker says q1, q2, ...).
             report
                 .joints
                 .iter()
-                .map(|a| Margin::from_axis(a, tolerance))
+                .enumerate()
+                .map(|(j, a)| {
+                    let mut m = Margin::from_axis(a, tolerance);
+                    if let Some(name) = joint_names.get(j) {
+                        m.name.clone_from(name);
+                    }
+                    m
+                })
                 .chain(
                     report
                         .axes
@@ -733,7 +750,7 @@ impl PlanView {
                 None => "not checked yet".to_string(),
             },
             notes: parts.notes,
-            joint_names: (0..n).map(|j| robot.joint_name(j).to_string()).collect(),
+            joint_names,
             joint_units: robot
                 .description()
                 .joints
@@ -760,6 +777,36 @@ impl PlanView {
         }
     }
 
+    /// When the motion reaches each waypoint: per waypoint in order, the time of the sample
+    /// nearest to it, searched forward from the previous waypoint's (a blend passes near its
+    /// waypoint, not through it); empty without samples.
+    pub fn waypoint_times(&self) -> Vec<f64> {
+        let xyz = &self.series.xyz;
+        let mut from = 0;
+        let mut out = Vec::with_capacity(self.waypoints.len());
+        for w in &self.waypoints {
+            let distance = |p: &[f64; 3]| (0..3).map(|i| (p[i] - w[i]).powi(2)).sum::<f64>();
+            let Some(k) =
+                (from..xyz.len()).min_by(|&a, &b| distance(&xyz[a]).total_cmp(&distance(&xyz[b])))
+            else {
+                break;
+            };
+            out.push(self.series.t[k]);
+            from = k;
+        }
+        out
+    }
+
+    /// The times the cursor jumps between (`[` `]`): the waypoints' ([`PlanView::waypoint_times`])
+    /// and the events', in order, each once.
+    pub fn marks(&self) -> Vec<f64> {
+        let mut marks = self.waypoint_times();
+        marks.extend(self.events.iter().map(|e| e.1).filter(|t| t.is_finite()));
+        marks.sort_by(f64::total_cmp);
+        marks.dedup_by(|a, b| (*a - *b).abs() <= 1e-9);
+        marks
+    }
+
     /// The index of the series sample nearest to `t` (0 for an empty series).
     pub fn index_at(&self, t: f64) -> usize {
         let times = &self.series.t;
@@ -781,7 +828,7 @@ impl PlanView {
     }
 
     /// The state at the series sample nearest to `t`, as lines for a panel: the time, one line
-    /// per joint (q, q̇, q̈, q⃛), the tool point and its speed.
+    /// per joint (q, q̇, q̈, q⃛; the units under the titles), the tool point and its speed.
     pub fn state_text(&self, t: f64) -> Vec<String> {
         if self.series.is_empty() {
             return vec!["no samples".to_string()];
@@ -789,19 +836,33 @@ impl PlanView {
         let k = self.index_at(t);
         let s = &self.series;
         let at = |v: &Vec<Vec<(f64, f64)>>, j: usize| v.get(j).and_then(|d| d.get(k)).map(|p| p.1);
+        // Each column's unit under its title (rad, rad/s, rad/s², rad/s³; `rad|m` for a mix of
+        // revolute and prismatic joints).
+        let unit = match self.joint_units.first() {
+            Some(u) if self.joint_units.iter().all(|v| v == u) => *u,
+            Some(_) => "rad|m",
+            None => "",
+        };
         let mut lines = vec![
             format!("t {:.4} s of {:.4} s", s.t[k], self.duration),
             format!(
-                "{:<8}{:>10}{:>11}{:>11}{:>11}",
+                "{:<8}{:>9}{:>10}{:>10}{:>10}",
                 "joint", "q", "q'", "q''", "q'''"
+            ),
+            format!(
+                "{:<8}{:>9}{:>10}{:>10}{:>10}",
+                "",
+                unit,
+                format!("{unit}/s"),
+                format!("{unit}/s²"),
+                format!("{unit}/s³")
             ),
         ];
         let number = |v: Option<f64>| v.map_or_else(|| "—".to_string(), |v| format!("{v:.4}"));
         for (j, name) in self.joint_names.iter().enumerate() {
-            let unit = self.joint_units.get(j).copied().unwrap_or("");
             lines.push(format!(
-                "{:<8}{:>10}{:>11}{:>11}{:>11} {unit}",
-                truncated(name, 7),
+                "{:<8}{:>9}{:>10}{:>10}{:>10}",
+                name,
                 number(at(&s.q, j)),
                 number(at(&s.qd, j)),
                 number(at(&s.qdd, j)),
@@ -816,11 +877,6 @@ impl PlanView {
         }
         lines
     }
-}
-
-/// At most `width` characters of `name`.
-fn truncated(name: &str, width: usize) -> String {
-    name.chars().take(width).collect()
 }
 
 /// The series of (already decimated) samples, with the tool speed from the Jacobian.
