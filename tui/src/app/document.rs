@@ -103,10 +103,16 @@ static PLANNERS: [&str; 3] = ["ptp", "lswb", "pcm"];
 /// The space choices.
 static SPACES: [&str; 2] = ["cartesian", "joint"];
 /// The `[pcm] method` names, in cycling order (the job reader's, `PcmMethod::ALL`).
-static PCM_METHODS: [&str; 2] = [
-    trajgen::io::job::PcmMethod::ALL[0].0,
-    trajgen::io::job::PcmMethod::ALL[1].0,
-];
+static PCM_METHODS: [&str; trajgen::io::job::PcmMethod::ALL.len()] = {
+    let all = trajgen::io::job::PcmMethod::ALL;
+    let mut names = [""; trajgen::io::job::PcmMethod::ALL.len()];
+    let mut i = 0;
+    while i < names.len() {
+        names[i] = all[i].0;
+        i += 1;
+    }
+    names
+};
 /// The target kinds of a waypoint.
 static TARGETS: [&str; 3] = ["position", "cylindrical", "joints"];
 /// The transition choices.
@@ -146,7 +152,7 @@ pub enum Cell {
     SampleRate,
     /// `[pcm] knots` (a whole number; empty for the default).
     Knots,
-    /// `[pcm] method`: `optimal` or `constant-bounds`.
+    /// `[pcm] method`: `optimal`, `constant-bounds` or `thesis`.
     PcmMethod,
     /// `seed` (a whole number; empty for the default, 0).
     Seed,

@@ -704,7 +704,7 @@ fn percent(p: Progress) -> f64 {
         0.0
     };
     match p.stage {
-        Stage::Planning | Stage::Optimising => 50.0 * f,
+        Stage::Planning | Stage::Optimising | Stage::Genetic | Stage::NelderMead => 50.0 * f,
         Stage::Verifying => 50.0 + 50.0 * f,
         _ => 100.0 * f,
     }
@@ -730,6 +730,22 @@ pub fn status_line(
                 (p.fraction * trajgen::pcm::OptimalSettings::default().max_iterations as f64)
                     .round()
             ),
+            // The thesis's method: its stage, how far through it, the best time so far.
+            (Stage::Genetic, best) | (Stage::NelderMead, best) => {
+                let stage = if p.stage == Stage::Genetic {
+                    "genetic search"
+                } else {
+                    "Nelder–Mead"
+                };
+                let best = best.map_or_else(
+                    || "no feasible candidate yet".to_string(),
+                    |b| format!("{b:.4} s"),
+                );
+                format!(
+                    "{stage}… {:.0} %, {best}",
+                    100.0 * p.fraction.clamp(0.0, 1.0)
+                )
+            }
             _ => format!("planning… {:.0} %", percent(p)),
         };
         spans.push(Span::styled(
@@ -1050,6 +1066,26 @@ mod tests {
             plain(status_line(None, Some(optimising), None)),
             "optimising… program 2, 4.8201 s"
         );
+        // The thesis's method: the search stage, how far, and its best time (or none yet).
+        for (stage, best, text) in [
+            (
+                Stage::Genetic,
+                None,
+                "genetic search… 25 %, no feasible candidate yet",
+            ),
+            (
+                Stage::NelderMead,
+                Some(5.55321),
+                "Nelder–Mead… 25 %, 5.5532 s",
+            ),
+        ] {
+            let busy = Progress {
+                stage,
+                fraction: 0.25,
+                best,
+            };
+            assert_eq!(plain(status_line(None, Some(busy), None)), text);
+        }
         let mut preview = v.clone();
         preview.preview = Some(250.0);
         preview.notes = vec!["one".to_string()];

@@ -387,7 +387,9 @@ fn pcm_and_back_adds_and_removes_the_path() {
         "{}",
         doc.text()
     );
-    assert!(doc.set(&Cell::PcmMethod, "thesis", &robot).is_err());
+    ok(doc.set(&Cell::PcmMethod, "thesis", &robot));
+    assert_eq!(doc.job().pcm.method, trajgen::io::job::PcmMethod::Thesis);
+    assert!(doc.set(&Cell::PcmMethod, "fastest", &robot).is_err());
     ok(doc.set(&Cell::PcmMethod, "optimal", &robot));
     assert_eq!(doc.job().pcm.method, trajgen::io::job::PcmMethod::Optimal);
     ok(doc.set(&Cell::Planner, "lswb", &robot));
