@@ -1146,6 +1146,28 @@ fn all_coincide(input: &[LswbWaypoint]) -> bool {
     input.iter().all(|w| w.point == input[0].point)
 }
 
+/// Every waypoint on one point (five of them, stops and blends, both transitions): refused as
+/// all coincident, counting all five — the fixed case the random test's refusal arm guards.
+#[test]
+fn all_coincident_waypoints_are_refused() -> TestResult {
+    let limits = table_6_13()?;
+    let p = [0.25, -0.5, 0.75];
+    let input = vec![
+        wp(&p, 0.0, Transition::Normal),
+        wp(&p, 0.2, Transition::Special),
+        wp(&p, 0.0, Transition::Normal),
+        wp(&p, 1.5, Transition::Normal),
+        wp(&p, 0.0, Transition::Special),
+    ];
+    assert!(all_coincide(&input));
+    match Lswb::plan(&input, &limits, 3) {
+        Err(LswbError::AllCoincident(n)) => assert_eq!(n, 5),
+        Err(e) => panic!("wrong error for coincident waypoints: {e}"),
+        Ok(m) => panic!("coincident waypoints planned: {} s", m.duration()),
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 192,
@@ -1175,8 +1197,10 @@ proptest! {
         };
         let m = match Lswb::plan_with(&input, &limits, 3, &options) {
             Ok(m) => m,
-            Err(LswbError::AllCoincident(_)) if all_coincide(&input) => return Ok(()),
-            Err(LswbError::AllCoincident(_)) => return Ok(()),
+            Err(LswbError::AllCoincident(_)) => {
+                prop_assert!(all_coincide(&input), "distinct waypoints refused as coincident: {:?}", input);
+                return Ok(());
+            }
             Err(e) => return Err(TestCaseError::fail(format!("{e} for {input:?}"))),
         };
         prop_assert!(m.duration().is_finite() && m.duration() > 0.0);
