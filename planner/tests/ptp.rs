@@ -223,6 +223,10 @@ proptest! {
             eprintln!("proptest: {PROPTEST_CASES} cases; TooShort {}, cases 1..=17 {:?}", counts[0], &counts[1..]);
             let worst = f64::from_bits(WORST_SHORT_END.load(Ordering::Relaxed));
             eprintln!("proptest: worst relative end-position error of cases 10-17: {worst:e}");
+            // Every outcome is reached by the fixed seed (TooShort and each of the 17 cases),
+            // and the short cases end on x: measured worst 9.9e-13 relative.
+            prop_assert!(counts.iter().all(|&c| c > 0), "an outcome never reached: {:?}", counts);
+            prop_assert!(worst <= 1e-11, "worst relative end-position error {:e}", worst);
         }
         if let Err(msg) = r {
             return Err(TestCaseError::fail(format!("{pb:?}: {msg}")));
@@ -306,7 +310,7 @@ fn all_seventeen_cases() {
         }
         let tr = ruckig_duration(&pb).unwrap_or(f64::NAN);
         assert!(
-            ((p.duration() - tr) / tr).abs() < 1e-6,
+            ((p.duration() - tr) / tr).abs() < 1e-10,
             "case {expected}: {} vs ruckig {tr}",
             p.duration()
         );
@@ -468,7 +472,7 @@ impl Rng {
 }
 
 /// Time-optimality: on 20 000 random problems with a profile, the duration equals
-/// Ruckig's time-optimal duration of the same 1-D problem to 1e-6 relative.
+/// Ruckig's time-optimal duration of the same 1-D problem to 1e-10 relative.
 #[test]
 fn durations_match_ruckig() {
     let mut rng = Rng(0x5EED);
@@ -500,7 +504,8 @@ fn durations_match_ruckig() {
     eprintln!(
         "ruckig comparison: {compared} problems, max relative duration difference {worst:e} at {worst_pb:?}; cases 1..=17 {hist:?}"
     );
-    assert!(worst <= 1e-6, "{worst_pb:?}");
+    // Measured worst 7.99e-12 over the 20 000 problems.
+    assert!(worst <= 1e-10, "{worst_pb:?}");
 }
 
 /// Short moves with v0 = ve (rest to rest and equal cruise-in/out speeds) take the closed-form
