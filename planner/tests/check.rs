@@ -557,9 +557,12 @@ fn streaming_check_equals_the_table_check_on_the_bundled_jobs() -> TestResult {
         assert_eq!(checker.samples(), s.len());
         let streamed = checker.finish();
         assert_eq!(streamed, from_table, "{name}");
-        // The plan's own verdict rests on these rows and more (a densified grid).
+        // At 2 kHz every phase of these jobs spans at least five periods and every grid has
+        // over 1000 rows, so the plan verified exactly the exported rows (measured: 11535,
+        // 3182, 8090, 6135, 5955) and its report is this one, field by field.
+        assert_eq!(planned.verified_rows, s.len(), "{name}");
+        assert_eq!(planned.report, from_table, "{name}");
         assert!(planned.report.feasible, "{name}: {}", planned.report);
-        assert!(planned.verified_rows >= s.len(), "{name}");
         assert!(streamed.feasible, "{name}: {streamed}");
     }
     Ok(())
