@@ -81,6 +81,8 @@ fn acceleration_limited_duration_equals_toppra() -> TestResult {
     let cases = [
         (
             "helix",
+            4.265216180,
+            5e-4,
             job(
                 "helix-task",
                 "scorbot.toml",
@@ -89,9 +91,11 @@ fn acceleration_limited_duration_equals_toppra() -> TestResult {
                 ),
             )?,
         ),
-        ("spiral", bundled("xy-stage-spiral.toml")?),
+        ("spiral", 1.308286531, 5e-4, bundled("xy-stage-spiral.toml")?),
         (
             "helix-joint",
+            6.783270385,
+            1e-4,
             job(
                 "helix-joint",
                 "scorbot.toml",
@@ -101,14 +105,19 @@ fn acceleration_limited_duration_equals_toppra() -> TestResult {
             )?,
         ),
     ];
-    for (case, (job, robot)) in &cases {
+    // Measured: −1.577e-4 (helix), −1.609e-4 (spiral), +9.57e-6 (helix, joint limits); each
+    // case's tolerance a few to ten times its figure, and our estimate pinned to 1e-6.
+    for (case, pinned, tol, (job, robot)) in &cases {
         let ours = estimate(job, robot)?;
         let theirs = toppra(case)?;
         let rel = (ours - theirs) / theirs;
-        // Measured: −1.58e-4 (helix), −1.55e-6 (spiral), +9.57e-6 (helix, joint limits).
         assert!(
-            rel.abs() < 5e-4,
-            "{case}: ours {ours} s, TOPP-RA {theirs} s ({rel:e})"
+            rel.abs() < *tol,
+            "{case}: ours {ours} s, TOPP-RA {theirs} s ({rel:e}, tolerance {tol:e})"
+        );
+        assert!(
+            ((ours - pinned) / pinned).abs() < 1e-6,
+            "{case}: estimate {ours:.9} s, pinned {pinned} s"
         );
     }
     Ok(())
