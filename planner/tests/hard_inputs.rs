@@ -310,8 +310,9 @@ fn roll_across_pi_turns_the_short_way() -> TestResult {
 
 /// A pose move to or through pitch = π/2 (gimbal lock): the roll and yaw rates the job limits
 /// are unbounded there, so the job is a clear error naming where — refused when it reads a
-/// waypoint's `rpy` at π/2, failed by the planner when the move passes π/2 between waypoints
-/// (pitch 1.2 to π − 1.2) — never NaN samples or `null` ratios for limits that are set.
+/// waypoint's `rpy` at π/2, failed by both planners with the key `waypoints[1].rpy` when the
+/// move passes π/2 between waypoints (pitch 1.2 to π − 1.2) — never a motion, NaN samples or
+/// `null` ratios for limits that are set.
 #[test]
 fn pitch_at_gimbal_lock_is_an_error_naming_where() -> TestResult {
     let robot = RuntimeRobot::from_file(&robots().join("ur5.toml"), &Default::default())?;
@@ -343,26 +344,14 @@ fn pitch_at_gimbal_lock_is_an_error_naming_where() -> TestResult {
                     continue;
                 }
             };
-            match plan(&job, &robot, &PlanOptions::default()) {
-                Err(e) => {
-                    eprintln!("gimbal lock, {planner}, pitch {end_pitch}: {e}");
-                    assert!(e.key.starts_with("waypoints["), "{e}");
-                    assert!(e.message.contains("gimbal"), "{e}");
-                }
-                Ok(p) => {
-                    // A motion that stops short of the lock would have to be valid everywhere.
-                    eprintln!(
-                        "gimbal lock, {planner}, pitch {end_pitch}: planned {:.4} s: {}",
-                        p.duration, p.report
-                    );
-                    assert_within_limits(&p);
-                    let r = p.report.max_ratio;
-                    assert!(
-                        r.cartesian_velocity.is_some() && r.cartesian_jerk.is_some(),
-                        "{r:?}"
-                    );
-                }
-            }
+            // Only the move through the lock loads; both planners fail it at the waypoint.
+            assert_ne!(end_pitch, std::f64::consts::FRAC_PI_2, "{planner}: loaded");
+            let e = plan(&job, &robot, &PlanOptions::default())
+                .err()
+                .ok_or_else(|| format!("{planner}: a move through pitch π/2 was planned"))?;
+            eprintln!("gimbal lock, {planner}, pitch {end_pitch}: {e}");
+            assert_eq!(e.key, "waypoints[1].rpy", "{e}");
+            assert!(e.message.contains("gimbal"), "{e}");
         }
     }
     Ok(())
