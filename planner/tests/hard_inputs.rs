@@ -131,6 +131,8 @@ fn verdict_rests_on_enough_rows_whatever_the_sample_rate() -> TestResult {
     assert!(p.verified_rows >= 1000, "{} rows", p.verified_rows);
     let mut phases = Vec::new();
     trajgen::trajectory::Trajectory::phase_times(&p.motion, &mut phases);
+    // Four verified rows in every phase: `plan::verify`'s unit test
+    // `every_phase_has_four_rows_at_a_coarse_sample_rate` counts them on this job and rate.
     assert!(phases.len() > 10);
     assert_within_limits(&p);
     Ok(())

@@ -126,6 +126,18 @@ fn merged(grid: &SampleGrid, extra: &[f64], gap: f64) -> Vec<Row> {
     rows
 }
 
+/// The rows the verdict on `traj` sampled on `grid` rests on (the module docs' union), in time
+/// order.
+fn verification_rows<T: Trajectory + ?Sized>(traj: &T, grid: &SampleGrid) -> Vec<Row> {
+    let extra = extra_times(traj, grid);
+    let period = (1.0 / grid.rate()).min(if grid.len() < MIN_ROWS && traj.duration() > 0.0 {
+        traj.duration() / (MIN_ROWS - 1) as f64
+    } else {
+        f64::INFINITY
+    });
+    merged(grid, &extra, 1e-3 * period)
+}
+
 /// Evaluate `traj` on the verification rows, check them against `limits` and keep the job-grid
 /// samples (see the module docs).
 pub(crate) fn verify<T, K>(
@@ -143,13 +155,7 @@ where
         PlanError::new(PlanErrorKind::Sampling, e.to_string()).caused_by(e)
     };
     let grid = SampleGrid::new(traj.duration(), rate).map_err(sampling)?;
-    let extra = extra_times(traj, &grid);
-    let period = (1.0 / rate).min(if grid.len() < MIN_ROWS && traj.duration() > 0.0 {
-        traj.duration() / (MIN_ROWS - 1) as f64
-    } else {
-        f64::INFINITY
-    });
-    let rows = merged(&grid, &extra, 1e-3 * period);
+    let rows = verification_rows(traj, &grid);
     let keep = grid.len() <= options.keep_samples;
     let (dof, task) = (robot.dof(), robot.task());
     let mut kept = keep.then(|| Samples::empty(dof, task));
@@ -231,5 +237,38 @@ mod tests {
         let times: Vec<f64> = rows.iter().map(|r| r.t).collect();
         assert_eq!(times, vec![0.0, 0.1, 0.25, 0.5, 0.6, 0.75, 1.0]);
         assert_eq!(rows.iter().filter(|r| r.exported).count(), grid.len());
+    }
+
+    /// `scorbot-joint-ptp.toml` sampled at 40 Hz (a few hundred exported samples): the rows
+    /// the plan verified are at least [`MIN_ROWS`], and every phase of at least
+    /// [`SHORTEST_PHASE`] has four of them inside it.
+    #[test]
+    fn every_phase_has_four_rows_at_a_coarse_sample_rate() -> Result<(), Box<dyn std::error::Error>> {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../robots/jobs/scorbot-joint-ptp.toml");
+        let (mut job, robot) = crate::io::job::Job::load(&path)?;
+        job.sample_rate = 40.0;
+        let p = crate::plan(&job, &robot, &PlanOptions::default())?;
+        let grid = SampleGrid::new(p.motion.duration(), job.sample_rate)?;
+        assert!(grid.len() < 400, "{} samples", grid.len());
+        let rows = verification_rows(&p.motion, &grid);
+        assert_eq!(rows.len(), p.verified_rows);
+        assert!(rows.len() >= MIN_ROWS, "{} rows", rows.len());
+        let mut phases = Vec::new();
+        p.motion.phase_times(&mut phases);
+        let (mut judged, mut fewest) = (0, usize::MAX);
+        for w in phases.windows(2) {
+            let (a, b) = (w[0].max(0.0), w[1].min(p.motion.duration()));
+            if b - a < SHORTEST_PHASE {
+                continue;
+            }
+            let inside = rows.iter().filter(|r| r.t > a && r.t < b).count();
+            assert!(inside >= 4, "phase [{a}, {b}] s: {inside} rows");
+            judged += 1;
+            fewest = fewest.min(inside);
+        }
+        eprintln!("{judged} phases of {}, fewest rows in one {fewest}", phases.len() - 1);
+        assert!(judged > 10, "{judged} phases");
+        Ok(())
     }
 }
