@@ -95,9 +95,10 @@ fn helix_joint_derivatives_match_finite_differences_of_ik() -> TestResult {
     w2 = w2.max(w2q);
     w3 = w3.max(w3q);
     eprintln!("helix (6.1): worst relative FD errors q_s {w1:.2e}, q_ss {w2:.2e}, q_sss {w3:.2e}");
-    assert!(w1 <= 1e-6, "q_s {w1:e}");
-    assert!(w2 <= 1e-4, "q_ss {w2:e}");
-    assert!(w3 <= 1e-3, "q_sss {w3:e}");
+    // Measured 6.13e-10, 6.17e-7, 5.70e-6: about ten times that.
+    assert!(w1 <= 1e-8, "q_s {w1:e}");
+    assert!(w2 <= 1e-5, "q_ss {w2:e}");
+    assert!(w3 <= 1e-4, "q_sss {w3:e}");
     Ok(())
 }
 
@@ -197,8 +198,10 @@ fn line_motion_derivatives_are_consistent() -> TestResult {
         }
     }
     eprintln!("line motion: worst |FD - derivative| {worst:?}");
+    // Measured 3.3e-10, 1.4e-9, 8.0e-9 (the central differences' own error): about ten
+    // times that.
     assert!(
-        worst[0] < 1e-7 && worst[1] < 1e-6 && worst[2] < 1e-3,
+        worst[0] < 5e-9 && worst[1] < 2e-8 && worst[2] < 1e-7,
         "{worst:?}"
     );
     motion.state(0.0, &mut js)?;
