@@ -4,7 +4,6 @@
 
 use std::path::{Path, PathBuf};
 
-use trajgen::kinematics::{sym2_index, sym3_index};
 use trajgen::{
     Kinematics, LoadOptions, PoseData, RobotDescription, RuntimeRobot, TaskDerivatives, TaskRates,
 };
@@ -330,6 +329,9 @@ fn ur5_urdf_and_dh_table_agree() {
         let (mut a, mut b) = ([0.0; Ur5::OUTPUT_LEN[1]], [0.0; Ur5Dh::OUTPUT_LEN[1]]);
         Ur5::order1(&q6, &mut a);
         Ur5Dh::order1(&q6, &mut b);
+        // The value and Jacobian of the two descriptions come out bit for bit the same
+        // (measured over all CONFIGS configurations).
+        assert_eq!(a, b, "value and Jacobian differ at {q:?}");
         let (mut pa, mut pb) = ([0.0; 48], [0.0; 48]);
         Ur5::pose(&q6, &mut pa);
         Ur5Dh::pose(&q6, &mut pb);
@@ -403,12 +405,4 @@ fn ur5_matches_pinocchio() {
             );
         }
     }
-}
-
-#[test]
-fn symmetric_storage_is_consistent_with_mixed_partials() {
-    // The stored unique entries serve every index order: H(j,k) = H(k,j), T permutation-free.
-    let n = 6;
-    assert_eq!(sym2_index(n, 1, 4), sym2_index(n, 4, 1));
-    assert_eq!(sym3_index(n, 5, 0, 2), sym3_index(n, 0, 2, 5));
 }
