@@ -82,8 +82,35 @@ fn ur5_joint_job_is_feasible_and_its_csv_passes_the_check() -> Result<(), Box<dy
     {
         assert!(ratio <= 1.0 + 1e-9, "ratio {ratio}");
     }
-    // The slowest joint of every move reaches a limit: the move is time-optimal.
-    assert!(r.joint_velocity.unwrap_or(0.0) > 0.5);
+    // The slowest joint of every move reaches its velocity or acceleration limit on the
+    // samples of that move: the move is time-optimal.
+    let traj = trajgen::plan::joint_path(&job, &robot)?;
+    let samples = plan.samples().ok_or("no samples kept")?;
+    let limits = check_limits(&job, &robot);
+    let mut starts = vec![0.0];
+    for m in traj.moves() {
+        starts.push(starts[starts.len() - 1] + m.duration());
+    }
+    assert_eq!(traj.moves().len(), 3);
+    for (m, w) in starts.windows(2).enumerate() {
+        let mut best = 0.0f64;
+        for k in (0..samples.len()).filter(|&k| samples.t(k) >= w[0] && samples.t(k) <= w[1]) {
+            for (j, l) in limits.joint.iter().enumerate() {
+                let (v, a) = (
+                    l.velocity.ok_or("no velocity limit")?,
+                    l.acceleration.ok_or("no acceleration limit")?,
+                );
+                best = best
+                    .max((samples.qd(k)[j] / v).abs())
+                    .max((samples.qdd(k)[j] / a).abs());
+            }
+        }
+        eprintln!("move {m}: highest velocity or acceleration ratio {best}");
+        assert!(
+            best >= 1.0 - 1e-6,
+            "move {m}: no joint reaches a limit ({best})"
+        );
+    }
     let dir = std::env::temp_dir().join(format!("trajgen-plan-{}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
     let file = dir.join("ur5.csv");
@@ -98,12 +125,25 @@ fn ur5_joint_job_is_feasible_and_its_csv_passes_the_check() -> Result<(), Box<dy
     std::fs::remove_dir_all(&dir)?;
     assert!(again.feasible, "{again}");
     assert_eq!(again.max_ratio, plan.report.max_ratio);
-    // Events: arrival at waypoint 3, and half-way through segment 1 (by time).
+    // Events: half-way through segment 1 (by time) and arrival at waypoint 3 (the end of the
+    // second move), each on the first sample at or after its time.
     assert_eq!(plan.events.len(), 2);
-    let times = plan.samples().ok_or("no samples kept")?.times();
-    for e in &plan.events {
+    let times = samples.times();
+    for (name, want) in [("approach", 0.5 * starts[1]), ("gripper_close", starts[2])] {
+        let e = plan
+            .events
+            .iter()
+            .find(|e| e.name == name)
+            .ok_or_else(|| format!("no event {name}"))?;
         assert!(
-            times[e.sample] >= e.time - 1e-12 && (e.sample == 0 || times[e.sample - 1] < e.time)
+            (e.time - want).abs() <= 1e-12,
+            "{name} at {} s, want {want} s",
+            e.time
+        );
+        assert!(
+            times[e.sample] >= e.time - 1e-12 && (e.sample == 0 || times[e.sample - 1] < e.time),
+            "{name}: sample {}",
+            e.sample
         );
     }
     assert_eq!(robot.dof(), 6);
