@@ -91,7 +91,12 @@ fn acceleration_limited_duration_equals_toppra() -> TestResult {
                 ),
             )?,
         ),
-        ("spiral", 1.308286531, 5e-4, bundled("xy-stage-spiral.toml")?),
+        (
+            "spiral",
+            1.308286531,
+            5e-4,
+            bundled("xy-stage-spiral.toml")?,
+        ),
         (
             "helix-joint",
             6.783270385,

@@ -243,7 +243,8 @@ mod tests {
     /// the plan verified are at least [`MIN_ROWS`], and every phase of at least
     /// [`SHORTEST_PHASE`] has four of them inside it.
     #[test]
-    fn every_phase_has_four_rows_at_a_coarse_sample_rate() -> Result<(), Box<dyn std::error::Error>> {
+    fn every_phase_has_four_rows_at_a_coarse_sample_rate() -> Result<(), Box<dyn std::error::Error>>
+    {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../robots/jobs/scorbot-joint-ptp.toml");
         let (mut job, robot) = crate::io::job::Job::load(&path)?;
@@ -267,7 +268,10 @@ mod tests {
             judged += 1;
             fewest = fewest.min(inside);
         }
-        eprintln!("{judged} phases of {}, fewest rows in one {fewest}", phases.len() - 1);
+        eprintln!(
+            "{judged} phases of {}, fewest rows in one {fewest}",
+            phases.len() - 1
+        );
         assert!(judged > 10, "{judged} phases");
         Ok(())
     }
