@@ -92,6 +92,14 @@ fn ur5_joint_job_is_feasible_and_its_csv_passes_the_check() -> Result<(), Box<dy
         starts.push(starts[starts.len() - 1] + m.duration());
     }
     assert_eq!(traj.moves().len(), 3);
+    // README and docs/benchmarks.md: "2.977 s, 5,955 samples at 2 kHz".
+    assert_eq!(
+        format!("{:.3}", plan.duration),
+        "2.977",
+        "{} s",
+        plan.duration
+    );
+    assert_eq!(samples.len(), 5955);
     for (m, w) in starts.windows(2).enumerate() {
         let mut best = 0.0f64;
         for k in (0..samples.len()).filter(|&k| samples.t(k) >= w[0] && samples.t(k) <= w[1]) {

@@ -324,6 +324,26 @@ impl RobotDescription {
 mod tests {
     use super::*;
 
+    /// README: angles within 1e-12 rad of a multiple of π/2 are taken as exact; 2e-12 away
+    /// they are not.
+    #[test]
+    fn angles_within_1e_12_of_a_quarter_turn_are_exact() {
+        let quarter = std::f64::consts::FRAC_PI_2;
+        let exact = [(0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0)];
+        for k in -4i32..=4 {
+            let want = exact[k.rem_euclid(4) as usize];
+            let at = f64::from(k) * quarter;
+            for off in [0.0, 9e-13, -9e-13] {
+                assert_eq!(exact_sin_cos(at + off), want, "{k}·π/2 {off:+e}");
+            }
+            for off in [2e-12, -2e-12] {
+                let (s, c) = exact_sin_cos(at + off);
+                assert_eq!((s, c), (at + off).sin_cos(), "{k}·π/2 {off:+e}");
+                assert!(s.abs().min(c.abs()) > 1e-12, "{k}·π/2 {off:+e}: ({s}, {c})");
+            }
+        }
+    }
+
     #[test]
     fn too_many_joints_is_an_error_not_a_panic() {
         let joint = "[[joints]]\ntype = \"revolute\"\na = 0.1\n";
