@@ -131,6 +131,8 @@ fn verdict_rests_on_enough_rows_whatever_the_sample_rate() -> TestResult {
     assert!(p.verified_rows >= 1000, "{} rows", p.verified_rows);
     let mut phases = Vec::new();
     trajgen::trajectory::Trajectory::phase_times(&p.motion, &mut phases);
+    // Four verified rows in every phase: `plan::verify`'s unit test
+    // `every_phase_has_four_rows_at_a_coarse_sample_rate` counts them on this job and rate.
     assert!(phases.len() > 10);
     assert_within_limits(&p);
     Ok(())
@@ -310,8 +312,9 @@ fn roll_across_pi_turns_the_short_way() -> TestResult {
 
 /// A pose move to or through pitch = π/2 (gimbal lock): the roll and yaw rates the job limits
 /// are unbounded there, so the job is a clear error naming where — refused when it reads a
-/// waypoint's `rpy` at π/2, failed by the planner when the move passes π/2 between waypoints
-/// (pitch 1.2 to π − 1.2) — never NaN samples or `null` ratios for limits that are set.
+/// waypoint's `rpy` at π/2, failed by both planners with the key `waypoints[1].rpy` when the
+/// move passes π/2 between waypoints (pitch 1.2 to π − 1.2) — never a motion, NaN samples or
+/// `null` ratios for limits that are set.
 #[test]
 fn pitch_at_gimbal_lock_is_an_error_naming_where() -> TestResult {
     let robot = RuntimeRobot::from_file(&robots().join("ur5.toml"), &Default::default())?;
@@ -343,26 +346,14 @@ fn pitch_at_gimbal_lock_is_an_error_naming_where() -> TestResult {
                     continue;
                 }
             };
-            match plan(&job, &robot, &PlanOptions::default()) {
-                Err(e) => {
-                    eprintln!("gimbal lock, {planner}, pitch {end_pitch}: {e}");
-                    assert!(e.key.starts_with("waypoints["), "{e}");
-                    assert!(e.message.contains("gimbal"), "{e}");
-                }
-                Ok(p) => {
-                    // A motion that stops short of the lock would have to be valid everywhere.
-                    eprintln!(
-                        "gimbal lock, {planner}, pitch {end_pitch}: planned {:.4} s: {}",
-                        p.duration, p.report
-                    );
-                    assert_within_limits(&p);
-                    let r = p.report.max_ratio;
-                    assert!(
-                        r.cartesian_velocity.is_some() && r.cartesian_jerk.is_some(),
-                        "{r:?}"
-                    );
-                }
-            }
+            // Only the move through the lock loads; both planners fail it at the waypoint.
+            assert_ne!(end_pitch, std::f64::consts::FRAC_PI_2, "{planner}: loaded");
+            let e = plan(&job, &robot, &PlanOptions::default())
+                .err()
+                .ok_or_else(|| format!("{planner}: a move through pitch π/2 was planned"))?;
+            eprintln!("gimbal lock, {planner}, pitch {end_pitch}: {e}");
+            assert_eq!(e.key, "waypoints[1].rpy", "{e}");
+            assert!(e.message.contains("gimbal"), "{e}");
         }
     }
     Ok(())
